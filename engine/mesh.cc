@@ -1,0 +1,350 @@
+// Primitive meshes, assimp mesh loading, stb texture loading and OBJ writing.
+//
+// Sections: primitives (box, lathe-based cylinder/sphere/capsule) | mesh files | textures | OBJ.
+#include "engine/mesh.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <system_error>
+
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <assimp/Importer.hpp>
+#include <stb/stb_image.h>
+
+#include "engine/asset_path.h"
+#include "engine/error.h"
+
+namespace gos {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+void AddTriangle(TriangleMesh* mesh, uint32_t a, uint32_t b, uint32_t c) {
+  mesh->indices.push_back(a);
+  mesh->indices.push_back(b);
+  mesh->indices.push_back(c);
+}
+
+uint32_t AddVertex(TriangleMesh* mesh, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+  mesh->positions.push_back(p.cast<float>());
+  mesh->normals.push_back(n.normalized().cast<float>());
+  return static_cast<uint32_t>(mesh->positions.size() - 1);
+}
+
+// One latitude ring of a surface of revolution about z: radius, height and the smooth normal's
+// radial and axial components.
+struct LatheRing {
+  double radius;
+  double z;
+  double normal_radial;
+  double normal_z;
+};
+
+// A closed surface of revolution between a top pole at `z_top` and a bottom pole at `z_bottom`
+// through `rings` (ordered top to bottom), with smooth normals. Poles are single vertices, so
+// no triangle is degenerate.
+TriangleMesh MakeLathe(const std::vector<LatheRing>& rings, double z_top, double z_bottom,
+                       int segments) {
+  TriangleMesh mesh;
+  const uint32_t top = AddVertex(&mesh, {0, 0, z_top}, {0, 0, 1});
+  std::vector<uint32_t> ring_start;
+  for (const LatheRing& ring : rings) {
+    ring_start.push_back(static_cast<uint32_t>(mesh.positions.size()));
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2 * kPi * s / segments;
+      const double c = std::cos(phi), sn = std::sin(phi);
+      AddVertex(&mesh, {ring.radius * c, ring.radius * sn, ring.z},
+                {ring.normal_radial * c, ring.normal_radial * sn, ring.normal_z});
+    }
+  }
+  const uint32_t bottom = AddVertex(&mesh, {0, 0, z_bottom}, {0, 0, -1});
+  const auto at = [&](size_t ring, int s) { return ring_start[ring] + (s % segments); };
+  for (int s = 0; s < segments; ++s) AddTriangle(&mesh, top, at(0, s), at(0, s + 1));
+  for (size_t r = 0; r + 1 < rings.size(); ++r) {
+    for (int s = 0; s < segments; ++s) {
+      // Ring r is above ring r+1; the angle increases counter-clockwise seen from +z.
+      AddTriangle(&mesh, at(r, s), at(r + 1, s), at(r + 1, s + 1));
+      AddTriangle(&mesh, at(r, s), at(r + 1, s + 1), at(r, s + 1));
+    }
+  }
+  const size_t last = rings.size() - 1;
+  for (int s = 0; s < segments; ++s) AddTriangle(&mesh, bottom, at(last, s + 1), at(last, s));
+  return mesh;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Primitives
+
+TriangleMesh MakeBoxMesh(const Eigen::Vector3d& size_m) {
+  TriangleMesh mesh;
+  const Eigen::Vector3d half = 0.5 * size_m;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int sign : {1, -1}) {
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      n[axis] = sign;
+      // Tangents u, v with u x v = n, so the corner order below is counter-clockwise.
+      Eigen::Vector3d u = Eigen::Vector3d::Zero();
+      u[(axis + 1) % 3] = 1;
+      Eigen::Vector3d v = n.cross(u);
+      const Eigen::Vector3d centre = n.cwiseProduct(half);
+      const Eigen::Vector3d du = u.cwiseProduct(half), dv = v.cwiseProduct(half);
+      const uint32_t first = static_cast<uint32_t>(mesh.positions.size());
+      const double corner_u[4] = {-1, 1, 1, -1}, corner_v[4] = {-1, -1, 1, 1};
+      for (int c = 0; c < 4; ++c) {
+        AddVertex(&mesh, centre + corner_u[c] * du + corner_v[c] * dv, n);
+        mesh.uvs.emplace_back(0.5f * (corner_u[c] + 1), 0.5f * (corner_v[c] + 1));
+      }
+      AddTriangle(&mesh, first, first + 1, first + 2);
+      AddTriangle(&mesh, first, first + 2, first + 3);
+    }
+  }
+  return mesh;
+}
+
+TriangleMesh MakeCylinderMesh(double radius_m, double length_m, int segments) {
+  GOS_CHECK(segments >= 3);
+  TriangleMesh mesh;
+  const double h = 0.5 * length_m;
+  // Sides: smooth radial normals.
+  const uint32_t side = 0;
+  for (int s = 0; s < segments; ++s) {
+    const double phi = 2 * kPi * s / segments;
+    const Eigen::Vector3d radial(std::cos(phi), std::sin(phi), 0);
+    AddVertex(&mesh, radius_m * radial + Eigen::Vector3d(0, 0, h), radial);
+    AddVertex(&mesh, radius_m * radial - Eigen::Vector3d(0, 0, h), radial);
+  }
+  for (int s = 0; s < segments; ++s) {
+    const uint32_t t0 = side + 2 * s, b0 = t0 + 1;
+    const uint32_t t1 = side + 2 * ((s + 1) % segments), b1 = t1 + 1;
+    AddTriangle(&mesh, t0, b0, b1);
+    AddTriangle(&mesh, t0, b1, t1);
+  }
+  // Caps: flat normals, a centre vertex each.
+  for (int sign : {1, -1}) {
+    const Eigen::Vector3d n(0, 0, sign);
+    const uint32_t centre = AddVertex(&mesh, {0, 0, sign * h}, n);
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2 * kPi * s / segments;
+      AddVertex(&mesh, {radius_m * std::cos(phi), radius_m * std::sin(phi), sign * h}, n);
+    }
+    for (int s = 0; s < segments; ++s) {
+      const uint32_t a = centre + 1 + s, b = centre + 1 + (s + 1) % segments;
+      if (sign > 0) {
+        AddTriangle(&mesh, centre, a, b);
+      } else {
+        AddTriangle(&mesh, centre, b, a);
+      }
+    }
+  }
+  return mesh;
+}
+
+TriangleMesh MakeSphereMesh(double radius_m, int segments, int rings) {
+  GOS_CHECK(segments >= 3 && rings >= 2);
+  std::vector<LatheRing> lathe;
+  for (int r = 1; r < rings; ++r) {
+    const double theta = kPi * r / rings;  // from the +z pole
+    lathe.push_back({radius_m * std::sin(theta), radius_m * std::cos(theta), std::sin(theta),
+                     std::cos(theta)});
+  }
+  return MakeLathe(lathe, radius_m, -radius_m, segments);
+}
+
+TriangleMesh MakeCapsuleMesh(double radius_m, double cylinder_length_m, int segments,
+                             int rings) {
+  GOS_CHECK(segments >= 3 && rings >= 1);
+  const double h = 0.5 * cylinder_length_m;
+  std::vector<LatheRing> lathe;
+  // Top hemisphere down to its equator at z = +h, then the bottom one from its equator at -h.
+  for (int r = 1; r <= rings; ++r) {
+    const double theta = 0.5 * kPi * r / rings;
+    lathe.push_back({radius_m * std::sin(theta), h + radius_m * std::cos(theta), std::sin(theta),
+                     std::cos(theta)});
+  }
+  for (int r = 0; r < rings; ++r) {
+    const double theta = 0.5 * kPi + 0.5 * kPi * r / rings;
+    lathe.push_back({radius_m * std::sin(theta), -h + radius_m * std::cos(theta),
+                     std::sin(theta), std::cos(theta)});
+  }
+  return MakeLathe(lathe, h + radius_m, -h - radius_m, segments);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mesh files
+
+std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
+                                    const std::filesystem::path& root,
+                                    const Eigen::Vector3d& scale) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    throw InputError(file.string() + ": mesh file not found");
+  }
+  if (std::filesystem::file_size(file, ec) == 0) {
+    throw InputError(file.string() + ": mesh file is empty");
+  }
+  Assimp::Importer importer;
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                                           aiProcess_JoinIdenticalVertices |
+                                           aiProcess_PreTransformVertices);
+  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
+    std::string problem = importer.GetErrorString();
+    if (const size_t eol = problem.find('\n'); eol != std::string::npos) problem.resize(eol);
+    throw InputError(file.string() + ": cannot parse mesh (" + problem + ")");
+  }
+  // Normals transform with the inverse scale; a mirroring scale flips the winding.
+  const Eigen::Vector3f scale_f = scale.cast<float>();
+  const Eigen::Vector3f normal_scale = scale.cwiseInverse().cast<float>();
+  const bool mirrored = scale.prod() < 0;
+
+  std::vector<MeshPiece> pieces;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* in = scene->mMeshes[m];
+    if ((in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0 || in->mNumFaces == 0) continue;
+    auto mesh = std::make_shared<TriangleMesh>();
+    mesh->positions.reserve(in->mNumVertices);
+    mesh->normals.reserve(in->mNumVertices);
+    const bool has_uv = in->HasTextureCoords(0);
+    for (unsigned v = 0; v < in->mNumVertices; ++v) {
+      const aiVector3D& p = in->mVertices[v];
+      mesh->positions.push_back(Eigen::Vector3f(p.x, p.y, p.z).cwiseProduct(scale_f));
+      Eigen::Vector3f n(0, 0, 1);
+      if (in->HasNormals()) {
+        n = Eigen::Vector3f(in->mNormals[v].x, in->mNormals[v].y, in->mNormals[v].z)
+                .cwiseProduct(normal_scale);
+        n = n.squaredNorm() > 0 && std::isfinite(n.squaredNorm()) ? n.normalized()
+                                                                  : Eigen::Vector3f(0, 0, 1);
+      }
+      mesh->normals.push_back(n);
+      if (has_uv) {
+        mesh->uvs.emplace_back(in->mTextureCoords[0][v].x, in->mTextureCoords[0][v].y);
+      }
+    }
+    for (unsigned f = 0; f < in->mNumFaces; ++f) {
+      const aiFace& face = in->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines left by Triangulate
+      if (mirrored) {
+        AddTriangle(mesh.get(), face.mIndices[0], face.mIndices[2], face.mIndices[1]);
+      } else {
+        AddTriangle(mesh.get(), face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+      }
+    }
+    if (mesh->indices.empty()) continue;
+
+    MeshPiece piece;
+    if (in->mMaterialIndex < scene->mNumMaterials) {
+      const aiMaterial* material = scene->mMaterials[in->mMaterialIndex];
+      aiString name;
+      material->Get(AI_MATKEY_NAME, name);
+      // assimp invents "DefaultMaterial" for files without materials (STL, bare OBJ): the
+      // caller's colour (e.g. the URDF's) should win then.
+      aiColor4D diffuse;
+      if (std::string(name.C_Str()) != AI_DEFAULT_MATERIAL_NAME &&
+          aiGetMaterialColor(material, AI_MATKEY_COLOR_DIFFUSE, &diffuse) == AI_SUCCESS) {
+        piece.has_color = true;
+        float opacity = 1;
+        if (aiGetMaterialFloat(material, AI_MATKEY_OPACITY, &opacity) != AI_SUCCESS) opacity = 1;
+        piece.rgba = Eigen::Vector4f(diffuse.r, diffuse.g, diffuse.b, diffuse.a * opacity);
+      }
+      aiString texture;
+      if (has_uv && material->GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS &&
+          texture.length > 0 && texture.C_Str()[0] != '*') {  // '*n': embedded, unsupported
+        std::string reference = texture.C_Str();
+        for (char& c : reference) {
+          if (c == '\\') c = '/';
+        }
+        std::filesystem::path resolved = std::filesystem::path(reference).is_absolute()
+                                             ? std::filesystem::path(reference)
+                                             : file.parent_path() / reference;
+        resolved = std::filesystem::absolute(resolved).lexically_normal();
+        if (!IsInsideRoot(resolved, root)) {
+          throw InputError(file.string() + ": texture '" + reference +
+                           "' escapes the asset root " + root.string());
+        }
+        piece.texture_file = resolved;
+      }
+    }
+    piece.mesh = std::move(mesh);
+    pieces.push_back(std::move(piece));
+  }
+  if (pieces.empty()) throw InputError(file.string() + ": mesh file contains no triangles");
+  return pieces;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Textures
+
+std::shared_ptr<const Texture> LoadTextureFile(const std::filesystem::path& file) {
+  int width = 0, height = 0, channels = 0;
+  stbi_uc* pixels = stbi_load(file.string().c_str(), &width, &height, &channels, 4);
+  if (pixels == nullptr) {
+    const char* reason = stbi_failure_reason();
+    throw InputError(file.string() + ": cannot load texture (" +
+                     (reason ? reason : "unknown error") + ")");
+  }
+  auto texture = std::make_shared<Texture>();
+  texture->width = width;
+  texture->height = height;
+  texture->rgba.assign(pixels, pixels + static_cast<size_t>(width) * height * 4);
+  stbi_image_free(pixels);
+  return texture;
+}
+
+// ---------------------------------------------------------------------------------------------
+// OBJ
+
+void WriteObjFile(const TriangleMesh& mesh, const std::filesystem::path& file) {
+  std::string text = "# GoS Studio mesh\n";
+  char line[160];
+  for (const Eigen::Vector3f& p : mesh.positions) {
+    std::snprintf(line, sizeof(line), "v %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
+    text += line;
+  }
+  for (const Eigen::Vector3f& n : mesh.normals) {
+    std::snprintf(line, sizeof(line), "vn %.6f %.6f %.6f\n", n.x(), n.y(), n.z());
+    text += line;
+  }
+  const bool has_uv = !mesh.uvs.empty() && mesh.uvs.size() == mesh.positions.size();
+  if (has_uv) {
+    for (const Eigen::Vector2f& uv : mesh.uvs) {
+      std::snprintf(line, sizeof(line), "vt %.6f %.6f\n", uv.x(), uv.y());
+      text += line;
+    }
+  }
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const uint32_t a = mesh.indices[t] + 1, b = mesh.indices[t + 1] + 1,
+                   c = mesh.indices[t + 2] + 1;
+    if (has_uv) {
+      std::snprintf(line, sizeof(line), "f %u/%u/%u %u/%u/%u %u/%u/%u\n", a, a, a, b, b, b, c,
+                    c, c);
+    } else {
+      std::snprintf(line, sizeof(line), "f %u//%u %u//%u %u//%u\n", a, a, b, b, c, c);
+    }
+    text += line;
+  }
+  // Atomic: a reader never sees half a file.
+  const std::filesystem::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(file.string() + ": cannot open for writing");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out) throw InputError(file.string() + ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(file.string() + ": cannot rename temporary file into place");
+  }
+}
+
+}  // namespace gos

@@ -1,0 +1,1 @@
+// Placeholder until the panda_table scene lands.

@@ -1,0 +1,2 @@
+// Placeholder until the CLI lands.
+int GosMain(int, char**) { return 0; }

@@ -1,0 +1,31 @@
+# Tests mirror the source tree: tests/engine/* tests engine/, and so on. One GoogleTest binary
+# per folder; each TEST is its own ctest entry.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB GOS_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
+add_library(gos_test_support STATIC ${GOS_TEST_SUPPORT_SOURCES})
+target_include_directories(gos_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gos_test_support PUBLIC gos_engine GTest::gtest PRIVATE gos_warnings)
+target_compile_definitions(gos_test_support PUBLIC
+  GOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GOS_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  GOS_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+
+function(gos_add_test_folder folder library)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  if(NOT sources)
+    return()
+  endif()
+  set(target gos_${folder}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${library} gos_test_support GTest::gtest_main
+                        gos_warnings nlohmann_json::nlohmann_json)
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES TIMEOUT 600)
+endfunction()
+
+gos_add_test_folder(engine gos_engine)
+gos_add_test_folder(scenes gos_scenes)
+gos_add_test_folder(studio gos_studio)

@@ -1,0 +1,202 @@
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/error.h"
+#include "engine/robot_model.h"
+#include "tests/support/temp_dir.h"
+
+namespace gos {
+namespace {
+
+using gos::testing::TempDir;
+
+// A two-link arm exercising every supported joint type.
+constexpr const char* kAllJointsUrdf = R"(<?xml version="1.0"?>
+<robot name="all_joints">
+  <material name="red"><color rgba="1 0 0 1"/></material>
+  <link name="base">
+    <inertial><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+    <visual><geometry><box size="0.2 0.2 0.1"/></geometry><material name="red"/></visual>
+    <collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision>
+  </link>
+  <link name="arm">
+    <inertial><origin xyz="0 0 0.2"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial>
+    <visual><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.03" length="0.4"/></geometry></visual>
+  </link>
+  <link name="slider">
+    <inertial><mass value="0.5"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial>
+    <visual><geometry><sphere radius="0.04"/></geometry></visual>
+  </link>
+  <link name="wheel">
+    <inertial><mass value="0.2"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial>
+  </link>
+  <link name="tip"/>
+  <joint name="shoulder" type="revolute">
+    <parent link="base"/><child link="arm"/><origin xyz="0 0 0.05" rpy="0 0 0.5"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1.5" effort="10" velocity="2"/>
+    <dynamics damping="0.1" friction="0.2"/>
+  </joint>
+  <joint name="extend" type="prismatic">
+    <parent link="arm"/><child link="slider"/><origin xyz="0 0 0.4"/>
+    <axis xyz="0 0 2"/><limit lower="0" upper="0.1" effort="5" velocity="1"/>
+  </joint>
+  <joint name="spin" type="continuous">
+    <parent link="slider"/><child link="wheel"/><axis xyz="1 0 0"/>
+  </joint>
+  <joint name="weld" type="fixed">
+    <parent link="wheel"/><child link="tip"/><origin xyz="0.1 0 0"/>
+  </joint>
+</robot>)";
+
+std::string ReplaceOnce(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// Loads `urdf` from a file and returns the InputError message ("" if it loaded).
+std::string LoadError(const TempDir& dir, const std::string& urdf,
+                      const std::string& file_name = "robot.urdf") {
+  const auto file = dir.Write(file_name, urdf);
+  try {
+    LoadUrdfFile(file);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(UrdfLoaderTest, ImportsEveryJointType) {
+  TempDir dir;
+  const RobotModel model = LoadUrdfFile(dir.Write("robot.urdf", kAllJointsUrdf));
+  EXPECT_EQ(model.name, "all_joints");
+  ASSERT_EQ(model.links.size(), 5u);
+  ASSERT_EQ(model.joints.size(), 4u);
+  EXPECT_EQ(model.links[0].name, "base");
+  EXPECT_EQ(model.num_positions(), 3);
+  // Parents come before children, joints[i] leads to links[i + 1].
+  for (size_t j = 0; j < model.joints.size(); ++j) {
+    EXPECT_EQ(model.joints[j].child_link, static_cast<int>(j) + 1);
+    EXPECT_LT(model.joints[j].parent_link, model.joints[j].child_link);
+    EXPECT_EQ(model.links[j + 1].parent_joint, static_cast<int>(j));
+  }
+  const JointSpec& shoulder = model.joints[model.FindJoint("shoulder")];
+  EXPECT_EQ(shoulder.type, JointType::kRevolute);
+  EXPECT_DOUBLE_EQ(shoulder.lower, -1);
+  EXPECT_DOUBLE_EQ(shoulder.upper, 1.5);
+  EXPECT_DOUBLE_EQ(shoulder.effort_limit, 10);
+  EXPECT_DOUBLE_EQ(shoulder.damping, 0.1);
+  EXPECT_DOUBLE_EQ(shoulder.friction, 0.2);
+  EXPECT_NEAR(Eigen::AngleAxisd(shoulder.X_ParentJoint.linear()).angle(), 0.5, 1e-12);
+  const JointSpec& extend = model.joints[model.FindJoint("extend")];
+  EXPECT_EQ(extend.type, JointType::kPrismatic);
+  EXPECT_TRUE(extend.axis.isApprox(Eigen::Vector3d::UnitZ()));  // normalised
+  EXPECT_EQ(model.joints[model.FindJoint("spin")].type, JointType::kContinuous);
+  EXPECT_EQ(model.joints[model.FindJoint("weld")].type, JointType::kFixed);
+  EXPECT_EQ(model.PositionIndex("weld"), -1);
+  EXPECT_EQ(model.PositionIndex("spin"), 2);
+
+  const LinkSpec& base = model.links[0];
+  ASSERT_EQ(base.visuals.size(), 1u);
+  EXPECT_EQ(base.visuals[0].geometry.type, GeometryType::kBox);
+  ASSERT_TRUE(base.visuals[0].rgba.has_value());
+  EXPECT_FLOAT_EQ((*base.visuals[0].rgba)[0], 1.0f);
+  EXPECT_EQ(base.collisions.size(), 1u);
+  const LinkSpec& arm = model.links[model.FindLink("arm")];
+  EXPECT_DOUBLE_EQ(arm.mass_kg, 1.0);
+  EXPECT_NEAR(arm.X_LinkInertial.translation().z(), 0.2, 1e-12);
+  EXPECT_EQ(arm.visuals[0].geometry.type, GeometryType::kCylinder);
+}
+
+TEST(UrdfLoaderTest, MissingFileNamesTheFile) {
+  try {
+    LoadUrdfFile("/nonexistent/robot.urdf");
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "/nonexistent/robot.urdf: URDF file not found");
+  }
+}
+
+TEST(UrdfLoaderTest, TextThatIsNotXmlIsRejected) {
+  TempDir dir;
+  const std::string message = LoadError(dir, "this is { not xml");
+  EXPECT_NE(message.find("robot.urdf: "), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+TEST(UrdfLoaderTest, UnknownJointTypeIsRejected) {
+  TempDir dir;
+  const std::string message =
+      LoadError(dir, ReplaceOnce(kAllJointsUrdf, R"(type="prismatic")", R"(type="telescopic")"));
+  EXPECT_NE(message.find("robot.urdf: "), std::string::npos) << message;
+  EXPECT_NE(message.find("telescopic"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
+TEST(UrdfLoaderTest, NegativeMassAndInertiaAreRejected) {
+  TempDir dir;
+  std::string message =
+      LoadError(dir, ReplaceOnce(kAllJointsUrdf, R"(<mass value="0.5"/>)", R"(<mass value="-0.5"/>)"));
+  EXPECT_NE(message.find("link 'slider' has a negative or non-finite mass"), std::string::npos)
+      << message;
+  message = LoadError(dir, ReplaceOnce(kAllJointsUrdf, R"(ixx="0.01")", R"(ixx="-0.01")"));
+  EXPECT_NE(message.find("link 'arm' has a negative inertia"), std::string::npos) << message;
+  // Positive diagonal but not positive semi-definite.
+  message = LoadError(dir, ReplaceOnce(kAllJointsUrdf, R"(ixx="0.01" ixy="0")", R"(ixx="0.01" ixy="0.5")"));
+  EXPECT_NE(message.find("not positive semi-definite"), std::string::npos) << message;
+}
+
+TEST(UrdfLoaderTest, MeshPathsResolveInsideTheRootOnly) {
+  TempDir dir;
+  const std::string cube_obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  dir.Write("pkg/meshes/cube.obj", cube_obj);
+  dir.Write("outside.obj", cube_obj);
+  const auto with_mesh = [](const std::string& filename) {
+    return ReplaceOnce(kAllJointsUrdf, R"(<sphere radius="0.04"/>)",
+                       "<mesh filename=\"" + filename + "\"/>");
+  };
+  // Relative and package:// paths load.
+  const auto relative = dir.Write("pkg/urdf/robot.urdf", with_mesh("../meshes/cube.obj"));
+  const RobotModel model = LoadUrdfFile(relative, dir.path() / "pkg");
+  const auto& geometry = model.links[model.FindLink("slider")].visuals[0].geometry;
+  EXPECT_EQ(geometry.type, GeometryType::kMesh);
+  EXPECT_EQ(geometry.mesh_file.filename(), "cube.obj");
+  const auto package = dir.Write("pkg/urdf/robot2.urdf", with_mesh("package://pkg/meshes/cube.obj"));
+  EXPECT_NO_THROW(LoadUrdfFile(package, dir.path() / "pkg"));
+
+  // A path that leaves the root is an error even though the file exists.
+  const auto escaping = dir.Write("pkg/urdf/robot3.urdf", with_mesh("../../outside.obj"));
+  try {
+    LoadUrdfFile(escaping, dir.path() / "pkg");
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("robot3.urdf: "), std::string::npos) << message;
+    EXPECT_NE(message.find("escapes the asset root"), std::string::npos) << message;
+  }
+  // A missing mesh names the mesh.
+  const auto missing = dir.Write("pkg/urdf/robot4.urdf", with_mesh("../meshes/gone.obj"));
+  try {
+    LoadUrdfFile(missing, dir.path() / "pkg");
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("robot4.urdf: "), std::string::npos) << message;
+    EXPECT_NE(message.find("mesh '../meshes/gone.obj' not found"), std::string::npos) << message;
+  }
+}
+
+TEST(UrdfLoaderTest, LimitsMustBeOrdered) {
+  TempDir dir;
+  const std::string message = LoadError(
+      dir, ReplaceOnce(kAllJointsUrdf, R"(lower="-1" upper="1.5")", R"(lower="2" upper="1.5")"));
+  EXPECT_NE(message.find("joint 'shoulder' has lower limit > upper limit"), std::string::npos)
+      << message;
+}
+
+}  // namespace
+}  // namespace gos

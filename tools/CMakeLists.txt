@@ -1,0 +1,11 @@
+# Developer tools: optional executables that (re)generate checked-in assets.
+
+option(GOS_BUILD_TOOLS "Build the asset generator tools" ON)
+if(NOT GOS_BUILD_TOOLS)
+  return()
+endif()
+
+# Writes the Panda's visual meshes (assets/panda/meshes/*.obj):
+#   make_panda_meshes <output folder>
+add_executable(make_panda_meshes make_panda_meshes.cc)
+target_link_libraries(make_panda_meshes PRIVATE gos_engine gos_warnings)
