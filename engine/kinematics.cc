@@ -95,9 +95,9 @@ void KinematicTree::CalcLinkPoses(const Eigen::VectorXd& q,
                                   std::vector<Eigen::Isometry3d>* X_RootLink) const {
   GOS_CHECK(X_RootLink != nullptr);
   if (q.size() != num_positions_) {
-    throw std::invalid_argument("KinematicTree::CalcLinkPoses: q has " +
-                                std::to_string(q.size()) + " entries, the model has " +
-                                std::to_string(num_positions_) + " positions");
+    throw std::invalid_argument("KinematicTree::CalcLinkPoses: q has " + std::to_string(q.size()) +
+                                " entries, the model has " + std::to_string(num_positions_) +
+                                " positions");
   }
   X_RootLink->resize(link_parent_joint_.size());
   (*X_RootLink)[0].setIdentity();
@@ -169,8 +169,8 @@ bool SerialChain::WithinLimits(const Eigen::VectorXd& q, double slack) const {
   return true;
 }
 
-Eigen::Isometry3d SerialChain::CalcToolPoseAndJacobian(
-    const Eigen::Ref<const Eigen::VectorXd>& q, Jacobian* J) const {
+Eigen::Isometry3d SerialChain::CalcToolPoseAndJacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                       Jacobian* J) const {
   // Joint origins and axes in the base frame, for the Jacobian columns.
   Eigen::Vector3d p_BJ[kMaxJoints];  // NOLINT: fixed-size scratch, no allocation
   Eigen::Vector3d a_B[kMaxJoints];   // NOLINT
@@ -206,8 +206,7 @@ Eigen::Isometry3d SerialChain::CalcToolPose(const Eigen::VectorXd& q) const {
   return CalcToolPoseAndJacobian(q, nullptr);
 }
 
-Eigen::Matrix<double, 6, Eigen::Dynamic> SerialChain::CalcJacobian(
-    const Eigen::VectorXd& q) const {
+Eigen::Matrix<double, 6, Eigen::Dynamic> SerialChain::CalcJacobian(const Eigen::VectorXd& q) const {
   GOS_CHECK(q.size() == num_joints_);
   Jacobian J;
   CalcToolPoseAndJacobian(q, &J);
@@ -228,8 +227,7 @@ struct PoseError {
 PoseError CalcPoseError(const Eigen::Isometry3d& X_desired, const Eigen::Isometry3d& X,
                         double rotation_weight_m) {
   PoseError error;
-  const Eigen::Vector3d e_rotation =
-      RotationVector(X_desired.linear() * X.linear().transpose());
+  const Eigen::Vector3d e_rotation = RotationVector(X_desired.linear() * X.linear().transpose());
   const Eigen::Vector3d e_position = X_desired.translation() - X.translation();
   error.e << rotation_weight_m * e_rotation, e_position;
   error.cost = error.e.squaredNorm();
@@ -247,8 +245,7 @@ int SerialChain::RunIkTry(const Eigen::Isometry3d& X_BaseTool_desired, const IkO
   const double w = options.rotation_weight_m;
   JointVector& q = *q_inout;
   Jacobian J(6, n);
-  PoseError error =
-      CalcPoseError(X_BaseTool_desired, CalcToolPoseAndJacobian(q, &J), w);
+  PoseError error = CalcPoseError(X_BaseTool_desired, CalcToolPoseAndJacobian(q, &J), w);
   J.topRows<3>() *= w;  // weighted Jacobian: rows match error.e
 
   const auto converged = [&](const PoseError& e) {
@@ -266,6 +263,10 @@ int SerialChain::RunIkTry(const Eigen::Isometry3d& X_BaseTool_desired, const IkO
   for (; iteration < options.max_iterations_per_try && !converged(error); ++iteration) {
     // Damped least squares with joints that would cross a limit frozen at that limit and the
     // rest re-solved for the remaining error (a few passes at most).
+    // The pull only acts far from the goal: near it, it would fight the final convergence.
+    const bool pull_to_middle =
+        options.null_space_gain > 0 && (error.position_m > 100 * options.position_tolerance_m ||
+                                        error.rotation_rad > 100 * options.rotation_tolerance_rad);
     frozen.setConstant(false);
     Vector6d e_remaining = error.e;
     dq.setZero();
@@ -279,7 +280,7 @@ int SerialChain::RunIkTry(const Eigen::Isometry3d& X_BaseTool_desired, const IkO
       const Eigen::LDLT<Matrix6d> ldlt(A);
       JointVector step = J_active.transpose() * ldlt.solve(e_remaining);
       // Null-space pull toward mid-range, projected so that it leaves the task untouched.
-      if (options.null_space_gain > 0) {
+      if (pull_to_middle) {
         for (int i = 0; i < n; ++i) {
           const double range = upper_[i] - lower_[i];
           null_pull[i] = (frozen[i] || !std::isfinite(range))
@@ -360,9 +361,8 @@ IkResult SerialChain::SolveIk(const Eigen::Isometry3d& X_BaseTool_desired,
     double position_error_m = 0, rotation_error_rad = 0;
     result.iterations +=
         RunIkTry(X_BaseTool_desired, options, &q, &position_error_m, &rotation_error_rad);
-    const double score =
-        position_error_m / options.position_tolerance_m +
-        rotation_error_rad / options.rotation_tolerance_rad;
+    const double score = position_error_m / options.position_tolerance_m +
+                         rotation_error_rad / options.rotation_tolerance_rad;
     if (score < best_score) {
       best_score = score;
       result.q = q;

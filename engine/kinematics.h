@@ -43,8 +43,8 @@ class KinematicTree {
     Eigen::Isometry3d X_ParentJoint;
     Eigen::Vector3d axis;  // unit, joint frame
   };
-  std::vector<Joint> joints_;            // parents before children
-  std::vector<int> link_parent_joint_;   // [links], -1 for the root
+  std::vector<Joint> joints_;           // parents before children
+  std::vector<int> link_parent_joint_;  // [links], -1 for the root
   int num_positions_ = 0;
 };
 
@@ -63,7 +63,9 @@ struct IkOptions {
   double initial_damping = 1e-3;
   // Largest joint motion of one step, rad (or m); longer steps are scaled down.
   double max_step = 0.5;
-  // Gain of the null-space pull toward mid-range (0 disables it).
+  // Fraction of the way to mid-range that each step moves the joints, projected into the
+  // Jacobian's null space so the task is unaffected (0 disables it). It acts only while the
+  // error exceeds 100x the tolerances, so it never slows the final convergence.
   double null_space_gain = 0.05;
 };
 

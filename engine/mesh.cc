@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <system_error>
 
+#include <Eigen/Geometry>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -205,6 +207,15 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
   const Eigen::Vector3f scale_f = scale.cast<float>();
   const Eigen::Vector3f normal_scale = scale.cwiseInverse().cast<float>();
   const bool mirrored = scale.prod() < 0;
+  // assimp turns every COLLADA file Y-up (a Z_UP file's +z becomes +y). ROS tools read DAE
+  // meshes in the file's declared up axis mapped to +z, so rotate +90 deg about x:
+  // (x, y, z) -> (x, -z, y). Net effect: Z_UP files unchanged, Y_UP files get +y -> +z.
+  std::string extension = file.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool collada = extension == ".dae";
+  const auto to_z_up = [collada](const aiVector3D& v) {
+    return collada ? Eigen::Vector3f(v.x, -v.z, v.y) : Eigen::Vector3f(v.x, v.y, v.z);
+  };
 
   std::vector<MeshPiece> pieces;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -215,12 +226,10 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
     mesh->normals.reserve(in->mNumVertices);
     const bool has_uv = in->HasTextureCoords(0);
     for (unsigned v = 0; v < in->mNumVertices; ++v) {
-      const aiVector3D& p = in->mVertices[v];
-      mesh->positions.push_back(Eigen::Vector3f(p.x, p.y, p.z).cwiseProduct(scale_f));
+      mesh->positions.push_back(to_z_up(in->mVertices[v]).cwiseProduct(scale_f));
       Eigen::Vector3f n(0, 0, 1);
       if (in->HasNormals()) {
-        n = Eigen::Vector3f(in->mNormals[v].x, in->mNormals[v].y, in->mNormals[v].z)
-                .cwiseProduct(normal_scale);
+        n = to_z_up(in->mNormals[v]).cwiseProduct(normal_scale);
         n = n.squaredNorm() > 0 && std::isfinite(n.squaredNorm()) ? n.normalized()
                                                                   : Eigen::Vector3f(0, 0, 1);
       }

@@ -42,9 +42,13 @@ inline constexpr std::array<double, kPandaArmJoints> kPandaVelocityLimits = {
     2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61};  // rad/s
 
 // The ready pose (0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4), rad.
-inline constexpr std::array<double, kPandaArmJoints> kPandaReadyPose = {
-    0.0, -0.78539816339744831, 0.0, -2.3561944901923448, 0.0, 1.5707963267948966,
-    0.78539816339744831};
+inline constexpr std::array<double, kPandaArmJoints> kPandaReadyPose = {0.0,
+                                                                        -0.78539816339744831,
+                                                                        0.0,
+                                                                        -2.3561944901923448,
+                                                                        0.0,
+                                                                        1.5707963267948966,
+                                                                        0.78539816339744831};
 
 // Travel of each finger from closed (0) to open, m; the gripper opens to twice this.
 inline constexpr double kPandaFingerTravelM = 0.04;

@@ -45,8 +45,6 @@ struct BodyOptions {
   double default_max_force = 10.0;
   bool motors_enabled = true;
   bool self_collision = false;
-  // Links (by name) that a closed gripper may attach to (see PandaRobot).
-  std::vector<std::string> graspable_links;
 };
 
 // A contact point between two links (link -1 is the base/root link), from Bullet's manifolds.

@@ -16,7 +16,7 @@ class Renderer {
  public:
   // Uploads the model's geometry and textures once. Uses `context` when given, else creates
   // its own headless EGL context. Throws RenderSystemError when GL/EGL is unusable (including
-  // a shader that does not compile, naming the shader) and InputError for a texture file.
+  // a shader that does not compile, naming the shader and the first log line).
   static std::unique_ptr<Renderer> Create(std::shared_ptr<const RenderModel> model,
                                           std::shared_ptr<EglContext> context = nullptr);
 

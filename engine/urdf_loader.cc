@@ -341,7 +341,8 @@ RobotModel ParseUrdfString(const std::string& urdf_xml, const std::string& sourc
     if (urdfdom_error.empty()) urdfdom_error = handler.first_error();
   }
   if (!parsed) {
-    loader.Fail(urdfdom_error.empty() ? std::string("not a valid URDF") : urdfdom_error);
+    loader.Fail("cannot parse URDF: " +
+                (urdfdom_error.empty() ? std::string("not a valid URDF") : urdfdom_error));
   }
   return loader.Convert(*parsed);
 }

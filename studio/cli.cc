@@ -1,2 +1,120 @@
-// Placeholder until the CLI lands.
-int GosMain(int, char**) { return 0; }
+// The `gos` command line: parses verbs and flags with CLI11 and dispatches to commands.h.
+// Every error is one line on stderr and a non-zero exit; --help works on every verb.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <set>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/error.h"
+#include "studio/commands.h"
+
+namespace gos {
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 1;
+
+void AddRobotFlags(CLI::App* command, std::filesystem::path* urdf, std::filesystem::path* root) {
+  command->add_option("--robot-urdf", *urdf,
+                      "Panda URDF to use instead of the shipped one (e.g. a franka_description "
+                      "tree)");
+  command->add_option("--robot-root", *root,
+                      "asset root for --robot-urdf: package:// and relative paths must stay "
+                      "inside it (default: the URDF's folder)");
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"GoS Studio: Panda manipulation scenes, the GoS policy, and its token views", "gos"};
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  RenderArgs render;
+  CLI::App* render_command =
+      app.add_subcommand("render", "render a scene's six cameras (RGB, depth, part ids)");
+  render_command->add_option("--scene", render.scene, "scene name")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"panda_table"}));
+  render_command->add_option("--seed", render.seed, "randomisation seed")->capture_default_str();
+  render_command->add_option("--out", render.out, "output folder")->required();
+  render_command->add_option("--size", render.size_px, "image width and height, px")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 4096));
+  AddRobotFlags(render_command, &render.robot_urdf, &render.robot_root);
+
+  CLI::App* robot_command = app.add_subcommand("robot", "robot kinematics tools");
+  robot_command->require_subcommand(1);
+  RobotFkArgs fk;
+  CLI::App* fk_command =
+      robot_command->add_subcommand("fk", "forward kinematics of the Panda TCP, as JSON");
+  fk_command->add_option("--q", fk.q_csv, "seven joint positions Q1,...,Q7 in rad")->required();
+  AddRobotFlags(fk_command, &fk.robot_urdf, &fk.robot_root);
+
+  BenchArgs bench;
+  CLI::App* bench_command =
+      app.add_subcommand("bench", "measure rendering and physics speed; prints one JSON object");
+  bench_command->add_option("--observations", bench.observations,
+                            "observations rendered (median reported)")
+      ->capture_default_str()
+      ->check(CLI::Range(30, 100000));
+  bench_command->add_option("--physics-steps", bench.physics_steps, "physics steps timed")
+      ->capture_default_str()
+      ->check(CLI::Range(240, 10000000));
+  bench_command->add_option("--size", bench.size_px, "camera size, px")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 4096));
+
+  // A clearer message than CLI11's for a verb we do not have.
+  if (argc >= 2 && argv[1][0] != '-') {
+    const std::set<std::string> verbs = {"render", "robot", "bench"};
+    if (!verbs.count(argv[1])) {
+      std::fprintf(stderr, "gos: unknown command '%s' (commands: render, robot, bench; see gos --help)\n",
+                   argv[1]);
+      return kExitBadInput;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::ParseError& error) {
+    // CLI11 raises help for a subcommand as CallForHelp too; anything else is bad usage.
+    std::string message = error.what();
+    for (char& c : message) {
+      if (c == '\n') c = ' ';
+    }
+    std::fprintf(stderr, "gos: %s (see gos --help)\n", message.c_str());
+    return kExitBadInput;
+  }
+
+  try {
+    if (render_command->parsed()) return RunRender(render);
+    if (fk_command->parsed()) return RunRobotFk(fk);
+    if (bench_command->parsed()) return RunBench(bench);
+  } catch (const InputError& error) {
+    std::fprintf(stderr, "gos: error: %s\n", error.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& error) {
+    std::fprintf(stderr, "gos: error: %s\n", error.what());
+    return kExitBadInput;
+  } catch (const RenderSystemError& error) {
+    std::fprintf(stderr, "gos: error: %s\n", error.what());
+    return kExitFailure;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "gos: error: %s\n", error.what());
+    return kExitFailure;
+  }
+  return kExitBadInput;
+}
+
+}  // namespace
+}  // namespace gos
+
+int GosMain(int argc, char** argv) { return gos::Main(argc, argv); }

@@ -20,9 +20,9 @@ using Eigen::Vector3d;
 
 // Segment counts: the whole arm stays under ~25k triangles, since the renderer draws the robot
 // in six cameras per step on llvmpipe.
-constexpr int kSegments = 24;
-constexpr int kCapsuleRings = 5;
-constexpr double kLinkRadius = 0.06;    // m, the Panda's link radius
+constexpr int kSegments = 32;
+constexpr int kCapsuleRings = 7;
+constexpr double kLinkRadius = 0.06;     // m, the Panda's link radius
 constexpr double kHousingLength = 0.12;  // m, width of a joint housing drum
 constexpr double kCapThickness = 0.006;  // m, dark cap at each end of a housing
 constexpr double kCapInset = 0.01;       // m, cap radius below the housing radius
@@ -42,8 +42,8 @@ void Append(const gos::TriangleMesh& part, const Eigen::Isometry3d& X_MeshPart,
 // A pose whose z axis points along `axis`, at `centre`.
 Eigen::Isometry3d AlongAxis(const Vector3d& centre, const Vector3d& axis) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis.normalized())
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis.normalized()).toRotationMatrix();
   X.translation() = centre;
   return X;
 }
@@ -89,7 +89,7 @@ struct LinkMeshes {
 
 // Geometry per link, in the URDF link frames (see panda.urdf for the joint origins).
 std::vector<LinkMeshes> MakePandaMeshes() {
-  const Vector3d x = Vector3d::UnitX(), y = Vector3d::UnitY(), z = Vector3d::UnitZ();
+  const Vector3d y = Vector3d::UnitY(), z = Vector3d::UnitZ();
   const double r = kLinkRadius;
   std::vector<LinkMeshes> links;
   const auto add = [&](const std::string& name) -> LinkMeshes& {

@@ -1,0 +1,35 @@
+// The `gos` verbs. Each Run* returns the process exit code; bad input throws InputError (or
+// std::invalid_argument), which the CLI turns into a one-line message and exit code 2.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace gos {
+
+struct RenderArgs {
+  std::string scene = "panda_table";
+  uint64_t seed = 0;
+  std::filesystem::path out;
+  int size_px = 192;
+  std::filesystem::path robot_urdf;
+  std::filesystem::path robot_root;
+};
+int RunRender(const RenderArgs& args);
+
+struct RobotFkArgs {
+  std::string q_csv;  // "Q1,...,Q7", rad
+  std::filesystem::path robot_urdf;
+  std::filesystem::path robot_root;
+};
+int RunRobotFk(const RobotFkArgs& args);
+
+struct BenchArgs {
+  int observations = 60;     // rendered observations; the median is reported
+  int physics_steps = 4800;  // 20 s of simulated time at 240 Hz
+  int size_px = 192;
+};
+int RunBench(const BenchArgs& args);
+
+}  // namespace gos
