@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "engine/error.h"
@@ -353,8 +354,8 @@ IkResult SerialChain::SolveIk(const Eigen::Isometry3d& X_BaseTool_desired,
   for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {
     if (attempt > 0) {
       for (int i = 0; i < n; ++i) {
-        const double lo = std::isfinite(lower_[i]) ? lower_[i] : -M_PI;
-        const double hi = std::isfinite(upper_[i]) ? upper_[i] : M_PI;
+        const double lo = std::isfinite(lower_[i]) ? lower_[i] : -std::numbers::pi;
+        const double hi = std::isfinite(upper_[i]) ? upper_[i] : std::numbers::pi;
         q[i] = lo + (hi - lo) * UniformUnit(&rng_state);
       }
     }

@@ -325,7 +325,14 @@ BodyId PhysicsWorld::AddBody(std::shared_ptr<const RobotModel> model_ptr,
   body.colliders.assign(num_links, nullptr);
   for (int l = 0; l < num_links; ++l) {
     btCollisionShape* shape = impl_->MakeLinkShape(model.links[l], body.X_LinkCom[l], model);
-    if (!shape) continue;
+    // Bullet solves a joint's limit and motor in the island of the link's collider; a link
+    // without collision geometry gets a placeholder that collides with nothing, so that its
+    // joint constraints still join the body's island.
+    const bool placeholder = (shape == nullptr);
+    if (placeholder) {
+      impl_->shapes.push_back(std::make_unique<btSphereShape>(0.001));
+      shape = impl_->shapes.back().get();
+    }
     auto* collider = new btMultiBodyLinkCollider(multibody, l - 1);
     collider->setCollisionShape(shape);
     collider->setFriction(options.lateral_friction);
@@ -335,10 +342,11 @@ BodyId PhysicsWorld::AddBody(std::shared_ptr<const RobotModel> model_ptr,
     collider->setUserIndex(id);
     collider->setUserIndex2(l);
     const bool is_static = (l == 0 && options.fixed_base && model.links.size() == 1);
-    const int group = is_static ? int(btBroadphaseProxy::StaticFilter)
-                                : int(btBroadphaseProxy::DefaultFilter);
-    const int mask = is_static ? int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter)
-                               : int(btBroadphaseProxy::AllFilter);
+    int group = is_static ? int(btBroadphaseProxy::StaticFilter)
+                          : int(btBroadphaseProxy::DefaultFilter);
+    int mask = is_static ? int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter)
+                         : int(btBroadphaseProxy::AllFilter);
+    if (placeholder) group = mask = 0;
     if (l == 0) {
       collider->setWorldTransform(multibody->getBaseWorldTransform());
       multibody->setBaseCollider(collider);

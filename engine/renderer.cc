@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <array>
 #include <map>
 
 #include "engine/embedded_shaders.h"
@@ -38,13 +39,18 @@ std::string FirstLine(const std::string& text) {
   return eol == std::string::npos ? text : text.substr(0, eol);
 }
 
-GLuint CompileShader(GLenum kind, const char* name) {
-  const char* source = FindEmbeddedShader(name);
-  if (source == nullptr) {
+// Compiles shaders/<name> with `defines` ("#define X\n" lines) inserted after its #version.
+GLuint CompileShader(GLenum kind, const char* name, const std::string& defines) {
+  const char* embedded = FindEmbeddedShader(name);
+  if (embedded == nullptr) {
     throw RenderSystemError(std::string(name) + ": shader is not embedded in the binary");
   }
+  std::string source = embedded;
+  const size_t version_end = source.find('\n');
+  source.insert(version_end == std::string::npos ? source.size() : version_end + 1, defines);
   const GLuint shader = glCreateShader(kind);
-  glShaderSource(shader, 1, &source, nullptr);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
   glCompileShader(shader);
   GLint ok = GL_FALSE;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -59,11 +65,12 @@ GLuint CompileShader(GLenum kind, const char* name) {
   return shader;
 }
 
-GLuint LinkProgram(const char* vertex_name, const char* fragment_name) {
-  const GLuint vertex = CompileShader(GL_VERTEX_SHADER, vertex_name);
+GLuint LinkProgram(const char* vertex_name, const char* fragment_name,
+                   const std::string& defines) {
+  const GLuint vertex = CompileShader(GL_VERTEX_SHADER, vertex_name, defines);
   GLuint fragment = 0;
   try {
-    fragment = CompileShader(GL_FRAGMENT_SHADER, fragment_name);
+    fragment = CompileShader(GL_FRAGMENT_SHADER, fragment_name, defines);
   } catch (...) {
     glDeleteShader(vertex);
     throw;
@@ -136,6 +143,41 @@ uint8_t ToByte(float value) {
   return static_cast<uint8_t>(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f));
 }
 
+// How a mesh may be drawn with back faces culled: only when it is closed and consistently
+// wound (every edge, after welding equal positions, used once in each direction). `inward`
+// says its triangles wind clockwise from outside (negative volume) and must be flipped.
+struct Closure {
+  bool closed = false;
+  bool inward = false;
+};
+
+Closure AnalyseClosure(const TriangleMesh& mesh) {
+  std::map<std::array<float, 3>, uint32_t> weld;
+  std::vector<uint32_t> welded(mesh.positions.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Eigen::Vector3f& p = mesh.positions[v];
+    welded[v] = weld.emplace(std::array<float, 3>{p.x(), p.y(), p.z()},
+                             static_cast<uint32_t>(weld.size()))
+                    .first->second;
+  }
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  double volume = 0;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = welded[mesh.indices[t + k]], b = welded[mesh.indices[t + (k + 1) % 3]];
+      if (++edges[{a, b}] > 1) return {};
+    }
+    const Eigen::Vector3d a = mesh.positions[mesh.indices[t]].cast<double>();
+    const Eigen::Vector3d b = mesh.positions[mesh.indices[t + 1]].cast<double>();
+    const Eigen::Vector3d c = mesh.positions[mesh.indices[t + 2]].cast<double>();
+    volume += a.dot(b.cross(c));
+  }
+  for (const auto& [edge, count] : edges) {
+    if (edges.find({edge.second, edge.first}) == edges.end()) return {};
+  }
+  return {!edges.empty(), volume < 0};
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -148,10 +190,13 @@ struct Renderer::Impl {
   std::string gl_renderer, gl_version;
   size_t num_triangles = 0;
 
-  GLuint program = 0;
-  GLint u_clip_from_part = -1, u_world_from_part = -1, u_camera_z_from_part = -1;
-  GLint u_part_id = -1, u_tint = -1, u_camera_position_world = -1, u_use_texture = -1;
-  GLint u_texture = -1;
+  // Two variants of the scene shaders: untextured (colour only) and textured (+ uv).
+  struct Program {
+    GLuint id = 0;
+    GLint clip_from_part = -1, world_from_part = -1, camera_position_world = -1;
+    GLint tint = -1, part_id = -1;
+  };
+  Program untextured, textured;
 
   // All parts share one VAO/VBO/IBO; each part owns a contiguous index range, split only where
   // a texture changes: one draw per part and camera unless the part is textured.
@@ -160,11 +205,14 @@ struct Renderer::Impl {
     size_t first_index;
     GLsizei count;
     GLuint texture;  // 0: untextured
+    bool cull;       // closed, outward-wound geometry: back faces can be skipped
   };
   struct PartDraw {
     size_t part_index;
     uint32_t id;
     Eigen::Vector3f tint;
+    Eigen::Vector3d bound_centre_part;  // a sphere around all its vertices, part frame
+    double bound_radius_m;
     std::vector<DrawRange> ranges;
   };
   std::vector<PartDraw> part_draws;
@@ -200,7 +248,8 @@ Renderer::Impl::~Impl() {
   if (ibo) glDeleteBuffers(1, &ibo);
   if (vbo) glDeleteBuffers(1, &vbo);
   if (vao) glDeleteVertexArrays(1, &vao);
-  if (program) glDeleteProgram(program);
+  if (untextured.id) glDeleteProgram(untextured.id);
+  if (textured.id) glDeleteProgram(textured.id);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -210,23 +259,41 @@ void Renderer::Impl::UploadModel() {
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
   std::map<const Texture*, GLuint> texture_ids;
+  std::map<const TriangleMesh*, Closure> closures;  // meshes are often shared between parts
 
   for (size_t p = 0; p < model->parts.size(); ++p) {
     const RenderPart& part = model->parts[p];
-    PartDraw draw{p, part.id, TintFromPartId(part.id), {}};
-    // Untextured geometries first, merged into one range; then one range per texture.
-    std::vector<const Texture*> order{nullptr};
+    PartDraw draw{p, part.id, TintFromPartId(part.id), Eigen::Vector3d::Zero(), 0.0, {}};
+    // Geometries grouped into ranges by (texture, cullable): untextured closed ones first,
+    // so a typical part is one draw call.
+    using Key = std::pair<const Texture*, bool>;
+    std::vector<Key> order;
+    std::vector<Key> keys;
     for (const RenderGeometry& geometry : part.geometries) {
-      const Texture* texture = geometry.texture.get();
-      if (geometry.mesh && std::find(order.begin(), order.end(), texture) == order.end()) {
-        order.push_back(texture);
+      if (!geometry.mesh) {
+        keys.push_back({nullptr, false});
+        continue;
       }
+      auto [it, inserted] = closures.emplace(geometry.mesh.get(), Closure());
+      if (inserted) it->second = AnalyseClosure(*geometry.mesh);
+      const Key key{geometry.texture.get(), it->second.closed};
+      keys.push_back(key);
+      if (std::find(order.begin(), order.end(), key) == order.end()) order.push_back(key);
     }
-    for (const Texture* texture : order) {
+    std::stable_sort(order.begin(), order.end(), [](const Key& a, const Key& b) {
+      return std::make_pair(a.first != nullptr, !a.second) <
+             std::make_pair(b.first != nullptr, !b.second);
+    });
+    Eigen::AlignedBox3d bounds;
+    for (const Key& key : order) {
+      const Texture* texture = key.first;
       const size_t first_index = indices.size();
-      for (const RenderGeometry& geometry : part.geometries) {
-        if (!geometry.mesh || geometry.texture.get() != texture) continue;
+      for (size_t g = 0; g < part.geometries.size(); ++g) {
+        const RenderGeometry& geometry = part.geometries[g];
+        if (!geometry.mesh || keys[g] != key) continue;
         const TriangleMesh& mesh = *geometry.mesh;
+        // Mirroring scales and inward-wound meshes are flipped so front faces wind CCW.
+        const bool flip = closures[geometry.mesh.get()].inward != (geometry.scale.prod() < 0);
         GOS_CHECK(mesh.normals.size() == mesh.positions.size());
         const bool has_uv = mesh.uvs.size() == mesh.positions.size();
         const Eigen::Matrix3f R_PartMesh = geometry.X_PartMesh.linear().cast<float>();
@@ -250,10 +317,14 @@ void Renderer::Impl::UploadModel() {
             vertex.uv[1] = mesh.uvs[v].y();
           }
           vertices.push_back(vertex);
+          bounds.extend(position.cast<double>());
         }
-        for (uint32_t index : mesh.indices) {
-          GOS_CHECK(index < mesh.positions.size());
-          indices.push_back(base + index);
+        for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+          for (int k = 0; k < 3; ++k) {
+            const uint32_t index = mesh.indices[t + (flip && k > 0 ? 3 - k : k)];
+            GOS_CHECK(index < mesh.positions.size());
+            indices.push_back(base + index);
+          }
         }
       }
       const GLsizei count = static_cast<GLsizei>(indices.size() - first_index);
@@ -277,9 +348,12 @@ void Renderer::Impl::UploadModel() {
         }
         texture_id = it->second;
       }
-      draw.ranges.push_back({first_index, count, texture_id});
+      draw.ranges.push_back({first_index, count, texture_id, key.second});
     }
-    if (!draw.ranges.empty()) part_draws.push_back(std::move(draw));
+    if (draw.ranges.empty()) continue;
+    draw.bound_centre_part = bounds.center();
+    draw.bound_radius_m = 0.5 * bounds.diagonal().norm();
+    part_draws.push_back(std::move(draw));
   }
   num_triangles = indices.size() / 3;
 
@@ -327,18 +401,18 @@ std::unique_ptr<Renderer> Renderer::Create(std::shared_ptr<const RenderModel> mo
     throw RenderSystemError("GL: OpenGL 3.3 core is required, got '" + impl->gl_version + "'");
   }
 
-  impl->program = LinkProgram("scene.vert.glsl", "scene.frag.glsl");
-  const GLuint program = impl->program;
-  impl->u_clip_from_part = glGetUniformLocation(program, "u_clip_from_part");
-  impl->u_world_from_part = glGetUniformLocation(program, "u_world_from_part");
-  impl->u_camera_z_from_part = glGetUniformLocation(program, "u_camera_z_from_part");
-  impl->u_part_id = glGetUniformLocation(program, "u_part_id");
-  impl->u_tint = glGetUniformLocation(program, "u_tint");
-  impl->u_camera_position_world = glGetUniformLocation(program, "u_camera_position_world");
-  impl->u_use_texture = glGetUniformLocation(program, "u_use_texture");
-  impl->u_texture = glGetUniformLocation(program, "u_texture");
-  glUseProgram(program);
-  glUniform1i(impl->u_texture, 0);
+  for (const bool textured : {false, true}) {
+    Impl::Program& program = textured ? impl->textured : impl->untextured;
+    program.id = LinkProgram("scene.vert.glsl", "scene.frag.glsl",
+                             textured ? "#define GOS_TEXTURED\n" : "");
+    program.clip_from_part = glGetUniformLocation(program.id, "u_clip_from_part");
+    program.world_from_part = glGetUniformLocation(program.id, "u_world_from_part");
+    program.camera_position_world = glGetUniformLocation(program.id, "u_camera_position_world");
+    program.tint = glGetUniformLocation(program.id, "u_tint");
+    program.part_id = glGetUniformLocation(program.id, "u_part_id");
+    glUseProgram(program.id);
+    if (textured) glUniform1i(glGetUniformLocation(program.id, "u_texture"), 0);
+  }
 
   impl->UploadModel();
   ThrowOnGlError("Renderer::Create");
@@ -440,7 +514,7 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
   glBindFramebuffer(GL_FRAMEBUFFER, impl.framebuffer);
   glViewport(0, 0, impl.atlas_width, impl.atlas_height);
   glDisable(GL_SCISSOR_TEST);
-  glDisable(GL_CULL_FACE);  // two-sided: file meshes do not always wind consistently
+  glDisable(GL_CULL_FACE);  // per range below: only closed meshes are culled
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);
   glEnable(GL_DEPTH_TEST);
@@ -458,13 +532,15 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
   glClearBufferfv(GL_DEPTH, 0, &far_depth);
   glEnable(GL_SCISSOR_TEST);  // keeps every tile's pixels inside its tile
 
-  glUseProgram(impl.program);
   glBindVertexArray(impl.vao);
   glActiveTexture(GL_TEXTURE0);
-  GLuint bound_texture = 0;
   glBindTexture(GL_TEXTURE_2D, 0);
-  bool use_texture = false;
-  glUniform1i(impl.u_use_texture, 0);
+  // The projection flips image y into GL's window y, so outward faces wind clockwise there.
+  glFrontFace(GL_CW);
+  glCullFace(GL_BACK);
+  GLuint bound_texture = 0;
+  bool culling = false;
+  const Impl::Program* bound_program = nullptr;
 
   for (size_t c = 0; c < cameras.size(); ++c) {
     const Camera& camera = cameras[c];
@@ -474,26 +550,41 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
     const Eigen::Isometry3d X_CameraWorld = camera.X_WorldCamera.inverse();
     const Eigen::Matrix4d clip_from_camera = ClipFromCamera(camera);
     const Eigen::Vector3f p_WorldCamera = camera.X_WorldCamera.translation().cast<float>();
-    glUniform3fv(impl.u_camera_position_world, 1, p_WorldCamera.data());
+    // Inward normals of the frustum's side planes (through the camera centre).
+    const Eigen::Vector3d side_normals[4] = {
+        Eigen::Vector3d(camera.fx, 0, camera.cx).normalized(),
+        Eigen::Vector3d(-camera.fx, 0, camera.width - camera.cx).normalized(),
+        Eigen::Vector3d(0, camera.fy, camera.cy).normalized(),
+        Eigen::Vector3d(0, -camera.fy, camera.height - camera.cy).normalized()};
     for (const Impl::PartDraw& draw : impl.part_draws) {
       const Eigen::Isometry3d& X_WorldPart = pose.X_WorldPart[draw.part_index];
-      const Eigen::Matrix4d X_CameraPart = (X_CameraWorld * X_WorldPart).matrix();
-      const Eigen::Matrix4f clip_from_part = (clip_from_camera * X_CameraPart).cast<float>();
+      const Eigen::Isometry3d X_CameraPart = X_CameraWorld * X_WorldPart;
+      // Frustum culling with the part's bounding sphere saves llvmpipe the vertex work.
+      const Eigen::Vector3d centre_C = X_CameraPart * draw.bound_centre_part;
+      const double radius = draw.bound_radius_m;
+      bool outside = centre_C.z() + radius < camera.near_m || centre_C.z() - radius > camera.far_m;
+      for (int k = 0; k < 4 && !outside; ++k) outside = side_normals[k].dot(centre_C) < -radius;
+      if (outside) continue;
+      const Eigen::Matrix4f clip_from_part =
+          (clip_from_camera * X_CameraPart.matrix()).cast<float>();
       const Eigen::Matrix4f world_from_part = X_WorldPart.matrix().cast<float>();
-      const Eigen::Vector4f camera_z_from_part = X_CameraPart.row(2).transpose().cast<float>();
-      // Eigen is column-major, as GL expects.
-      glUniformMatrix4fv(impl.u_clip_from_part, 1, GL_FALSE, clip_from_part.data());
-      glUniformMatrix4fv(impl.u_world_from_part, 1, GL_FALSE, world_from_part.data());
-      glUniform4fv(impl.u_camera_z_from_part, 1, camera_z_from_part.data());
-      glUniform1ui(impl.u_part_id, draw.id);
-      glUniform3fv(impl.u_tint, 1, draw.tint.data());
       for (const Impl::DrawRange& range : draw.ranges) {
-        const bool textured = range.texture != 0;
-        if (textured != use_texture) {
-          glUniform1i(impl.u_use_texture, textured ? 1 : 0);
-          use_texture = textured;
+        const Impl::Program& program = range.texture ? impl.textured : impl.untextured;
+        if (&program != bound_program) {
+          glUseProgram(program.id);
+          bound_program = &program;
         }
-        if (textured && range.texture != bound_texture) {
+        // Eigen is column-major, as GL expects.
+        glUniformMatrix4fv(program.clip_from_part, 1, GL_FALSE, clip_from_part.data());
+        glUniformMatrix4fv(program.world_from_part, 1, GL_FALSE, world_from_part.data());
+        glUniform3fv(program.camera_position_world, 1, p_WorldCamera.data());
+        glUniform3fv(program.tint, 1, draw.tint.data());
+        glUniform1ui(program.part_id, draw.id);
+        if (range.cull != culling) {
+          range.cull ? glEnable(GL_CULL_FACE) : glDisable(GL_CULL_FACE);
+          culling = range.cull;
+        }
+        if (range.texture && range.texture != bound_texture) {
           glBindTexture(GL_TEXTURE_2D, range.texture);
           bound_texture = range.texture;
         }

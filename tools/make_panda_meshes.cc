@@ -141,11 +141,15 @@ std::vector<LinkMeshes> MakePandaMeshes() {
     AddCylinder({0, 0, 0.02}, z, 0.048, 0.13, &link.body);
     AddCylinder({0, 0, 0.096}, z, 0.042, 0.022, &link.caps);
   }
-  {  // Hand: a rounded bar 0.2 m across (y), 0.06 m deep (x), and the dark finger rail.
+  {  // Hand: a bar 0.2 m across (y), 0.06 m deep (x) with flat faces and rounded ends, the
+     // dark mount on top and the dark finger rail below.
     LinkMeshes& link = add("hand");
-    AddCapsule({0, -0.07, 0.029}, {0, 0.07, 0.029}, 0.03, &link.body);
+    AddBox({0, 0, 0.03}, {0.06, 0.14, 0.06}, &link.body);
+    for (const double side : {-1.0, 1.0}) {
+      AddCylinder({0, side * 0.07, 0.03}, Vector3d::UnitX(), 0.03, 0.06, &link.body);
+    }
     AddCylinder({0, 0, 0.004}, z, 0.035, 0.008, &link.caps);
-    AddBox({0, 0, 0.0575}, {0.036, 0.13, 0.004}, &link.caps);
+    AddBox({0, 0, 0.061}, {0.036, 0.13, 0.004}, &link.caps);
   }
   {  // Finger (left; the right one is the same mesh turned by pi about z): the pad box
      // 0.02 x 0.02 x 0.05 that matches the collision box, and a knuckle on the outer side.
