@@ -43,6 +43,7 @@ add_subdirectory(engine)
 add_subdirectory(scenes)
 add_subdirectory(policy)
 add_subdirectory(studio)
+add_subdirectory(tools)
 
 if(GOS_BUILD_TESTS)
   enable_testing()

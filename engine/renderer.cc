@@ -121,21 +121,20 @@ Eigen::Matrix4d ClipFromCamera(const Camera& camera) {
   return clip;
 }
 
-// A small deterministic tint from the part id: brightness within +-7% and a hue wobble within
-// +-4% per channel, so that neighbouring parts of one material still read apart.
+// A small deterministic tint from the part id: brightness within +-11% and a hue wobble within
+// +-5% per channel, so that neighbouring parts of one material still read apart. Golden-ratio
+// (R1/R2) sequences rather than a hash: consecutive ids, usually neighbours, always differ by at
+// least ~38% of the brightness range.
 Eigen::Vector3f TintFromPartId(uint32_t id) {
-  uint32_t h = id * 0x9E3779B1u;
-  const auto next = [&h]() {
-    h ^= h >> 16;
-    h *= 0x85EBCA6Bu;
-    h ^= h >> 13;
-    h *= 0xC2B2AE35u;
-    h ^= h >> 16;
-    return (h & 0xFFFF) / 65535.0f;  // [0, 1]
+  const auto fraction = [id](double step) {
+    const double x = id * step;
+    return static_cast<float>(x - std::floor(x));
   };
-  const float brightness = 0.93f + 0.14f * next();
+  const float brightness = 0.89f + 0.22f * fraction(0.6180339887498949);
+  const float hue[3] = {fraction(0.7548776662466927), fraction(0.5698402909980532),
+                        fraction(0.4142135623730950)};
   Eigen::Vector3f tint;
-  for (int c = 0; c < 3; ++c) tint[c] = brightness * (0.96f + 0.08f * next());
+  for (int c = 0; c < 3; ++c) tint[c] = brightness * (0.95f + 0.10f * hue[c]);
   return tint;
 }
 

@@ -29,3 +29,9 @@ endfunction()
 gos_add_test_folder(engine gos_engine)
 gos_add_test_folder(scenes gos_scenes)
 gos_add_test_folder(studio gos_studio)
+
+# The CLI tests run the real `gos` binary.
+if(TARGET gos_studio_tests)
+  add_dependencies(gos_studio_tests gos)
+  target_compile_definitions(gos_studio_tests PRIVATE GOS_BINARY="$<TARGET_FILE:gos>")
+endif()
