@@ -48,9 +48,8 @@ EGLContext CreateCoreContext(EGLDisplay display) {
                                        EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                        EGL_NONE};
-  EGLContext context =
-      eglCreateContext(display, config ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT,
-                       context_attributes);
+  EGLContext context = eglCreateContext(display, config ? config : EGL_NO_CONFIG_KHR,
+                                        EGL_NO_CONTEXT, context_attributes);
   if (context == EGL_NO_CONTEXT) return EGL_NO_CONTEXT;
   if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) != EGL_TRUE) {
     eglDestroyContext(display, context);
@@ -109,8 +108,7 @@ std::shared_ptr<EglContext> EglContext::Create() {
     // No eglTerminate on failure: displays are shared per process and another context may
     // live on this one.
     if (context == EGL_NO_CONTEXT) continue;
-    return std::shared_ptr<EglContext>(
-        new EglContext(candidate.display, context, candidate.kind));
+    return std::shared_ptr<EglContext>(new EglContext(candidate.display, context, candidate.kind));
   }
   if (any_display_initialised) {
     throw RenderSystemError(

@@ -10,10 +10,11 @@ namespace gos {
 
 namespace fs = std::filesystem;
 
-void WriteFileAtomically(const fs::path& path,
-                         const std::function<void(const fs::path&)>& write) {
-  const fs::path temporary =
-      path.parent_path() / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
+void WriteFileAtomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on a chain of string '+'.
+  std::string name = ".";
+  name.append(path.filename().string()).append(".tmp-").append(std::to_string(::getpid()));
+  const fs::path temporary = path.parent_path() / name;
   try {
     write(temporary);
   } catch (...) {
@@ -29,14 +30,18 @@ void WriteFileAtomically(const fs::path& path,
   }
 }
 
-void WriteTextFileAtomically(const fs::path& path, const std::string& text) {
+void WriteBytesAtomically(const fs::path& path, const void* data, size_t size) {
   WriteFileAtomically(path, [&](const fs::path& temporary) {
     std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
     if (!stream) throw InputError(path.string() + ": cannot open for writing");
-    stream << text;
+    stream.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
     stream.close();
     if (!stream) throw InputError(path.string() + ": write failed");
   });
+}
+
+void WriteTextFileAtomically(const fs::path& path, const std::string& text) {
+  WriteBytesAtomically(path, text.data(), text.size());
 }
 
 void CreateOutputDirectory(const fs::path& dir) {

@@ -13,7 +13,8 @@ namespace gos {
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::function<void(const std::filesystem::path&)>& write);
 
-// Writes `text` to `path` atomically.
+// Writes `size` bytes (or `text`) to `path` atomically.
+void WriteBytesAtomically(const std::filesystem::path& path, const void* data, size_t size);
 void WriteTextFileAtomically(const std::filesystem::path& path, const std::string& text);
 
 // Creates `dir` (and parents); throws InputError naming it when that fails.

@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "engine/error.h"
+#include "engine/file_io.h"
 
 namespace gos {
 namespace {
@@ -49,8 +50,7 @@ void FlushNothing(png_structp) {}
 // Encodes `image` into `out`; returns false with `state->message` set on failure.
 bool EncodePng(const PngImage& image, const std::vector<uint8_t>& packed_rows,
                std::vector<uint8_t>* out, ErrorState* state) {
-  png_structp png =
-      png_create_write_struct(PNG_LIBPNG_VER_STRING, state, OnPngError, OnPngWarning);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, state, OnPngError, OnPngWarning);
   if (png == nullptr) {
     std::snprintf(state->message, sizeof(state->message), "out of memory");
     return false;
@@ -66,9 +66,8 @@ bool EncodePng(const PngImage& image, const std::vector<uint8_t>& packed_rows,
   png_set_compression_level(png, kCompressionLevel);
   static constexpr int kColorType[5] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA,
                                         PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA};
-  png_set_IHDR(png, info, image.width, image.height, image.bit_depth,
-               kColorType[image.channels], PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, image.width, image.height, image.bit_depth, kColorType[image.channels],
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   const size_t row_bytes =
       static_cast<size_t>(image.width) * image.channels * (image.bit_depth / 8);
@@ -78,29 +77,6 @@ bool EncodePng(const PngImage& image, const std::vector<uint8_t>& packed_rows,
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   return true;
-}
-
-void WriteFileAtomically(const std::filesystem::path& path, const std::vector<uint8_t>& bytes) {
-  const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string() + ": cannot open for writing");
-    out.write(reinterpret_cast<const char*>(bytes.data()),
-              static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string() + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path.string() + ": cannot rename temporary file into place (" +
-                     ec.message() + ")");
-  }
 }
 
 // ----- reading
@@ -122,8 +98,7 @@ void ReadFromBuffer(png_structp png, png_bytep out, png_size_t length) {
 // libpng skips no destructor). Returns false with `state->message` set on failure.
 bool DecodePng(const std::vector<uint8_t>& bytes, PngImage* image, std::vector<uint8_t>* rows,
                ErrorState* state) {
-  png_structp png =
-      png_create_read_struct(PNG_LIBPNG_VER_STRING, state, OnPngError, OnPngWarning);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, state, OnPngError, OnPngWarning);
   if (png == nullptr) {
     std::snprintf(state->message, sizeof(state->message), "out of memory");
     return false;
@@ -157,7 +132,8 @@ bool DecodePng(const std::vector<uint8_t>& bytes, PngImage* image, std::vector<u
   rows->resize(row_bytes * image->height);
   // png_read_image wants row pointers; reading row by row avoids another allocation.
   for (int pass = 0; pass < passes; ++pass) {
-    for (int y = 0; y < image->height; ++y) png_read_row(png, rows->data() + y * row_bytes, nullptr);
+    for (int y = 0; y < image->height; ++y)
+      png_read_row(png, rows->data() + y * row_bytes, nullptr);
   }
   png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
@@ -188,7 +164,7 @@ void WritePng(const std::filesystem::path& path, const PngImage& image) {
   if (!EncodePng(image, packed, &bytes, &state)) {
     throw InputError(path.string() + ": cannot encode PNG (" + state.message + ")");
   }
-  WriteFileAtomically(path, bytes);
+  WriteBytesAtomically(path, bytes.data(), bytes.size());
 }
 
 namespace {
@@ -203,13 +179,11 @@ void WritePng8Rgb(const std::filesystem::path& path, int width, int height, cons
   WritePng(path, MakeImage8(width, height, 3, rgb));
 }
 
-void WritePng8Rgba(const std::filesystem::path& path, int width, int height,
-                   const uint8_t* rgba) {
+void WritePng8Rgba(const std::filesystem::path& path, int width, int height, const uint8_t* rgba) {
   WritePng(path, MakeImage8(width, height, 4, rgba));
 }
 
-void WritePng8Gray(const std::filesystem::path& path, int width, int height,
-                   const uint8_t* gray) {
+void WritePng8Gray(const std::filesystem::path& path, int width, int height, const uint8_t* gray) {
   WritePng(path, MakeImage8(width, height, 1, gray));
 }
 

@@ -16,8 +16,8 @@ namespace gos {
 struct PngImage {
   int width = 0;
   int height = 0;
-  int channels = 0;   // 1 gray, 2 gray+alpha, 3 RGB, 4 RGBA
-  int bit_depth = 0;  // 8 or 16
+  int channels = 0;               // 1 gray, 2 gray+alpha, 3 RGB, 4 RGBA
+  int bit_depth = 0;              // 8 or 16
   std::vector<uint16_t> samples;  // [height * width * channels]
 
   size_t num_samples() const { return static_cast<size_t>(width) * height * channels; }
@@ -52,9 +52,9 @@ void DepthToMillimetres(const std::vector<float>& depth_m, std::vector<uint16_t>
 void PartIdsTo16Bit(const std::vector<uint32_t>& part_id, std::vector<uint16_t>* part_id16);
 
 // The three `gos render` images of a frame as PngImages (for goldens and tools).
-PngImage MakeRgbPngImage(const RgbdFrame& frame);        // 8-bit RGB
-PngImage MakeDepthPngImage(const RgbdFrame& frame);      // 16-bit gray, millimetres
-PngImage MakePartIdPngImage(const RgbdFrame& frame);     // 16-bit gray, part ids
+PngImage MakeRgbPngImage(const RgbdFrame& frame);     // 8-bit RGB
+PngImage MakeDepthPngImage(const RgbdFrame& frame);   // 16-bit gray, millimetres
+PngImage MakePartIdPngImage(const RgbdFrame& frame);  // 16-bit gray, part ids
 
 // Writes `<dir>/<name>_rgb.png`, `<name>_depth.png` and `<name>_seg.png` in the formats of
 // `gos render`.

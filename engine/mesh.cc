@@ -13,12 +13,12 @@
 #include <sstream>
 #include <system_error>
 
-#include <Eigen/Geometry>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <assimp/Importer.hpp>
 #include <stb/stb_image.h>
+#include <Eigen/Geometry>
+#include <assimp/Importer.hpp>
 
 #include "engine/asset_path.h"
 #include "engine/error.h"
@@ -155,14 +155,13 @@ TriangleMesh MakeSphereMesh(double radius_m, int segments, int rings) {
   std::vector<LatheRing> lathe;
   for (int r = 1; r < rings; ++r) {
     const double theta = kPi * r / rings;  // from the +z pole
-    lathe.push_back({radius_m * std::sin(theta), radius_m * std::cos(theta), std::sin(theta),
-                     std::cos(theta)});
+    lathe.push_back(
+        {radius_m * std::sin(theta), radius_m * std::cos(theta), std::sin(theta), std::cos(theta)});
   }
   return MakeLathe(lathe, radius_m, -radius_m, segments);
 }
 
-TriangleMesh MakeCapsuleMesh(double radius_m, double cylinder_length_m, int segments,
-                             int rings) {
+TriangleMesh MakeCapsuleMesh(double radius_m, double cylinder_length_m, int segments, int rings) {
   GOS_CHECK(segments >= 3 && rings >= 1);
   const double h = 0.5 * cylinder_length_m;
   std::vector<LatheRing> lathe;
@@ -174,8 +173,8 @@ TriangleMesh MakeCapsuleMesh(double radius_m, double cylinder_length_m, int segm
   }
   for (int r = 0; r < rings; ++r) {
     const double theta = 0.5 * kPi + 0.5 * kPi * r / rings;
-    lathe.push_back({radius_m * std::sin(theta), -h + radius_m * std::cos(theta),
-                     std::sin(theta), std::cos(theta)});
+    lathe.push_back({radius_m * std::sin(theta), -h + radius_m * std::cos(theta), std::sin(theta),
+                     std::cos(theta)});
   }
   return MakeLathe(lathe, h + radius_m, -h - radius_m, segments);
 }
@@ -194,10 +193,9 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
     throw InputError(file.string() + ": mesh file is empty");
   }
   Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
-                                           aiProcess_JoinIdenticalVertices |
-                                           aiProcess_PreTransformVertices);
+  const aiScene* scene = importer.ReadFile(
+      file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                         aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     std::string problem = importer.GetErrorString();
     if (const size_t eol = problem.find('\n'); eol != std::string::npos) problem.resize(eol);
@@ -276,8 +274,8 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
                                              : file.parent_path() / reference;
         resolved = std::filesystem::absolute(resolved).lexically_normal();
         if (!IsInsideRoot(resolved, root)) {
-          throw InputError(file.string() + ": texture '" + reference +
-                           "' escapes the asset root " + root.string());
+          throw InputError(file.string() + ": texture '" + reference + "' escapes the asset root " +
+                           root.string());
         }
         piece.texture_file = resolved;
       }
@@ -333,8 +331,8 @@ void WriteObjFile(const TriangleMesh& mesh, const std::filesystem::path& file) {
     const uint32_t a = mesh.indices[t] + 1, b = mesh.indices[t + 1] + 1,
                    c = mesh.indices[t + 2] + 1;
     if (has_uv) {
-      std::snprintf(line, sizeof(line), "f %u/%u/%u %u/%u/%u %u/%u/%u\n", a, a, a, b, b, b, c,
-                    c, c);
+      std::snprintf(line, sizeof(line), "f %u/%u/%u %u/%u/%u %u/%u/%u\n", a, a, a, b, b, b, c, c,
+                    c);
     } else {
       std::snprintf(line, sizeof(line), "f %u//%u %u//%u %u//%u\n", a, a, b, b, c, c);
     }

@@ -32,7 +32,7 @@ struct TriangleMesh {
 // One piece of a mesh file that has its own material.
 struct MeshPiece {
   std::shared_ptr<const TriangleMesh> mesh;
-  bool has_color = false;         // the file gave a diffuse colour
+  bool has_color = false;  // the file gave a diffuse colour
   Eigen::Vector4f rgba{1, 1, 1, 1};
   std::filesystem::path texture_file;  // absolute; empty when untextured
 };

@@ -37,10 +37,7 @@ const RobotModel& Checked(const std::shared_ptr<const RobotModel>& model) {
 
 PandaRobot::PandaRobot(PhysicsWorld* world, std::shared_ptr<const RobotModel> model,
                        const PandaOptions& options)
-    : world_(world),
-      model_(model),
-      options_(options),
-      arm_(MakePandaArmChain(Checked(model))) {
+    : world_(world), model_(model), options_(options), arm_(MakePandaArmChain(Checked(model))) {
   GOS_CHECK(world_ != nullptr);
   hand_link_ = RequireLink(*model_, kPandaHandLink);
   left_finger_link_ = RequireLink(*model_, kPandaLeftFingerLink);
@@ -98,8 +95,7 @@ void PandaRobot::SetArmTargets(const Eigen::VectorXd& q_arm) {
     }
   }
   for (int i = 0; i < kPandaArmJoints; ++i) {
-    q_targets_[arm_position_indices_[i]] =
-        std::clamp(q_arm[i], arm_.lower()[i], arm_.upper()[i]);
+    q_targets_[arm_position_indices_[i]] = std::clamp(q_arm[i], arm_.lower()[i], arm_.upper()[i]);
   }
   world_->SetJointTargets(body_, q_targets_);
 }
@@ -146,9 +142,8 @@ void PandaRobot::UpdateGrasp() {
   }
   if (grasped_) return;
   for (const GraspablePart& part : graspables_) {
-    const bool touching =
-        world_->InContact(body_, left_finger_link_, part.body, part.link) ||
-        world_->InContact(body_, right_finger_link_, part.body, part.link);
+    const bool touching = world_->InContact(body_, left_finger_link_, part.body, part.link) ||
+                          world_->InContact(body_, right_finger_link_, part.body, part.link);
     if (!touching) continue;
     grasp_constraint_ = world_->AddFixedConstraint(body_, hand_link_, part.body, part.link,
                                                    options_.grasp_max_force_n);

@@ -21,8 +21,8 @@ namespace gos {
 struct PandaOptions {
   std::string name = "panda";
   Eigen::Isometry3d X_WorldBase = Eigen::Isometry3d::Identity();
-  double finger_max_force_n = 20.0;    // small, so a closing gripper does not crush or launch
-  double grasp_max_force_n = 400.0;    // strength of the grasp weld
+  double finger_max_force_n = 20.0;  // small, so a closing gripper does not crush or launch
+  double grasp_max_force_n = 400.0;  // strength of the grasp weld
 };
 
 struct GraspablePart {
@@ -53,8 +53,8 @@ class PandaRobot {
   void SetGripperOpen(bool open);
   bool gripper_commanded_open() const { return gripper_open_; }
 
-  Eigen::VectorXd arm_positions() const;           // [7]
-  Eigen::Vector2d finger_positions() const;        // [left, right], m, 0 = closed
+  Eigen::VectorXd arm_positions() const;     // [7]
+  Eigen::Vector2d finger_positions() const;  // [left, right], m, 0 = closed
   Eigen::Isometry3d X_WorldHand() const;
   Eigen::Isometry3d X_WorldTcp() const;
   Eigen::Isometry3d X_WorldBase() const;

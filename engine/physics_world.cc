@@ -7,8 +7,6 @@
 #include <map>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
@@ -17,6 +15,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+#include <Eigen/Eigenvalues>
 
 #include "engine/error.h"
 #include "engine/mesh.h"
@@ -92,12 +92,12 @@ struct PhysicsWorld::Impl {
     std::string name;
     bool fixed_base = true;
     btMultiBody* multibody = nullptr;
-    std::vector<Eigen::Isometry3d> X_LinkCom;          // [links]
-    std::vector<int> bullet_link_of_position;          // [positions] -> Bullet link index
-    std::vector<btMultiBodyJointMotor*> motors;        // [positions], may be null
-    std::vector<double> motor_max_force;               // [positions]
+    std::vector<Eigen::Isometry3d> X_LinkCom;    // [links]
+    std::vector<int> bullet_link_of_position;    // [positions] -> Bullet link index
+    std::vector<btMultiBodyJointMotor*> motors;  // [positions], may be null
+    std::vector<double> motor_max_force;         // [positions]
     std::vector<btMultiBodyJointLimitConstraint*> limits;
-    std::vector<btMultiBodyLinkCollider*> colliders;   // [links], may be null
+    std::vector<btMultiBodyLinkCollider*> colliders;  // [links], may be null
     Eigen::VectorXd last_finite_q;
     double position_gain = 0.2, velocity_gain = 1.0;
     mutable bool kinematics_dirty = true;
@@ -265,10 +265,10 @@ BodyId PhysicsWorld::AddBody(std::shared_ptr<const RobotModel> model_ptr,
   }
 
   const MassFrame& root = mass_frames[0];
-  auto* multibody = new btMultiBody(num_links - 1, options.fixed_base ? 0.0 : root.mass,
-                                    options.fixed_base ? btVector3(0, 0, 0)
-                                                       : ToBt(root.principal_inertia),
-                                    options.fixed_base, /*canSleep=*/false);
+  auto* multibody =
+      new btMultiBody(num_links - 1, options.fixed_base ? 0.0 : root.mass,
+                      options.fixed_base ? btVector3(0, 0, 0) : ToBt(root.principal_inertia),
+                      options.fixed_base, /*canSleep=*/false);
   multibody->setBaseWorldTransform(ToBt(options.X_WorldRoot * root.X_LinkCom));
   body.bullet_link_of_position.assign(model.num_positions(), -1);
 
@@ -283,8 +283,7 @@ BodyId PhysicsWorld::AddBody(std::shared_ptr<const RobotModel> model_ptr,
     const btQuaternion rot_parent_to_this = ToBtQuaternion(R_ParentComChildCom.transpose());
     const Eigen::Vector3d parent_com_to_pivot =
         X_ParentCom.inverse() * Eigen::Vector3d(joint.X_ParentJoint.translation());
-    const Eigen::Vector3d pivot_to_com =
-        X_ChildCom.linear().transpose() * X_ChildCom.translation();
+    const Eigen::Vector3d pivot_to_com = X_ChildCom.linear().transpose() * X_ChildCom.translation();
     const Eigen::Vector3d axis_in_com = X_ChildCom.linear().transpose() * joint.axis;
     const double mass = mass_frames[l].mass;
     const btVector3 inertia = ToBt(mass_frames[l].principal_inertia);
@@ -294,13 +293,13 @@ BodyId PhysicsWorld::AddBody(std::shared_ptr<const RobotModel> model_ptr,
       case JointType::kRevolute:
       case JointType::kContinuous:
         multibody->setupRevolute(bullet_link, mass, inertia, bullet_parent, rot_parent_to_this,
-                                 ToBt(axis_in_com), ToBt(parent_com_to_pivot),
-                                 ToBt(pivot_to_com), !options.self_collision);
+                                 ToBt(axis_in_com), ToBt(parent_com_to_pivot), ToBt(pivot_to_com),
+                                 !options.self_collision);
         break;
       case JointType::kPrismatic:
         multibody->setupPrismatic(bullet_link, mass, inertia, bullet_parent, rot_parent_to_this,
-                                  ToBt(axis_in_com), ToBt(parent_com_to_pivot),
-                                  ToBt(pivot_to_com), !options.self_collision);
+                                  ToBt(axis_in_com), ToBt(parent_com_to_pivot), ToBt(pivot_to_com),
+                                  !options.self_collision);
         break;
       case JointType::kFixed:
         multibody->setupFixed(bullet_link, mass, inertia, bullet_parent, rot_parent_to_this,
@@ -342,8 +341,8 @@ BodyId PhysicsWorld::AddBody(std::shared_ptr<const RobotModel> model_ptr,
     collider->setUserIndex(id);
     collider->setUserIndex2(l);
     const bool is_static = (l == 0 && options.fixed_base && model.links.size() == 1);
-    int group = is_static ? int(btBroadphaseProxy::StaticFilter)
-                          : int(btBroadphaseProxy::DefaultFilter);
+    int group =
+        is_static ? int(btBroadphaseProxy::StaticFilter) : int(btBroadphaseProxy::DefaultFilter);
     int mask = is_static ? int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter)
                          : int(btBroadphaseProxy::AllFilter);
     if (placeholder) group = mask = 0;
@@ -366,8 +365,8 @@ BodyId PhysicsWorld::AddBody(std::shared_ptr<const RobotModel> model_ptr,
     const JointSpec& joint = model.joints[model.movable_joints[p]];
     const int bullet_link = body.bullet_link_of_position[p];
     if (joint.has_limits()) {
-      auto* limit = new btMultiBodyJointLimitConstraint(multibody, bullet_link, joint.lower,
-                                                        joint.upper);
+      auto* limit =
+          new btMultiBodyJointLimitConstraint(multibody, bullet_link, joint.lower, joint.upper);
       impl_->world->addMultiBodyConstraint(limit);
       body.limits.push_back(limit);
     }
@@ -403,9 +402,7 @@ const RobotModel& PhysicsWorld::body_model(BodyId body) const {
   return *impl_->GetBody(body).model;
 }
 
-const std::string& PhysicsWorld::body_name(BodyId body) const {
-  return impl_->GetBody(body).name;
-}
+const std::string& PhysicsWorld::body_name(BodyId body) const { return impl_->GetBody(body).name; }
 
 BodyId PhysicsWorld::FindBody(const std::string& name) const {
   for (size_t i = 0; i < impl_->bodies.size(); ++i) {
@@ -447,14 +444,16 @@ void PhysicsWorld::SetJointPositions(BodyId id, const Eigen::VectorXd& q) {
 Eigen::VectorXd PhysicsWorld::GetJointPositions(BodyId id) const {
   const Impl::Body& body = impl_->GetBody(id);
   Eigen::VectorXd q(body.model->num_positions());
-  for (int p = 0; p < q.size(); ++p) q[p] = body.multibody->getJointPos(body.bullet_link_of_position[p]);
+  for (int p = 0; p < q.size(); ++p)
+    q[p] = body.multibody->getJointPos(body.bullet_link_of_position[p]);
   return q;
 }
 
 Eigen::VectorXd PhysicsWorld::GetJointVelocities(BodyId id) const {
   const Impl::Body& body = impl_->GetBody(id);
   Eigen::VectorXd v(body.model->num_positions());
-  for (int p = 0; p < v.size(); ++p) v[p] = body.multibody->getJointVel(body.bullet_link_of_position[p]);
+  for (int p = 0; p < v.size(); ++p)
+    v[p] = body.multibody->getJointVel(body.bullet_link_of_position[p]);
   return v;
 }
 

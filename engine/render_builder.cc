@@ -67,8 +67,8 @@ void RenderModelBuilder::AddBody(const RobotModel& model, BodyId body, const std
       key << visual.geometry.mesh_file.string() << '|' << visual.geometry.mesh_scale.transpose();
       auto& pieces = mesh_cache_[key.str()];
       if (pieces.empty()) {
-        pieces = LoadMeshFile(visual.geometry.mesh_file, model.root_dir,
-                              visual.geometry.mesh_scale);
+        pieces =
+            LoadMeshFile(visual.geometry.mesh_file, model.root_dir, visual.geometry.mesh_scale);
       }
       for (const MeshPiece& piece : pieces) {
         RenderGeometry geometry;

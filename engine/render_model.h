@@ -21,15 +21,15 @@ struct RenderGeometry {
   Eigen::Isometry3d X_PartMesh = Eigen::Isometry3d::Identity();
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
   Eigen::Vector4f rgba{0.7f, 0.7f, 0.7f, 1.0f};  // linear-ish sRGB in [0, 1]
-  std::shared_ptr<const Texture> texture;       // multiplies rgba when present
+  std::shared_ptr<const Texture> texture;        // multiplies rgba when present
 };
 
 // One segmentable piece of the scene: a robot link, a finger, the table, an object part.
 struct RenderPart {
-  uint32_t id = 0;       // >= 1; 0 means "nothing" in segmentation images; < 65536
-  std::string name;      // e.g. "panda/link3", "table/top", "lidbox/lid"
-  std::string object;    // e.g. "panda", "table", "lidbox"
-  std::string role;      // goal | constraint | distractor | robot | scene
+  uint32_t id = 0;     // >= 1; 0 means "nothing" in segmentation images; < 65536
+  std::string name;    // e.g. "panda/link3", "table/top", "lidbox/lid"
+  std::string object;  // e.g. "panda", "table", "lidbox"
+  std::string role;    // goal | constraint | distractor | robot | scene
   std::vector<RenderGeometry> geometries;
 };
 

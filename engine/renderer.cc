@@ -9,10 +9,10 @@
 #include <GL/glcorearb.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <array>
 #include <map>
 
 #include "engine/embedded_shaders.h"
@@ -65,8 +65,7 @@ GLuint CompileShader(GLenum kind, const char* name, const std::string& defines) 
   return shader;
 }
 
-GLuint LinkProgram(const char* vertex_name, const char* fragment_name,
-                   const std::string& defines) {
+GLuint LinkProgram(const char* vertex_name, const char* fragment_name, const std::string& defines) {
   const GLuint vertex = CompileShader(GL_VERTEX_SHADER, vertex_name, defines);
   GLuint fragment = 0;
   try {
@@ -155,9 +154,9 @@ Closure AnalyseClosure(const TriangleMesh& mesh) {
   std::vector<uint32_t> welded(mesh.positions.size());
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
     const Eigen::Vector3f& p = mesh.positions[v];
-    welded[v] = weld.emplace(std::array<float, 3>{p.x(), p.y(), p.z()},
-                             static_cast<uint32_t>(weld.size()))
-                    .first->second;
+    welded[v] =
+        weld.emplace(std::array<float, 3>{p.x(), p.y(), p.z()}, static_cast<uint32_t>(weld.size()))
+            .first->second;
   }
   std::map<std::pair<uint32_t, uint32_t>, int> edges;
   double volume = 0;
@@ -225,9 +224,9 @@ struct Renderer::Impl {
   GLuint color_buffer = 0, depth_m_buffer = 0, part_id_buffer = 0, z_buffer = 0;
   int atlas_width = 0, atlas_height = 0;
   std::vector<Tile> tiles;
-  std::vector<uint8_t> color_readback;    // [atlas_height * atlas_width * 4]
-  std::vector<float> depth_readback;      // [atlas_height * atlas_width]
-  std::vector<uint32_t> id_readback;      // [atlas_height * atlas_width]
+  std::vector<uint8_t> color_readback;  // [atlas_height * atlas_width * 4]
+  std::vector<float> depth_readback;    // [atlas_height * atlas_width]
+  std::vector<uint32_t> id_readback;    // [atlas_height * atlas_width]
 
   ~Impl();
   void UploadModel();
@@ -275,7 +274,10 @@ void Renderer::Impl::UploadModel() {
       }
       auto [it, inserted] = closures.emplace(geometry.mesh.get(), Closure());
       if (inserted) it->second = AnalyseClosure(*geometry.mesh);
-      const Key key{geometry.texture.get(), it->second.closed};
+      // A texture needs uvs; without them the geometry is drawn in its colour alone.
+      const bool textured =
+          geometry.texture && geometry.mesh->uvs.size() == geometry.mesh->positions.size();
+      const Key key{textured ? geometry.texture.get() : nullptr, it->second.closed};
       keys.push_back(key);
       if (std::find(order.begin(), order.end(), key) == order.end()) order.push_back(key);
     }
@@ -402,8 +404,8 @@ std::unique_ptr<Renderer> Renderer::Create(std::shared_ptr<const RenderModel> mo
 
   for (const bool textured : {false, true}) {
     Impl::Program& program = textured ? impl->textured : impl->untextured;
-    program.id = LinkProgram("scene.vert.glsl", "scene.frag.glsl",
-                             textured ? "#define GOS_TEXTURED\n" : "");
+    program.id =
+        LinkProgram("scene.vert.glsl", "scene.frag.glsl", textured ? "#define GOS_TEXTURED\n" : "");
     program.clip_from_part = glGetUniformLocation(program.id, "u_clip_from_part");
     program.world_from_part = glGetUniformLocation(program.id, "u_world_from_part");
     program.camera_position_world = glGetUniformLocation(program.id, "u_camera_position_world");
@@ -451,8 +453,7 @@ void Renderer::Impl::EnsureAtlas(const std::vector<Camera>& cameras) {
   for (const Camera& camera : cameras) {
     if (camera.width <= 0 || camera.height <= 0 || camera.width > kMaxAtlasWidth) {
       throw RenderSystemError("Renderer: camera '" + camera.name + "' has unsupported size " +
-                              std::to_string(camera.width) + "x" +
-                              std::to_string(camera.height));
+                              std::to_string(camera.width) + "x" + std::to_string(camera.height));
     }
     if (x + camera.width > kMaxAtlasWidth) {
       x = 0;
@@ -478,16 +479,14 @@ void Renderer::Impl::EnsureAtlas(const std::vector<Camera>& cameras) {
   make(&depth_m_buffer, GL_R32F, GL_COLOR_ATTACHMENT1);
   make(&part_id_buffer, GL_R32UI, GL_COLOR_ATTACHMENT2);
   make(&z_buffer, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
-  const GLenum draw_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
-                                 GL_COLOR_ATTACHMENT2};
+  const GLenum draw_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
   glDrawBuffers(3, draw_buffers);
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
     char code[16];
     std::snprintf(code, sizeof(code), "0x%04x", status);
     DeleteAtlas();
-    throw RenderSystemError(std::string("GL: atlas framebuffer incomplete (status ") + code +
-                            ")");
+    throw RenderSystemError(std::string("GL: atlas framebuffer incomplete (status ") + code + ")");
   }
   const size_t pixels = static_cast<size_t>(atlas_width) * atlas_height;
   color_readback.assign(pixels * 4, 0);

@@ -31,8 +31,8 @@ struct VisualSpec {
   std::string name;
   Eigen::Isometry3d X_LinkGeometry = Eigen::Isometry3d::Identity();
   Geometry geometry;
-  std::optional<Eigen::Vector4f> rgba;    // from the URDF material, when given
-  std::filesystem::path texture_file;     // absolute, inside the root; empty when none
+  std::optional<Eigen::Vector4f> rgba;  // from the URDF material, when given
+  std::filesystem::path texture_file;   // absolute, inside the root; empty when none
 };
 
 struct CollisionSpec {

@@ -5,9 +5,9 @@
 #include <mutex>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
 
 #include "engine/asset_path.h"
 #include "engine/error.h"
@@ -42,10 +42,10 @@ std::string OneLine(std::string text) {
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return X;
 }
@@ -149,11 +149,11 @@ class Loader {
     for (size_t i = 0; i < link.visual_array.size(); ++i) {
       const urdf::Visual& visual = *link.visual_array[i];
       VisualSpec spec_visual;
-      spec_visual.name = visual.name.empty() ? link.name + "_visual_" + std::to_string(i)
-                                             : visual.name;
+      spec_visual.name =
+          visual.name.empty() ? link.name + "_visual_" + std::to_string(i) : visual.name;
       spec_visual.X_LinkGeometry = ToIsometry(visual.origin);
-      spec_visual.geometry = ConvertGeometry(visual.geometry, where + " visual " +
-                                                                  std::to_string(i));
+      spec_visual.geometry =
+          ConvertGeometry(visual.geometry, where + " visual " + std::to_string(i));
       if (visual.material) {
         const urdf::Color& color = visual.material->color;
         // urdfdom leaves colour at (0,0,0,0) when the material has only a texture.
@@ -190,13 +190,24 @@ class Loader {
     const std::string where = "joint '" + joint.name + "'";
     if (!AllFinite(spec.X_ParentJoint)) Fail(where + " has a non-finite origin");
     switch (joint.type) {
-      case urdf::Joint::REVOLUTE: spec.type = JointType::kRevolute; break;
-      case urdf::Joint::CONTINUOUS: spec.type = JointType::kContinuous; break;
-      case urdf::Joint::PRISMATIC: spec.type = JointType::kPrismatic; break;
-      case urdf::Joint::FIXED: spec.type = JointType::kFixed; break;
-      case urdf::Joint::FLOATING: Fail(where + ": joint type 'floating' is not supported");
-      case urdf::Joint::PLANAR: Fail(where + ": joint type 'planar' is not supported");
-      default: Fail(where + " has an unknown joint type");
+      case urdf::Joint::REVOLUTE:
+        spec.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        spec.type = JointType::kContinuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        spec.type = JointType::kPrismatic;
+        break;
+      case urdf::Joint::FIXED:
+        spec.type = JointType::kFixed;
+        break;
+      case urdf::Joint::FLOATING:
+        Fail(where + ": joint type 'floating' is not supported");
+      case urdf::Joint::PLANAR:
+        Fail(where + ": joint type 'planar' is not supported");
+      default:
+        Fail(where + " has an unknown joint type");
     }
     if (spec.is_movable()) {
       spec.axis = Eigen::Vector3d(joint.axis.x, joint.axis.y, joint.axis.z);
@@ -251,8 +262,7 @@ class Loader {
       link.parent_joint = next.parent_joint;
       model.links.push_back(std::move(link));
       // Push in reverse so the first child is visited first.
-      for (auto it = next.link->child_joints.rbegin(); it != next.link->child_joints.rend();
-           ++it) {
+      for (auto it = next.link->child_joints.rbegin(); it != next.link->child_joints.rend(); ++it) {
         const urdf::Joint& joint = **it;
         const urdf::LinkConstSharedPtr child = urdf_model.getLink(joint.child_link_name);
         if (!child) Fail("joint '" + joint.name + "' names a missing child link");
@@ -292,10 +302,14 @@ std::mutex& ConsoleBridgeMutex() {
 
 const char* JointTypeName(JointType type) {
   switch (type) {
-    case JointType::kRevolute: return "revolute";
-    case JointType::kContinuous: return "continuous";
-    case JointType::kPrismatic: return "prismatic";
-    case JointType::kFixed: return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
+    case JointType::kFixed:
+      return "fixed";
   }
   return "unknown";
 }

@@ -26,14 +26,14 @@ std::vector<Camera> MakeCameraRig(int size_px, const Eigen::Isometry3d& X_WorldH
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   std::vector<Camera> cameras;
   cameras.reserve(kCameraNames.size());
-  cameras.push_back(MakeLookAtCamera("front", {1.45, 0.0, 1.55}, kWorkspaceCentre, up,
-                                     kFixedFovDeg, size_px, size_px));
-  cameras.push_back(MakeLookAtCamera("back", {-1.15, 0.0, 1.75}, kWorkspaceCentre, up,
-                                     kFixedFovDeg, size_px, size_px));
-  cameras.push_back(MakeLookAtCamera("left", {0.25, 1.3, 1.5}, kWorkspaceCentre, up,
-                                     kFixedFovDeg, size_px, size_px));
-  cameras.push_back(MakeLookAtCamera("right", {0.25, -1.3, 1.5}, kWorkspaceCentre, up,
-                                     kFixedFovDeg, size_px, size_px));
+  cameras.push_back(MakeLookAtCamera("front", {1.45, 0.0, 1.55}, kWorkspaceCentre, up, kFixedFovDeg,
+                                     size_px, size_px));
+  cameras.push_back(MakeLookAtCamera("back", {-1.15, 0.0, 1.75}, kWorkspaceCentre, up, kFixedFovDeg,
+                                     size_px, size_px));
+  cameras.push_back(MakeLookAtCamera("left", {0.25, 1.3, 1.5}, kWorkspaceCentre, up, kFixedFovDeg,
+                                     size_px, size_px));
+  cameras.push_back(MakeLookAtCamera("right", {0.25, -1.3, 1.5}, kWorkspaceCentre, up, kFixedFovDeg,
+                                     size_px, size_px));
   // Straight down; image up is +x (away from the robot).
   cameras.push_back(MakeLookAtCamera("overhead", {0.2, 0.0, 2.35}, {0.2, 0.0, 0.75},
                                      Eigen::Vector3d::UnitX(), kFixedFovDeg, size_px, size_px));

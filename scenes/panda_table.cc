@@ -35,8 +35,8 @@ std::unique_ptr<Scene> MakePandaTableScene(uint64_t seed, const SceneOptions& op
   BodyOptions lidbox = fixed;
   lidbox.motors_enabled = false;  // passive joints with URDF friction
   lidbox.X_WorldRoot = PoseOnTable(0.35 + jitter(rng), 0.22 + jitter(rng), 0.0, yaw(rng) - 0.3);
-  const BodyId lidbox_body = scene->AddObject("lidbox", "scenes/panda_table/lidbox.urdf",
-                                              "goal", lidbox);
+  const BodyId lidbox_body =
+      scene->AddObject("lidbox", "scenes/panda_table/lidbox.urdf", "goal", lidbox);
 
   BodyOptions loose;
   loose.fixed_base = false;

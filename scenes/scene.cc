@@ -32,8 +32,7 @@ Scene::Scene(std::string name, uint64_t seed, const SceneOptions& options)
       asset_dir_(options.asset_dir.empty() ? DefaultAssetDir() : options.asset_dir),
       camera_size_px_(options.camera_size_px) {
   if (camera_size_px_ < 8 || camera_size_px_ > 4096) {
-    throw InputError("camera size " + std::to_string(camera_size_px_) +
-                     " px is outside [8, 4096]");
+    throw InputError("camera size " + std::to_string(camera_size_px_) + " px is outside [8, 4096]");
   }
   if (!fs::is_directory(asset_dir_)) {
     throw InputError(asset_dir_.string() + ": asset folder not found");

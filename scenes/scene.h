@@ -17,11 +17,11 @@
 namespace gos {
 
 struct SceneOptions {
-  std::filesystem::path asset_dir;        // empty: $GOS_ASSET_DIR or the build's assets/
-  std::filesystem::path robot_urdf;       // empty: the shipped Panda
-  std::filesystem::path robot_root;       // asset root for robot_urdf; empty: its folder
+  std::filesystem::path asset_dir;   // empty: $GOS_ASSET_DIR or the build's assets/
+  std::filesystem::path robot_urdf;  // empty: the shipped Panda
+  std::filesystem::path robot_root;  // asset root for robot_urdf; empty: its folder
   int camera_size_px = 192;
-  double settle_time_s = 0.25;            // physics run before the first observation
+  double settle_time_s = 0.25;  // physics run before the first observation
 };
 
 struct SceneObject {

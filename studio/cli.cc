@@ -56,8 +56,8 @@ int Main(int argc, char** argv) {
   BenchArgs bench;
   CLI::App* bench_command =
       app.add_subcommand("bench", "measure rendering and physics speed; prints one JSON object");
-  bench_command->add_option("--observations", bench.observations,
-                            "observations rendered (median reported)")
+  bench_command
+      ->add_option("--observations", bench.observations, "observations rendered (median reported)")
       ->capture_default_str()
       ->check(CLI::Range(30, 100000));
   bench_command->add_option("--physics-steps", bench.physics_steps, "physics steps timed")
@@ -71,7 +71,8 @@ int Main(int argc, char** argv) {
   if (argc >= 2 && argv[1][0] != '-') {
     const std::set<std::string> verbs = {"render", "robot", "bench"};
     if (!verbs.count(argv[1])) {
-      std::fprintf(stderr, "gos: unknown command '%s' (commands: render, robot, bench; see gos --help)\n",
+      std::fprintf(stderr,
+                   "gos: unknown command '%s' (commands: render, robot, bench; see gos --help)\n",
                    argv[1]);
       return kExitBadInput;
     }

@@ -35,3 +35,9 @@ if(TARGET gos_studio_tests)
   add_dependencies(gos_studio_tests gos)
   target_compile_definitions(gos_studio_tests PRIVATE GOS_BINARY="$<TARGET_FILE:gos>")
 endif()
+
+# A child process for the no-EGL test of the renderer.
+add_executable(gos_egl_probe engine/egl_probe_main.cc)
+target_link_libraries(gos_egl_probe PRIVATE gos_engine gos_warnings)
+add_dependencies(gos_engine_tests gos_egl_probe)
+target_compile_definitions(gos_engine_tests PRIVATE GOS_EGL_PROBE="$<TARGET_FILE:gos_egl_probe>")

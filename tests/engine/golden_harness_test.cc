@@ -97,7 +97,8 @@ TEST_F(GoldenHarnessTest, PerturbationBeyondToleranceFailsWithArtefacts) {
   // The diff marks exactly the differing pixels in red.
   const PngImage diff = ReadPng(paths_.output_dir / "perturbed_diff.png");
   int red = 0;
-  for (size_t p = 0; p < 200; ++p) red += diff.samples[p * 3] == 255 && diff.samples[p * 3 + 1] == 0;
+  for (size_t p = 0; p < 200; ++p)
+    red += diff.samples[p * 3] == 255 && diff.samples[p * 3 + 1] == 0;
   EXPECT_EQ(red, 10);
   // The report lists it, with escaped text.
   std::ifstream report(paths_.output_dir / "report.html");

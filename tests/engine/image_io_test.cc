@@ -112,7 +112,8 @@ TEST(PngTest, BadFilesGiveInputErrorNamingTheFile) {
   }
   // Corrupted image data (CRC mismatch).
   std::string corrupt = good;
-  for (size_t i = 60; i < 80 && i < corrupt.size(); ++i) corrupt[i] = static_cast<char>(~corrupt[i]);
+  for (size_t i = 60; i < 80 && i < corrupt.size(); ++i)
+    corrupt[i] = static_cast<char>(~corrupt[i]);
   WriteBytes(dir / "corrupt.png", corrupt);
   ExpectReadError(dir / "corrupt.png", "corrupt");
 }

@@ -9,8 +9,8 @@
 #include <numbers>
 #include <tuple>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "engine/error.h"
 
@@ -20,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("gos_mesh_test_" + std::to_string(::getpid())) / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("gos_mesh_test_" + std::to_string(::getpid())) / name;
   fs::create_directories(dir);
   return dir;
 }

@@ -141,14 +141,16 @@ TEST(PhysicsWorldTest, MotorsTrackTargetsWithinLimits) {
 TEST(PhysicsWorldTest, JointLimitConstraintHoldsAgainstGravity) {
   // A horizontal arm on a hinge limited to [-0.3, 0.3] rad, no motor: gravity pushes it onto
   // the lower limit, where it must stop.
-  const auto model = std::make_shared<const RobotModel>(ParseUrdfString(R"(<?xml version="1.0"?>
+  const auto model =
+      std::make_shared<const RobotModel>(ParseUrdfString(R"(<?xml version="1.0"?>
 <robot name="hinge">
   <link name="base"/>
   <link name="arm"><inertial><origin xyz="0.3 0 0"/><mass value="1"/>
     <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <joint name="hinge" type="revolute"><parent link="base"/><child link="arm"/>
     <axis xyz="0 -1 0"/><limit lower="-0.3" upper="0.3" effort="1" velocity="1"/></joint>
-</robot>)", "hinge.urdf", "/tmp", "/tmp"));
+</robot>)",
+                                                         "hinge.urdf", "/tmp", "/tmp"));
   PhysicsWorld world;
   BodyOptions options;
   options.motors_enabled = false;

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,8 +13,8 @@
 #include <numbers>
 #include <set>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "engine/error.h"
 #include "engine/mesh.h"
@@ -298,7 +297,9 @@ TEST(RendererTest, ReusesFrameStorage) {
   EXPECT_EQ(frames[1].depth_m.data(), depth);
   // Changing camera sizes recreates the atlas and still renders correctly.
   std::vector<Camera> bigger = scene.cameras;
-  for (Camera& camera : bigger) camera = MakeLookAtCamera(camera.name, camera.X_WorldCamera.translation(), {0, 0, 0.05}, Eigen::Vector3d::UnitZ(), 60, 200, 100);
+  for (Camera& camera : bigger)
+    camera = MakeLookAtCamera(camera.name, camera.X_WorldCamera.translation(), {0, 0, 0.05},
+                              Eigen::Vector3d::UnitZ(), 60, 200, 100);
   renderer->Render(scene.pose, bigger, &frames);
   EXPECT_EQ(frames[2].width, 200);
   EXPECT_EQ(frames[2].height, 100);
@@ -310,14 +311,15 @@ TEST(RendererTest, ReusesFrameStorage) {
 TEST(RendererTest, SameMaterialPartsAreDistinguishable) {
   auto model = std::make_shared<RenderModel>();
   for (uint32_t id : {11u, 12u}) {
-    model->parts.push_back(
-        Part(id, "cube" + std::to_string(id), Geometry(MakeBoxMesh({0.2, 0.2, 0.2}), {0.5f, 0.5f, 0.5f, 1})));
+    model->parts.push_back(Part(id, "cube" + std::to_string(id),
+                                Geometry(MakeBoxMesh({0.2, 0.2, 0.2}), {0.5f, 0.5f, 0.5f, 1})));
   }
   RenderPose pose;
   pose.X_WorldPart.assign(2, Eigen::Isometry3d::Identity());
   pose.X_WorldPart[0].translation() = Eigen::Vector3d(0, -0.1, 0.1);
   pose.X_WorldPart[1].translation() = Eigen::Vector3d(0, 0.1, 0.1);
-  const Camera camera = MakeLookAtCamera("c", {1.0, 0.0, 0.4}, {0, 0, 0.1}, Eigen::Vector3d::UnitZ(), 50, 96, 96);
+  const Camera camera =
+      MakeLookAtCamera("c", {1.0, 0.0, 0.4}, {0, 0, 0.1}, Eigen::Vector3d::UnitZ(), 50, 96, 96);
   auto renderer = MakeRenderer(model);
   std::vector<RgbdFrame> frames;
   renderer->Render(pose, {camera}, &frames);
@@ -337,9 +339,54 @@ TEST(RendererTest, SameMaterialPartsAreDistinguishable) {
   ASSERT_GT(count[1], 50);
   mean[0] /= count[0];
   mean[1] /= count[1];
-  EXPECT_GT((mean[0] - mean[1]).cwiseAbs().maxCoeff(), 3.0) << mean[0].transpose() << " vs "
-                                                            << mean[1].transpose();
+  EXPECT_GT((mean[0] - mean[1]).cwiseAbs().maxCoeff(), 3.0)
+      << mean[0].transpose() << " vs " << mean[1].transpose();
   EXPECT_LT((mean[0] - mean[1]).cwiseAbs().maxCoeff(), 40.0) << "tint must stay small";
+}
+
+// Textured geometry samples its texture; open meshes (not closed, so never culled) are seen
+// from both sides.
+TEST(RendererTest, TexturesAndOpenMeshes) {
+  auto model = std::make_shared<RenderModel>();
+  RenderGeometry textured = Geometry(MakeBoxMesh({0.3, 0.3, 0.3}), {1, 1, 1, 1});
+  auto texture = std::make_shared<Texture>();
+  texture->width = texture->height = 2;
+  texture->rgba.assign(2 * 2 * 4, 0);
+  for (int p = 0; p < 4; ++p) texture->rgba[4 * p + 1] = texture->rgba[4 * p + 3] = 255;  // green
+  textured.texture = texture;
+  model->parts.push_back(Part(3, "textured", textured));
+  TriangleMesh quad;  // one-sided quad in the z = 0 plane, facing +z
+  quad.positions = {{-0.2f, -0.2f, 0}, {0.2f, -0.2f, 0}, {0.2f, 0.2f, 0}, {-0.2f, 0.2f, 0}};
+  quad.normals.assign(4, Eigen::Vector3f(0, 0, 1));
+  quad.indices = {0, 1, 2, 0, 2, 3};
+  model->parts.push_back(Part(4, "quad", Geometry(quad, {0.9f, 0.9f, 0.9f, 1})));
+  RenderPose pose;
+  pose.X_WorldPart.assign(2, Eigen::Isometry3d::Identity());
+  pose.X_WorldPart[0].translation() = Eigen::Vector3d(0, 0.4, 0);
+  pose.X_WorldPart[1].translation() = Eigen::Vector3d(0, -0.4, 0);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitX();
+  const std::vector<Camera> cameras = {
+      MakeLookAtCamera("above", {0, 0, 1.5}, {0, 0, 0}, up, 60, 64, 64),
+      MakeLookAtCamera("below", {0, 0, -1.5}, {0, 0, 0}, up, 60, 64, 64)};
+  auto renderer = MakeRenderer(model);
+  std::vector<RgbdFrame> frames;
+  renderer->Render(pose, cameras, &frames);
+  for (const RgbdFrame& frame : frames) {
+    int green = 0, quad_pixels = 0;
+    for (size_t i = 0; i < frame.part_id.size(); ++i) {
+      if (frame.part_id[i] == 3) {
+        EXPECT_GT(frame.rgb[3 * i + 1], 40);
+        EXPECT_EQ(frame.rgb[3 * i], 0);
+        ++green;
+      }
+      if (frame.part_id[i] == 4) {
+        ++quad_pixels;
+        EXPECT_NEAR(frame.depth_m[i], 1.5, 1e-4);
+      }
+    }
+    EXPECT_GT(green, 100);
+    EXPECT_GT(quad_pixels, 100);
+  }
 }
 
 // A golden of the test scene guards the look (lighting, tint, orientation) end to end.
@@ -357,72 +404,12 @@ TEST(RendererTest, SceneGolden) {
                                     {0, 0.005});
 }
 
-// Timing of the lead's target workload (6 cameras of 192x192, ~30 parts, ~40k triangles);
-// printed, not asserted (the machine varies).
-TEST(RendererTest, SixCameraObservationTiming) {
-  auto model = std::make_shared<RenderModel>();
-  for (uint32_t i = 0; i < 30; ++i) {
-    RenderGeometry geometry =
-        i % 3 == 0 ? Geometry(MakeSphereMesh(0.05, 48, 24), {0.7f, 0.3f, 0.3f, 1})
-        : i % 3 == 1 ? Geometry(MakeCapsuleMesh(0.03, 0.1, 40, 12), {0.3f, 0.7f, 0.3f, 1})
-                     : Geometry(MakeCylinderMesh(0.04, 0.12, 64), {0.3f, 0.3f, 0.7f, 1});
-    model->parts.push_back(Part(i + 1, "part" + std::to_string(i), std::move(geometry)));
-  }
-  RenderPose pose;
-  for (uint32_t i = 0; i < 30; ++i) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = Eigen::Vector3d(0.15 * (i % 6) - 0.4, 0.15 * (i / 6) - 0.3, 0.1);
-    pose.X_WorldPart.push_back(X);
-  }
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ(), target(0, 0, 0.1);
-  std::vector<Camera> cameras = {
-      MakeLookAtCamera("front", {1.2, 0, 0.8}, target, up, 60, 192, 192),
-      MakeLookAtCamera("back", {-1.2, 0, 0.8}, target, up, 60, 192, 192),
-      MakeLookAtCamera("left", {0, 1.2, 0.8}, target, up, 60, 192, 192),
-      MakeLookAtCamera("right", {0, -1.2, 0.8}, target, up, 60, 192, 192),
-      MakeLookAtCamera("overhead", {0, 0, 1.5}, target, Eigen::Vector3d::UnitX(), 60, 192, 192),
-      MakeLookAtCamera("wrist", {0.3, 0.1, 0.5}, target, up, 70, 192, 192),
-  };
-  auto renderer = MakeRenderer(model);
-  std::vector<RgbdFrame> frames;
-  renderer->Render(pose, cameras, &frames);  // warm-up: atlas, shader variants
-  constexpr int kIterations = 20;
-  const auto start = std::chrono::steady_clock::now();
-  for (int k = 0; k < kIterations; ++k) {
-    pose.X_WorldPart[0].translation().z() = 0.1 + 0.001 * k;
-    renderer->Render(pose, cameras, &frames);
-  }
-  const double ms = std::chrono::duration<double, std::milli>(
-                        std::chrono::steady_clock::now() - start).count() / kIterations;
-  std::cout << "[ timing ] " << renderer->gl_renderer() << ": 6 cameras 192x192, "
-            << model->parts.size() << " parts, " << renderer->num_triangles()
-            << " triangles: " << ms << " ms per observation" << std::endl;
-  RecordProperty("ms_per_observation", std::to_string(ms));
-}
-
 // (8) Without any EGL vendor the renderer reports one line and does not crash. glvnd reads
-// __EGL_VENDOR_LIBRARY_FILENAMES at the first EGL call, so the check runs in a child process
-// (this binary, filtered to RendererNoEglChild) that starts with the variable set.
-TEST(RendererNoEglChild, CreateReportsError) {
-  if (std::getenv("GOS_NO_EGL_CHILD") == nullptr) GTEST_SKIP() << "runs as a child process";
-  auto model = std::make_shared<RenderModel>();
-  try {
-    Renderer::Create(model);
-    std::printf("NO ERROR\n");
-  } catch (const RenderSystemError& error) {
-    std::printf("RenderSystemError: %s\n", error.what());
-  }
-  std::fflush(stdout);
-}
-
+// __EGL_VENDOR_LIBRARY_FILENAMES at the first EGL call, so the check runs in a child process:
+// tests/engine/egl_probe_main.cc, started with the variable set.
 TEST(RendererNoEglTest, OneLineRenderSystemError) {
-  char self[4096];
-  const ssize_t length = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
-  ASSERT_GT(length, 0);
-  self[length] = '\0';
-  const std::string command = std::string("__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json ") +
-                              "GOS_NO_EGL_CHILD=1 '" + self +
-                              "' --gtest_filter=RendererNoEglChild.CreateReportsError 2>&1";
+  const std::string command =
+      std::string("__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json '") + GOS_EGL_PROBE + "' 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string output;
@@ -433,8 +420,8 @@ TEST(RendererNoEglTest, OneLineRenderSystemError) {
   const std::string prefix = "RenderSystemError: ";
   const size_t at = output.find(prefix);
   ASSERT_NE(at, std::string::npos) << output;
-  const std::string line = output.substr(at + prefix.size(),
-                                         output.find('\n', at) - at - prefix.size());
+  const std::string line =
+      output.substr(at + prefix.size(), output.find('\n', at) - at - prefix.size());
   EXPECT_EQ(line.rfind("EGL: no display could be initialised", 0), 0u) << line;
   EXPECT_NE(line.find("libegl-mesa0"), std::string::npos) << line;
 }

@@ -138,14 +138,15 @@ TEST(UrdfLoaderTest, UnknownJointTypeIsRejected) {
 
 TEST(UrdfLoaderTest, NegativeMassAndInertiaAreRejected) {
   TempDir dir;
-  std::string message =
-      LoadError(dir, ReplaceOnce(kAllJointsUrdf, R"(<mass value="0.5"/>)", R"(<mass value="-0.5"/>)"));
+  std::string message = LoadError(
+      dir, ReplaceOnce(kAllJointsUrdf, R"(<mass value="0.5"/>)", R"(<mass value="-0.5"/>)"));
   EXPECT_NE(message.find("link 'slider' has a negative or non-finite mass"), std::string::npos)
       << message;
   message = LoadError(dir, ReplaceOnce(kAllJointsUrdf, R"(ixx="0.01")", R"(ixx="-0.01")"));
   EXPECT_NE(message.find("link 'arm' has a negative inertia"), std::string::npos) << message;
   // Positive diagonal but not positive semi-definite.
-  message = LoadError(dir, ReplaceOnce(kAllJointsUrdf, R"(ixx="0.01" ixy="0")", R"(ixx="0.01" ixy="0.5")"));
+  message = LoadError(
+      dir, ReplaceOnce(kAllJointsUrdf, R"(ixx="0.01" ixy="0")", R"(ixx="0.01" ixy="0.5")"));
   EXPECT_NE(message.find("not positive semi-definite"), std::string::npos) << message;
 }
 
@@ -165,7 +166,8 @@ TEST(UrdfLoaderTest, MeshPathsResolveInsideTheRootOnly) {
   const auto& geometry = model.links[model.FindLink("slider")].visuals[0].geometry;
   EXPECT_EQ(geometry.type, GeometryType::kMesh);
   EXPECT_EQ(geometry.mesh_file.filename(), "cube.obj");
-  const auto package = dir.Write("pkg/urdf/robot2.urdf", with_mesh("package://pkg/meshes/cube.obj"));
+  const auto package =
+      dir.Write("pkg/urdf/robot2.urdf", with_mesh("package://pkg/meshes/cube.obj"));
   EXPECT_NO_THROW(LoadUrdfFile(package, dir.path() / "pkg"));
 
   // A path that leaves the root is an error even though the file exists.

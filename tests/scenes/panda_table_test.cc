@@ -55,11 +55,11 @@ TEST(PandaTableTest, EveryPartHasItsOwnIdAndShowsUp) {
   for (const RenderPart& part : model.parts) {
     EXPECT_TRUE(names.insert(part.name).second) << "duplicate part name " << part.name;
   }
-  for (const char* name : {"panda/link0", "panda/link1", "panda/link2", "panda/link3",
-                           "panda/link4", "panda/link5", "panda/link6", "panda/link7",
-                           "panda/hand", "panda/leftfinger", "panda/rightfinger", "table/top",
-                           "lidbox/base", "lidbox/lid", "lidbox/knob", "lidbox/button",
-                           "cube/body", "can/body", "ball/body"}) {
+  for (const char* name :
+       {"panda/link0", "panda/link1", "panda/link2", "panda/link3", "panda/link4", "panda/link5",
+        "panda/link6", "panda/link7", "panda/hand", "panda/leftfinger", "panda/rightfinger",
+        "table/top", "lidbox/base", "lidbox/lid", "lidbox/knob", "lidbox/button", "cube/body",
+        "can/body", "ball/body"}) {
     EXPECT_TRUE(names.count(name)) << "missing part " << name;
   }
   const auto renderer = Renderer::Create(scene->render_model());
@@ -156,8 +156,8 @@ TEST(PandaTableTest, FrontAndWristViewsMatchGoldens) {
     const std::string name = "scenes/panda_table_" + observation.cameras[index].name;
     testing::ExpectImageMatchesGolden(name + "_rgb", MakeRgbPngImage(observation.frames[index]),
                                       rgb_tolerance);
-    testing::ExpectImageMatchesGolden(name + "_seg",
-                                      MakePartIdPngImage(observation.frames[index]), id_tolerance);
+    testing::ExpectImageMatchesGolden(name + "_seg", MakePartIdPngImage(observation.frames[index]),
+                                      id_tolerance);
   }
 }
 

@@ -32,7 +32,8 @@ RunResult RunGos(const std::string& args, const std::string& env = "") {
   if (!pipe) return result;
   std::array<char, 4096> buffer;
   size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.stdout_text.append(buffer.data(), n);
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.stdout_text.append(buffer.data(), n);
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream err(err_file);
@@ -101,7 +102,8 @@ TEST(CliTest, RobotFkRejectsBadJointLists) {
 TEST(CliTest, RenderWritesTheDesignedFiles) {
   gos::testing::TempDir dir;
   const auto out = dir.path() / "obs";
-  const RunResult result = RunGos("render --scene panda_table --seed 2 --size 64 --out " + out.string());
+  const RunResult result =
+      RunGos("render --scene panda_table --seed 2 --size 64 --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   EXPECT_NE(result.stdout_text.find(out.string()), std::string::npos);
   const nlohmann::json cameras = nlohmann::json::parse(std::ifstream(out / "cameras.json"));
@@ -126,8 +128,8 @@ TEST(CliTest, RenderWritesTheDesignedFiles) {
     EXPECT_GT(std::stoi(id), 0);
     EXPECT_FALSE(segment.at("name").get<std::string>().empty());
     const std::string role = segment.at("role");
-    EXPECT_TRUE(role == "goal" || role == "constraint" || role == "distractor" ||
-                role == "robot" || role == "scene")
+    EXPECT_TRUE(role == "goal" || role == "constraint" || role == "distractor" || role == "robot" ||
+                role == "scene")
         << role;
   }
   // No temporary files are left behind.
@@ -137,7 +139,8 @@ TEST(CliTest, RenderWritesTheDesignedFiles) {
 }
 
 TEST(CliTest, RenderIntoAnUnwritableFolderFails) {
-  ExpectOneLineError(RunGos("render --out /proc/gos_cannot_write_here"), "/proc/gos_cannot_write_here");
+  ExpectOneLineError(RunGos("render --out /proc/gos_cannot_write_here"),
+                     "/proc/gos_cannot_write_here");
 }
 
 TEST(CliTest, MissingEglIsAClearError) {

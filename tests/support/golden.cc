@@ -26,12 +26,23 @@ std::string EscapeHtml(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -54,8 +65,7 @@ PngImage ViewableRgb(const PngImage& image) {
       const int source = image.channels >= 3 ? c : 0;
       int value = image.samples[p * image.channels + source];
       if (image.bit_depth == 16) {
-        value = value == 0 ? 0
-                           : (high > low ? 40 + (value - low) * 215 / (high - low) : 255);
+        value = value == 0 ? 0 : (high > low ? 40 + (value - low) * 215 / (high - low) : 255);
       }
       view.samples[p * 3 + c] = static_cast<uint16_t>(value);
     }
@@ -163,8 +173,8 @@ GoldenResult CompareImages(const PngImage& expected, const PngImage& actual,
       expected.channels != actual.channels || expected.bit_depth != actual.bit_depth ||
       expected.samples.size() != actual.samples.size()) {
     result.format_mismatch = true;
-    result.message = "format differs: expected " + Describe(expected) + ", actual " +
-                     Describe(actual);
+    result.message =
+        "format differs: expected " + Describe(expected) + ", actual " + Describe(actual);
     return result;
   }
   const size_t pixels = static_cast<size_t>(actual.width) * actual.height;
@@ -184,8 +194,8 @@ GoldenResult CompareImages(const PngImage& expected, const PngImage& actual,
     message << result.differing_pixels << " of " << pixels << " pixels ("
             << 100.0 * result.differing_fraction << "%) differ by more than "
             << tolerance.max_channel_difference << " (allowed "
-            << 100.0 * tolerance.max_differing_fraction
-            << "%); max channel difference " << result.max_channel_difference;
+            << 100.0 * tolerance.max_differing_fraction << "%); max channel difference "
+            << result.max_channel_difference;
     result.message = message.str();
   }
   return result;
@@ -221,8 +231,8 @@ GoldenResult CheckImageAgainstGolden(const std::string& name, const PngImage& ac
   }
   result = CompareImages(expected, actual, tolerance);
   if (!result.passed) {
-    result.message = name + ": " + result.message + " (artefacts in " +
-                     paths.output_dir.string() + ")";
+    result.message =
+        name + ": " + result.message + " (artefacts in " + paths.output_dir.string() + ")";
     WriteFailureArtefacts(paths, name, result.format_mismatch ? nullptr : &expected, actual,
                           tolerance, result.message);
   }

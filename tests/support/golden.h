@@ -25,7 +25,7 @@ struct Tolerance {
 struct GoldenResult {
   bool passed = false;
   bool golden_missing = false;
-  bool updated = false;         // UPDATE_GOLDEN rewrote the golden
+  bool updated = false;          // UPDATE_GOLDEN rewrote the golden
   bool format_mismatch = false;  // size, channels or bit depth differ
   int max_channel_difference = 0;
   size_t differing_pixels = 0;
@@ -51,7 +51,6 @@ GoldenResult CheckImageAgainstGolden(const std::string& name, const PngImage& ac
 
 // CheckImageAgainstGolden, then a non-fatal gtest failure with the numbers on a mismatch.
 void ExpectImageMatchesGolden(const std::string& name, const PngImage& actual,
-                              const Tolerance& tolerance,
-                              const GoldenPaths& paths = GoldenPaths());
+                              const Tolerance& tolerance, const GoldenPaths& paths = GoldenPaths());
 
 }  // namespace gos::testing
