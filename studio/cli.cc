@@ -99,18 +99,12 @@ int Main(int argc, char** argv) {
     if (render_command->parsed()) return RunRender(render);
     if (fk_command->parsed()) return RunRobotFk(fk);
     if (bench_command->parsed()) return RunBench(bench);
-  } catch (const InputError& error) {
-    std::fprintf(stderr, "gos: error: %s\n", error.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& error) {
-    std::fprintf(stderr, "gos: error: %s\n", error.what());
-    return kExitBadInput;
-  } catch (const RenderSystemError& error) {
-    std::fprintf(stderr, "gos: error: %s\n", error.what());
-    return kExitFailure;
   } catch (const std::exception& error) {
+    // Bad input (a file, a value) exits 2; a failing system (EGL, disk) exits 1.
     std::fprintf(stderr, "gos: error: %s\n", error.what());
-    return kExitFailure;
+    const bool bad_input = dynamic_cast<const InputError*>(&error) != nullptr ||
+                           dynamic_cast<const std::invalid_argument*>(&error) != nullptr;
+    return bad_input ? kExitBadInput : kExitFailure;
   }
   return kExitBadInput;
 }
