@@ -1,6 +1,7 @@
 #include "engine/render_builder.h"
 
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/error.h"
 
@@ -88,6 +89,16 @@ void RenderModelBuilder::AddBody(const RobotModel& model, BodyId body, const std
     parts_.push_back(std::move(part));
     bindings_.push_back({body, l});
   }
+}
+
+void RenderModelBuilder::SetRole(const std::string& part_name, const std::string& role) {
+  for (RenderPart& part : parts_) {
+    if (part.name == part_name) {
+      part.role = role;
+      return;
+    }
+  }
+  throw std::invalid_argument("render model: no part named '" + part_name + "'");
 }
 
 std::shared_ptr<const RenderModel> RenderModelBuilder::Build() const {

@@ -28,6 +28,10 @@ class RenderModelBuilder {
   void AddBody(const RobotModel& model, BodyId body, const std::string& object,
                const std::string& role);
 
+  // Changes the role of an added part (e.g. "goal" for an oven's door, "scene" for its body).
+  // Throws std::invalid_argument when no part has that name.
+  void SetRole(const std::string& part_name, const std::string& role);
+
   std::shared_ptr<const RenderModel> Build() const;
   const std::vector<PartBinding>& bindings() const { return bindings_; }
 

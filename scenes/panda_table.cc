@@ -25,12 +25,9 @@ std::unique_ptr<Scene> MakePandaTableScene(uint64_t seed, const SceneOptions& op
   std::uniform_real_distribution<double> jitter(-0.04, 0.04);
   std::uniform_real_distribution<double> yaw(-0.5, 0.5);
 
+  scene->AddRoomAndTable();
   BodyOptions fixed;
   fixed.fixed_base = true;
-  scene->AddObject("room", "scenes/panda_table/room.urdf", "scene", fixed);
-  BodyOptions table = fixed;
-  table.X_WorldRoot.translation() = Eigen::Vector3d(0.1, 0.0, 0.0);
-  scene->AddObject("table", "scenes/panda_table/table.urdf", "scene", table);
 
   BodyOptions lidbox = fixed;
   lidbox.motors_enabled = false;  // passive joints with URDF friction
@@ -62,9 +59,7 @@ std::unique_ptr<Scene> MakePandaTableScene(uint64_t seed, const SceneOptions& op
   scene->world().SetJointPositions(lidbox_body, q_lidbox);
 
   scene->FinishBuilding();
-  const int settle_steps =
-      static_cast<int>(options.settle_time_s / scene->world().time_step_s() + 0.5);
-  scene->Step(settle_steps);
+  scene->Settle(options.settle_time_s);
   return scene;
 }
 

@@ -63,6 +63,24 @@ void Scene::AddPanda(const PandaOptions& panda_options) {
   objects_.push_back({panda_options.name, "robot", panda_->body()});
 }
 
+void Scene::SetPartRole(const std::string& part_name, const std::string& role) {
+  GOS_CHECK(!render_model_);
+  render_builder_.SetRole(part_name, role);
+}
+
+void Scene::AddRoomAndTable() {
+  BodyOptions fixed;
+  fixed.fixed_base = true;
+  AddObject("room", "scenes/panda_table/room.urdf", "scene", fixed);
+  BodyOptions table = fixed;
+  table.X_WorldRoot.translation() = Eigen::Vector3d(0.1, 0.0, 0.0);
+  AddObject("table", "scenes/panda_table/table.urdf", "scene", table);
+}
+
+void Scene::Settle(double seconds) {
+  Step(static_cast<int>(seconds / world_.time_step_s() + 0.5));
+}
+
 void Scene::FinishBuilding() {
   GOS_CHECK(panda_ != nullptr);
   render_model_ = render_builder_.Build();

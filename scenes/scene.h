@@ -48,6 +48,10 @@ class Scene {
   // Adds a body from a URDF under the asset folder and records its role. Used while building.
   BodyId AddObject(const std::string& object_name, const std::string& relative_urdf,
                    const std::string& role, const BodyOptions& options);
+  // Sets the segmentation role of one part, e.g. "oven/door" -> "goal". Used while building.
+  void SetPartRole(const std::string& part_name, const std::string& role);
+  // Adds the room and the table (top at kTableTopHeightM). Used while building.
+  void AddRoomAndTable();
   // Creates the Panda; called once while building.
   void AddPanda(const PandaOptions& options);
   // Freezes the render model; called once when the scene is built.
@@ -55,6 +59,8 @@ class Scene {
 
   // Physics steps, each followed by the grasp rule.
   void Step(int steps = 1);
+  // Runs the physics for `seconds` (used once after building).
+  void Settle(double seconds);
 
   void CalcRenderPose(RenderPose* pose) const;
   // front, back, left, right, overhead, wrist (posed from the current hand pose).
