@@ -9,3 +9,8 @@ endif()
 #   make_panda_meshes <output folder>
 add_executable(make_panda_meshes make_panda_meshes.cc)
 target_link_libraries(make_panda_meshes PRIVATE gos_engine gos_warnings)
+
+# Runs the scripted experts over many seeds (no rendering):
+#   expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED]
+add_executable(expert_sweep expert_sweep.cc)
+target_link_libraries(expert_sweep PRIVATE gos_scenes gos_warnings)

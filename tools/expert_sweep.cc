@@ -1,0 +1,55 @@
+// Runs a task's scripted expert over many seeds without rendering and prints the success
+// rate and the failure reasons:  expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED]
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "engine/error.h"
+#include "scenes/expert.h"
+#include "scenes/task.h"
+#include "scenes/task_scene.h"
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED]\n");
+    return 2;
+  }
+  try {
+    const std::string task_arg = argv[1];
+    const gos::Variant variant = gos::ParseVariant(argv[2]);
+    const int seeds = std::stoi(argv[3]);
+    const uint64_t first = argc > 4 ? std::stoull(argv[4]) : 0;
+    std::vector<std::string> tasks;
+    if (task_arg == "all") {
+      for (const auto& task : gos::AllTasks()) tasks.push_back(task->name());
+    } else {
+      tasks.push_back(gos::FindTask(task_arg)->name());
+    }
+    for (const std::string& task : tasks) {
+      int successes = 0;
+      std::map<std::string, int> failures;
+      const auto start = std::chrono::steady_clock::now();
+      for (int i = 0; i < seeds; ++i) {
+        gos::TaskScene scene = gos::MakeTaskScene(task, variant, first + i);
+        const gos::ExpertRun run = gos::RunExpert(scene);
+        if (run.check.success) {
+          ++successes;
+        } else {
+          ++failures[run.check.reason];
+          std::fprintf(stderr, "%s seed %llu: %s\n", task.c_str(),
+                       static_cast<unsigned long long>(first + i), run.check.reason.c_str());
+        }
+      }
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf("%s %s: %d/%d successes (%.1f%%), %.2f s per episode\n", task.c_str(),
+                  gos::VariantName(variant), successes, seeds, 100.0 * successes / seeds,
+                  seconds / seeds);
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "expert_sweep: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}
