@@ -80,10 +80,11 @@ MotionResult MotionExecutor::MoveTcpLinear(const Eigen::Isometry3d& X_WorldTcp_g
 MotionResult MotionExecutor::Execute(const KeyframeAction& action) {
   MotionResult result = MoveTcpLinear(action.X_WorldTcp);
   if (!result.failure.empty()) return result;
-  // Let the arm arrive and stop.
+  // Let the arm arrive and stop (PerAct's keyframes are where the arm stops).
   for (int s = 0; s < options_.max_settle_steps; ++s) {
-    const Eigen::Vector3d error = panda_->X_WorldTcp().translation() - action.X_WorldTcp.translation();
-    if (error.norm() < 0.002) break;
+    const Eigen::Vector3d error =
+        panda_->X_WorldTcp().translation() - action.X_WorldTcp.translation();
+    if (error.norm() < 0.002 && panda_->arm_speed() < options_.settle_arm_speed_radps) break;
     step_();
     ++result.steps;
   }

@@ -26,6 +26,7 @@ struct MotionOptions {
   double tcp_angular_speed_radps = 1.2; // the slower of the two sets the duration
   int gripper_steps = 72;               // 0.3 s at 240 Hz for the fingers to move
   int max_settle_steps = 120;           // wait at most 0.5 s for the arm to stop
+  double settle_arm_speed_radps = 0.05; // norm of the 7 joint speeds that counts as stopped
   double reached_position_tolerance_m = 0.01;
   double reached_rotation_tolerance_rad = 0.05;
 };

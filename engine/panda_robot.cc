@@ -115,6 +115,13 @@ Eigen::VectorXd PandaRobot::arm_positions() const {
   return q_arm;
 }
 
+double PandaRobot::arm_speed() const {
+  const Eigen::VectorXd v = world_->GetJointVelocities(body_);
+  double sum = 0;
+  for (int index : arm_position_indices_) sum += v[index] * v[index];
+  return std::sqrt(sum);
+}
+
 Eigen::Vector2d PandaRobot::finger_positions() const {
   const Eigen::VectorXd q = world_->GetJointPositions(body_);
   return Eigen::Vector2d(q[left_finger_position_], q[right_finger_position_]);

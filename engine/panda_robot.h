@@ -55,6 +55,7 @@ class PandaRobot {
 
   Eigen::VectorXd arm_positions() const;     // [7]
   Eigen::Vector2d finger_positions() const;  // [left, right], m, 0 = closed
+  double arm_speed() const;                  // norm of the 7 arm joint speeds, rad/s
   Eigen::Isometry3d X_WorldHand() const;
   Eigen::Isometry3d X_WorldTcp() const;
   Eigen::Isometry3d X_WorldBase() const;
