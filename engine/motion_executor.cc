@@ -54,6 +54,7 @@ MotionResult MotionExecutor::MoveTcpLinear(const Eigen::Isometry3d& X_WorldTcp_g
   IkOptions tracking;
   tracking.max_restarts = 0;  // stay on the branch of the previous solution
   Eigen::VectorXd q_seed = panda_->arm_positions();
+  bool tracked_last = false;
   for (int s = 1; s <= steps; ++s) {
     // Smooth start and stop (cubic ease) so that the arm does not jerk objects.
     const double t = static_cast<double>(s) / steps;
@@ -64,12 +65,15 @@ MotionResult MotionExecutor::MoveTcpLinear(const Eigen::Isometry3d& X_WorldTcp_g
     IkResult ik = arm.SolveIk(X_BaseWorld * X_WorldTcp, q_seed, tracking);
     // If tracking fails on the way (rare: near a singularity), head for the goal solution.
     const Eigen::VectorXd& q_target = ik.success ? ik.q : goal.q;
+    tracked_last = ik.success;
     panda_->SetArmTargets(q_target);
     q_seed = q_target;
     step_();
     ++result.steps;
   }
-  panda_->SetArmTargets(goal.q);
+  // End on the tracked branch: the separately solved goal may be another IK branch, and
+  // switching to it at the end would swing the arm in place.
+  if (!tracked_last) panda_->SetArmTargets(goal.q);
   const Eigen::Isometry3d X_WorldTcp_now = panda_->X_WorldTcp();
   result.position_error_m = (X_WorldTcp_now.translation() - p_goal).norm();
   result.rotation_error_rad = RotationAngle(X_WorldTcp_now.linear(), X_WorldTcp_goal.linear());
