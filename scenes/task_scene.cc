@@ -23,7 +23,7 @@ WorldBox BodyWorldBox(const PhysicsWorld& world, BodyId body) {
   box.min_W = Eigen::Vector3d::Constant(1e9);
   box.max_W = Eigen::Vector3d::Constant(-1e9);
   const auto grow = [&](const Eigen::Isometry3d& X_WorldGeometry, const Geometry& geometry) {
-    Eigen::Vector3d half;
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
     switch (geometry.type) {
       case GeometryType::kBox: half = geometry.box_size_m / 2; break;
       case GeometryType::kCylinder:

@@ -14,3 +14,14 @@ target_link_libraries(make_panda_meshes PRIVATE gos_engine gos_warnings)
 #   expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED]
 add_executable(expert_sweep expert_sweep.cc)
 target_link_libraries(expert_sweep PRIVATE gos_scenes gos_warnings)
+
+# Writes the distractors' round visual meshes (assets/objects/meshes/*.obj):
+#   make_object_meshes <output folder>
+# (the object URDFs themselves come from tools/make_object_urdfs.py)
+add_executable(make_object_meshes make_object_meshes.cc)
+target_link_libraries(make_object_meshes PRIVATE gos_engine gos_warnings)
+
+# Writes the get_ice_from_fridge cup's open-top visual mesh (assets/tasks/fridge/meshes/):
+#   make_fridge_meshes <output folder>
+add_executable(make_fridge_meshes make_fridge_meshes.cc)
+target_link_libraries(make_fridge_meshes PRIVATE gos_engine gos_warnings)
