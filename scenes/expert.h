@@ -15,9 +15,9 @@ inline constexpr double kObstacleMarginM = 0.06;
 
 struct ExpertRun {
   SuccessCheck check;
-  std::vector<KeyframeAction> plan;     // what was executed, detours included
-  std::vector<MotionResult> motions;    // one per executed action
-  int steps = 0;                        // physics steps
+  std::vector<KeyframeAction> plan;   // what was executed, detours included
+  std::vector<MotionResult> motions;  // one per executed action
+  int steps = 0;                      // physics steps
 };
 
 // `after_step(step_index)` runs after every physics step (e.g. to record a trajectory).

@@ -66,7 +66,8 @@ std::vector<KeyframeAction> InsertDetours(const Eigen::Isometry3d& X_WorldTcp_st
       const Eigen::Vector3d up_a(a.x(), a.y(), std::max(a.z(), z_clear));
       const Eigen::Vector3d up_b(b.x(), b.y(), std::max(b.z(), z_clear));
       if (!PathHits({a, up_a, up_b, b}, obstacles)) {
-        if ((up_a - a).norm() > 1e-3) result.push_back(Waypoint(up_a, previous.linear(), gripper_open));
+        if ((up_a - a).norm() > 1e-3)
+          result.push_back(Waypoint(up_a, previous.linear(), gripper_open));
         result.push_back(Waypoint(up_b, action.X_WorldTcp.linear(), gripper_open));
       } else {
         // Around the side: pass the obstacles at a lateral offset, on the side nearer b.

@@ -77,9 +77,7 @@ void Scene::AddRoomAndTable() {
   AddObject("table", "scenes/panda_table/table.urdf", "scene", table);
 }
 
-void Scene::Settle(double seconds) {
-  Step(static_cast<int>(seconds / world_.time_step_s() + 0.5));
-}
+void Scene::Settle(double seconds) { Step(static_cast<int>(seconds / world_.time_step_s() + 0.5)); }
 
 void Scene::FinishBuilding() {
   GOS_CHECK(panda_ != nullptr);

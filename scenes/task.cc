@@ -55,11 +55,26 @@ const std::vector<std::shared_ptr<const TaskSpec>>& AllTasks() {
   return tasks;
 }
 
+namespace {
+std::vector<std::shared_ptr<const TaskSpec>>& TestingTasks() {
+  static std::vector<std::shared_ptr<const TaskSpec>> tasks;
+  return tasks;
+}
+}  // namespace
+
+void RegisterTaskForTesting(std::shared_ptr<const TaskSpec> task) {
+  GOS_CHECK(task != nullptr);
+  TestingTasks().push_back(std::move(task));
+}
+
 std::shared_ptr<const TaskSpec> FindTask(const std::string& name) {
   std::string known;
   for (const auto& task : AllTasks()) {
     if (task->name() == name) return task;
     known += (known.empty() ? "" : ", ") + task->name();
+  }
+  for (const auto& task : TestingTasks()) {
+    if (task->name() == name) return task;
   }
   throw InputError("unknown task '" + name + "' (known: " + known + ")");
 }

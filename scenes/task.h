@@ -98,4 +98,8 @@ const std::vector<std::shared_ptr<const TaskSpec>>& AllTasks();
 // Throws InputError("unknown task '...' (known: ...)").
 std::shared_ptr<const TaskSpec> FindTask(const std::string& name);
 
+// Makes FindTask (and so MakeTaskScene) find `task` as well; it does not join AllTasks(). For
+// tests of code that runs any task (datasets, evaluation) without depending on a real one.
+void RegisterTaskForTesting(std::shared_ptr<const TaskSpec> task);
+
 }  // namespace gos

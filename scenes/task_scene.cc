@@ -25,12 +25,18 @@ WorldBox BodyWorldBox(const PhysicsWorld& world, BodyId body) {
   const auto grow = [&](const Eigen::Isometry3d& X_WorldGeometry, const Geometry& geometry) {
     Eigen::Vector3d half = Eigen::Vector3d::Zero();
     switch (geometry.type) {
-      case GeometryType::kBox: half = geometry.box_size_m / 2; break;
+      case GeometryType::kBox:
+        half = geometry.box_size_m / 2;
+        break;
       case GeometryType::kCylinder:
         half = Eigen::Vector3d(geometry.radius_m, geometry.radius_m, geometry.length_m / 2);
         break;
-      case GeometryType::kSphere: half = Eigen::Vector3d::Constant(geometry.radius_m); break;
-      case GeometryType::kMesh: half = Eigen::Vector3d::Constant(0.05); break;
+      case GeometryType::kSphere:
+        half = Eigen::Vector3d::Constant(geometry.radius_m);
+        break;
+      case GeometryType::kMesh:
+        half = Eigen::Vector3d::Constant(0.05);
+        break;
     }
     // Box of a rotated box: |R| * half.
     const Eigen::Vector3d extent = X_WorldGeometry.linear().cwiseAbs() * half;
@@ -59,8 +65,7 @@ TaskScene MakeTaskScene(const std::string& task_name, Variant variant, uint64_t 
   // One generator drawn in a fixed order: the same seed gives the same episode.
   std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(variant));
   const std::vector<std::string> goals = result.task->language_goals();
-  episode.language_goal =
-      goals[std::uniform_int_distribution<size_t>(0, goals.size() - 1)(rng)];
+  episode.language_goal = goals[std::uniform_int_distribution<size_t>(0, goals.size() - 1)(rng)];
 
   scene.AddRoomAndTable();
   PandaOptions panda;

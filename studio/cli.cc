@@ -35,9 +35,15 @@ int Main(int argc, char** argv) {
   RenderArgs render;
   CLI::App* render_command =
       app.add_subcommand("render", "render a scene's six cameras (RGB, depth, part ids)");
-  render_command->add_option("--scene", render.scene, "scene name")
+  CLI::Option* render_scene = render_command->add_option("--scene", render.scene, "scene name")
+                                  ->capture_default_str()
+                                  ->check(CLI::IsMember({"panda_table"}));
+  CLI::Option* render_task =
+      render_command->add_option("--task", render.task, "render a task's scene instead of --scene");
+  render_scene->excludes(render_task);
+  render_command->add_option("--variant", render.variant, "canonical or challenging (with --task)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"panda_table"}));
+      ->needs(render_task);
   render_command->add_option("--seed", render.seed, "randomisation seed")->capture_default_str();
   render_command->add_option("--out", render.out, "output folder")->required();
   render_command->add_option("--size", render.size_px, "image width and height, px")
@@ -67,12 +73,43 @@ int Main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(8, 4096));
 
+  DemosArgs demos;
+  CLI::App* demos_command = app.add_subcommand(
+      "demos", "record scripted expert demonstrations (keyframes + observations) into a dataset");
+  demos_command->add_option("--task", demos.task, "task name, or all")->required();
+  demos_command->add_option("--variant", demos.variant, "canonical or challenging")
+      ->capture_default_str();
+  demos_command->add_option("--episodes", demos.episodes, "episodes per task")
+      ->required()
+      ->check(CLI::Range(1, 1000000));
+  demos_command->add_option("--seed", demos.seed, "first seed (seeds S .. S+N-1)")
+      ->capture_default_str();
+  demos_command->add_option("--out", demos.out, "dataset folder")->required();
+  demos_command
+      ->add_option("--every", demos.every,
+                   "also an observation every K physics steps (240 Hz); 0 = keyframes only")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  demos_command->add_option("--jobs", demos.jobs, "worker processes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  demos_command->add_option("--size", demos.size_px, "camera width and height, px")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 4096));
+
+  ReplayArgs replay;
+  CLI::App* replay_command = app.add_subcommand(
+      "replay", "re-execute a recorded demo's keyframes; prints success and reason as JSON");
+  replay_command->add_option("--demo", replay.demo, "episode folder (DIR/TASK/VARIANT/episode_N)")
+      ->required();
+
   // A clearer message than CLI11's for a verb we do not have.
   if (argc >= 2 && argv[1][0] != '-') {
-    const std::set<std::string> verbs = {"render", "robot", "bench"};
+    const std::set<std::string> verbs = {"render", "robot", "bench", "demos", "replay"};
     if (!verbs.count(argv[1])) {
       std::fprintf(stderr,
-                   "gos: unknown command '%s' (commands: render, robot, bench; see gos --help)\n",
+                   "gos: unknown command '%s' (commands: render, robot, bench, demos, replay; see "
+                   "gos --help)\n",
                    argv[1]);
       return kExitBadInput;
     }
@@ -96,7 +133,10 @@ int Main(int argc, char** argv) {
   }
 
   try {
-    if (render_command->parsed()) return RunRender(render);
+    if (render_command->parsed())
+      return render.task.empty() ? RunRender(render) : RunRenderTask(render);
+    if (demos_command->parsed()) return RunDemos(demos);
+    if (replay_command->parsed()) return RunReplay(replay);
     if (fk_command->parsed()) return RunRobotFk(fk);
     if (bench_command->parsed()) return RunBench(bench);
   } catch (const std::exception& error) {

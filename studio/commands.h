@@ -10,6 +10,8 @@ namespace gos {
 
 struct RenderArgs {
   std::string scene = "panda_table";
+  std::string task;                   // set: render this task's scene instead of `scene`
+  std::string variant = "canonical";  // with `task`
   uint64_t seed = 0;
   std::filesystem::path out;
   int size_px = 192;
@@ -17,6 +19,8 @@ struct RenderArgs {
   std::filesystem::path robot_root;
 };
 int RunRender(const RenderArgs& args);
+// gos render --task: the task scene's first observation (what a demo's obs_0000 holds).
+int RunRenderTask(const RenderArgs& args);
 
 struct RobotFkArgs {
   std::string q_csv;  // "Q1,...,Q7", rad
@@ -31,5 +35,22 @@ struct BenchArgs {
   int size_px = 192;
 };
 int RunBench(const BenchArgs& args);
+
+struct DemosArgs {
+  std::string task;  // a task name or "all"
+  std::string variant = "canonical";
+  int episodes = 0;  // per task, seeds seed .. seed + episodes - 1
+  uint64_t seed = 0;
+  std::filesystem::path out;
+  int every = 0;  // also an observation every K physics steps; 0 = keyframes only
+  int jobs = 1;   // worker processes
+  int size_px = 192;
+};
+int RunDemos(const DemosArgs& args);
+
+struct ReplayArgs {
+  std::filesystem::path demo;  // an episode folder
+};
+int RunReplay(const ReplayArgs& args);
 
 }  // namespace gos

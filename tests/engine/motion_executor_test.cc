@@ -10,7 +10,8 @@ namespace {
 
 struct PandaOnly {
   PhysicsWorld world;
-  PandaRobot panda{&world, std::make_shared<const RobotModel>(LoadUrdfFile(DefaultPandaUrdfPath()))};
+  PandaRobot panda{&world,
+                   std::make_shared<const RobotModel>(LoadUrdfFile(DefaultPandaUrdfPath()))};
 };
 
 TEST(MotionExecutorTest, MovesTheTcpAlongAStraightLineAndStops) {

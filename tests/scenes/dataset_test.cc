@@ -1,0 +1,613 @@
+// Keyframe extraction, the episode format, recording, reading, resuming and replaying
+// datasets. Runs on small test-only tasks (a cube to lift, an unreachable target) so that it
+// does not depend on the five real tasks.
+#include "scenes/dataset.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/error.h"
+#include "scenes/expert.h"
+#include "scenes/keyframes.h"
+#include "scenes/task_scene.h"
+#include "tests/support/temp_dir.h"
+
+namespace gos {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kSizePx = 32;
+
+// Lift a cube from the table: pre-grasp, grasp, close, lift. Success: lifted > 5 cm.
+class LiftCubeTask : public TaskSpec {
+ public:
+  explicit LiftCubeTask(std::string name, bool unreachable = false)
+      : name_(std::move(name)), unreachable_(unreachable) {}
+  std::string name() const override { return name_; }
+  std::vector<std::string> language_goals() const override {
+    return {"lift the cube", "pick up the red cube", "raise the cube off the table"};
+  }
+  void AddTaskObjects(Scene& scene, std::mt19937_64& rng, TaskEpisode* episode) const override {
+    std::uniform_real_distribution<double> jitter(-0.04, 0.04);
+    BodyOptions options;
+    options.fixed_base = false;
+    options.X_WorldRoot.translation() =
+        Eigen::Vector3d(0.30 + jitter(rng), jitter(rng), kTableTopHeightM + 0.025);
+    episode->task_body = scene.AddObject("cube", "scenes/panda_table/cube.urdf", "goal", options);
+    scene.panda().AddGraspable({episode->task_body, 0});
+  }
+  void OnSettled(const Scene& scene, TaskEpisode* episode) const override {
+    episode->start_values.push_back(
+        {"z", scene.world().GetRootPose(episode->task_body).translation().z()});
+  }
+  ApproachGeometry Approach(const Scene& scene, const TaskEpisode& episode) const override {
+    ApproachGeometry approach;
+    approach.start_W = ReadyTcpPoseInWorld().translation();
+    approach.goal_W = scene.world().GetRootPose(episode.task_body).translation();
+    return approach;
+  }
+  SuccessCheck Check(const Scene& scene, const TaskEpisode& episode) const override {
+    const double lift =
+        scene.world().GetRootPose(episode.task_body).translation().z() - episode.StartValue("z");
+    const std::string amount = std::to_string(static_cast<int>(std::round(lift * 100))) + " cm";
+    if (lift > 0.05) return {true, "cube lifted " + amount + " (needs > 5 cm)"};
+    return {false, "cube lifted " + amount + ", needs > 5 cm"};
+  }
+  std::vector<KeyframeAction> PlanExpert(const Scene& scene, const TaskEpisode& episode,
+                                         const std::vector<WorldBox>&) const override {
+    const Eigen::Vector3d p = scene.world().GetRootPose(episode.task_body).translation();
+    const auto at = [](const Eigen::Vector3d& p_W, bool open, bool ignore) {
+      KeyframeAction action;
+      action.X_WorldTcp = ReadyTcpPoseInWorld();
+      action.X_WorldTcp.translation() = p_W;
+      action.gripper_open = open;
+      action.ignore_collisions = ignore;
+      return action;
+    };
+    if (unreachable_) return {at(Eigen::Vector3d(3, 0, 1), true, false)};
+    const Eigen::Vector3d up(0, 0, 1);
+    return {at(p + 0.12 * up, true, false), at(p + 0.015 * up, true, false),
+            at(p + 0.015 * up, false, true), at(p + 0.15 * up, false, true)};
+  }
+  std::vector<std::string> GoalPartNames() const override { return {"cube/body"}; }
+
+ private:
+  std::string name_;
+  bool unreachable_;
+};
+
+constexpr const char* kLift = "test_lift_cube";
+constexpr const char* kUnreachable = "test_unreachable";
+
+void RegisterTestTasksOnce() {
+  static const bool registered = [] {
+    RegisterTaskForTesting(std::make_shared<LiftCubeTask>(kLift));
+    RegisterTaskForTesting(std::make_shared<LiftCubeTask>(kUnreachable, /*unreachable=*/true));
+    return true;
+  }();
+  (void)registered;
+}
+
+DemoOptions SmallOptions() {
+  DemoOptions options;
+  options.camera_size_px = kSizePx;
+  return options;
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream stream(path, std::ios::binary);
+  std::ostringstream text;
+  text << stream.rdbuf();
+  return text.str();
+}
+
+// Relative path -> bytes of every file under `root`.
+std::map<std::string, std::string> ReadTree(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file()) {
+      files[fs::relative(entry.path(), root).string()] = ReadFile(entry.path());
+    }
+  }
+  return files;
+}
+
+void ExpectSameTree(const fs::path& a, const fs::path& b) {
+  const auto tree_a = ReadTree(a);
+  const auto tree_b = ReadTree(b);
+  ASSERT_FALSE(tree_a.empty());
+  std::vector<std::string> names_a, names_b;
+  for (const auto& [name, bytes] : tree_a) names_a.push_back(name);
+  for (const auto& [name, bytes] : tree_b) names_b.push_back(name);
+  ASSERT_EQ(names_a, names_b);
+  for (const auto& [name, bytes] : tree_a) {
+    EXPECT_TRUE(bytes == tree_b.at(name)) << name << " differs";
+  }
+}
+
+// In a child started by the kill test (GOS_TEST_KILL_DIR set): records seeds 0 and 1 and
+// kills itself at GOS_TEST_KILL_AT ("observation": the second of seed 1; "meta": seed 1's
+// meta.json written, not yet renamed). Runs before any test, in a fresh process.
+class KillChildEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    const char* dir = std::getenv("GOS_TEST_KILL_DIR");
+    const char* kill_at_env = std::getenv("GOS_TEST_KILL_AT");
+    if (dir == nullptr || kill_at_env == nullptr) return;
+    const std::string kill_at = kill_at_env;
+    RegisterTestTasksOnce();
+    DemoRecorder recorder(dir, SmallOptions());
+    int observations = 0;
+    uint64_t seed = 0;
+    recorder.hook_for_testing = [&](const std::string& event) {
+      if (seed == 1 && event == kill_at && (event == "meta" || ++observations == 2)) {
+        ::raise(SIGKILL);
+      }
+    };
+    for (seed = 0; seed < 2; ++seed) recorder.Record(kLift, Variant::kCanonical, seed);
+    ::_exit(3);  // not killed: the test fails
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kKillChildEnvironment =
+    ::testing::AddGlobalTestEnvironment(new KillChildEnvironment);
+
+// ------------------------------------------------------------------------------------------
+// Keyframes on synthetic trajectories.
+
+struct Segment {
+  int steps;
+  double speed;  // rad/s of joint 3
+  bool gripper_open;
+};
+
+std::vector<TrajectoryStep> MakeTrajectory(const std::vector<Segment>& segments) {
+  std::vector<TrajectoryStep> trajectory;
+  for (const Segment& segment : segments) {
+    for (int i = 0; i < segment.steps; ++i) {
+      TrajectoryStep step;
+      step.arm_speeds[3] = segment.speed;
+      step.gripper_open = segment.gripper_open;
+      step.X_WorldTcp.translation().x() = static_cast<double>(trajectory.size());
+      trajectory.push_back(step);
+    }
+  }
+  return trajectory;
+}
+
+std::vector<int> Steps(const std::vector<KeyframeIndex>& keyframes) {
+  std::vector<int> steps;
+  for (const KeyframeIndex& k : keyframes) steps.push_back(k.step);
+  return steps;
+}
+
+TEST(KeyframesTest, GripperChangesStopsAndTheLastStep) {
+  const std::vector<TrajectoryStep> trajectory = MakeTrajectory({
+      {10, 0.5, true},    // 0-9 move
+      {5, 0.0, true},     // 10-14 stopped: a waypoint, superseded by the close at 15
+      {10, 0.0, false},   // 15-24 gripper closing, arm still
+      {10, -0.4, false},  // 25-34 move (negative speeds count too)
+      {3, 0.005, false},  // 35-37 stopped: keyframe at 35
+      {10, 0.3, false},   // 38-47 move, ends moving: the last step
+  });
+  const std::vector<KeyframeIndex> keyframes = ExtractKeyframes(trajectory);
+  EXPECT_EQ(Steps(keyframes), (std::vector<int>{15, 35, 47}));
+  ASSERT_EQ(keyframes.size(), 3u);
+  EXPECT_EQ(keyframes[0].reason, KeyframeReason::kGripper);
+  EXPECT_EQ(keyframes[1].reason, KeyframeReason::kStopped);
+  EXPECT_EQ(keyframes[2].reason, KeyframeReason::kLast);
+}
+
+TEST(KeyframesTest, StandingStillGivesOnlyTheLastStep) {
+  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory({{50, 0.0, true}}))), (std::vector<int>{49}));
+  // Creeping below the moving threshold is not a motion either.
+  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory({{20, 0.05, true}, {20, 0.0, true}}))),
+            (std::vector<int>{39}));
+  EXPECT_TRUE(ExtractKeyframes({}).empty());
+  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory({{1, 0.0, true}}))), (std::vector<int>{0}));
+}
+
+TEST(KeyframesTest, AStopRightBeforeTheEndIsTheEnd) {
+  // The arm stops at 10 and nothing moves after: one keyframe, the last step.
+  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory({{10, 0.5, true}, {8, 0.0, true}}))),
+            (std::vector<int>{17}));
+  // A gripper change on the step before the last: PerAct keeps only the last.
+  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory(
+                {{10, 0.5, true}, {1, 0.5, true}, {1, 0.5, false}, {1, 0.5, false}}))),
+            (std::vector<int>{12}));
+}
+
+TEST(KeyframesTest, TwoGripperChangesAtOnePoseAreBothKept) {
+  const auto keyframes = ExtractKeyframes(
+      MakeTrajectory({{10, 0.5, true}, {5, 0.0, false}, {5, 0.0, true}, {10, 0.5, true}}));
+  EXPECT_EQ(Steps(keyframes), (std::vector<int>{10, 15, 29}));
+}
+
+TEST(KeyframesTest, OneStopPerWaypointDespiteJitterBelowTheMovingThreshold) {
+  // After stopping the arm jitters (0.03 rad/s: above "stopped", below "moving").
+  const auto keyframes = ExtractKeyframes(MakeTrajectory({{10, 0.5, true},
+                                                          {2, 0.0, true},
+                                                          {2, 0.03, true},
+                                                          {2, 0.0, true},
+                                                          {2, 0.03, true},
+                                                          {10, 0.5, true}}));
+  EXPECT_EQ(Steps(keyframes), (std::vector<int>{10, 27}));
+}
+
+// ------------------------------------------------------------------------------------------
+// The episode format.
+
+DemoEpisode SyntheticEpisode() {
+  DemoEpisode episode;
+  episode.task = "open_oven";
+  episode.variant = Variant::kChallenging;
+  episode.seed = 17;
+  episode.language = "open the \"oven\"";
+  episode.success = true;
+  episode.reason = "door opened to 1.31 rad (needs > 1.20)";
+  episode.steps = 1234;
+  episode.camera_size_px = 64;
+  episode.every = 100;
+  episode.expert_actions = 6;
+  episode.observations = {{"obs_0000", 0, -1}, {"obs_0001", 100, -1}, {"obs_0002", 150, 0}};
+  DemoKeyframe keyframe;
+  keyframe.step = 150;
+  keyframe.tcp_position = Eigen::Vector3d(0.1, -0.2, 1.0 / 3.0);
+  keyframe.tcp_quaternion = Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5);
+  keyframe.reached_tcp_position = Eigen::Vector3d(0.1, -0.2, 0.3);
+  keyframe.reached_tcp_quaternion = Eigen::Quaterniond(0.6, 0.0, 0.8, 0.0);
+  keyframe.gripper_open = false;
+  keyframe.ignore_collisions = true;
+  for (int i = 0; i < 9; ++i) keyframe.joint_positions[i] = 0.1 * i - 0.3 + 1e-13;
+  keyframe.observation = 2;
+  episode.keyframes = {keyframe};
+  return episode;
+}
+
+TEST(DemoEpisodeJsonTest, RoundTripsExactlyAndHasTheDesignedFields) {
+  const DemoEpisode episode = SyntheticEpisode();
+  const std::string text = DemoEpisodeJson(episode);
+  const DemoEpisode parsed = ParseDemoEpisodeJson(text, "meta.json");
+  EXPECT_TRUE(parsed.SameContent(episode));
+  EXPECT_EQ(DemoEpisodeJson(parsed), text);
+  const nlohmann::json json = nlohmann::json::parse(text);
+  for (const char* key : {"task", "variant", "seed", "language", "keyframes", "success", "reason",
+                          "steps", "observations"}) {
+    EXPECT_TRUE(json.contains(key)) << key;
+  }
+  const auto& k = json["keyframes"][0];
+  EXPECT_EQ(k["tcp_position"].size(), 3u);
+  EXPECT_EQ(k["tcp_quaternion_xyzw"], nlohmann::json::parse("[0.5, -0.5, 0.5, 0.5]"));
+  EXPECT_EQ(k["joint_positions"].size(), 9u);
+  EXPECT_EQ(k["reached_tcp_position"].size(), 3u);
+  EXPECT_EQ(k["reached_tcp_quaternion_xyzw"], nlohmann::json::parse("[0.0, 0.8, 0.0, 0.6]"));
+  EXPECT_EQ(k["gripper_open"], false);
+  EXPECT_EQ(k["ignore_collisions"], true);
+  EXPECT_EQ(k["observation"], 2);
+}
+
+TEST(DemoEpisodeJsonTest, BadMetaIsAOneLineErrorNamingTheFile) {
+  const auto expect_error = [](const std::string& text, const std::string& fragment) {
+    try {
+      ParseDemoEpisodeJson(text, "x/meta.json");
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const InputError& error) {
+      const std::string message = error.what();
+      EXPECT_EQ(message.rfind("x/meta.json: ", 0), 0u) << message;
+      EXPECT_NE(message.find(fragment), std::string::npos) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+  };
+  expect_error("{", "not valid JSON");
+  nlohmann::json json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
+  json.erase("language");
+  expect_error(json.dump(), "'language'");
+  json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
+  json["keyframes"][0]["joint_positions"] = {1, 2};
+  expect_error(json.dump(), "needs 9 numbers");
+  json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
+  json["keyframes"][0]["observation"] = 7;
+  expect_error(json.dump(), "out of range");
+  json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
+  json["variant"] = "hard";
+  expect_error(json.dump(), "unknown variant 'hard'");
+  json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
+  json["observations"][0]["dir"] = "../../etc";
+  expect_error(json.dump(), "bad observation folder");
+}
+
+TEST(DatasetSummaryTest, CountsEveryAttemptOnce) {
+  DatasetSummary summary;
+  DemoEpisode episode = SyntheticEpisode();
+  summary.Set(episode);
+  episode.seed = 3;
+  episode.success = false;
+  summary.Set(episode);
+  summary.Set(episode);  // the same episode again
+  episode.variant = Variant::kCanonical;
+  summary.Set(episode);
+  const nlohmann::json json = nlohmann::json::parse(summary.ToJson());
+  EXPECT_EQ(json["attempts"], 3);
+  EXPECT_EQ(json["successes"], 1);
+  const auto& challenging = json["tasks"]["open_oven"]["challenging"];
+  EXPECT_EQ(challenging["attempts"], 2);
+  EXPECT_EQ(challenging["successes"], 1);
+  EXPECT_EQ(challenging["failed_seeds"], nlohmann::json::parse("[3]"));
+  EXPECT_EQ(json["tasks"]["open_oven"]["canonical"]["attempts"], 1);
+}
+
+// ------------------------------------------------------------------------------------------
+// Recording, reading, replaying.
+
+TEST(DatasetTest, RecordReadBackAndReplay) {
+  RegisterTestTasksOnce();
+  gos::testing::TempDir dir;
+  DemoOptions options = SmallOptions();
+  options.every = 200;
+  DemoRecorder recorder(dir.path(), options);
+  const RecordResult result = recorder.Record(kLift, Variant::kCanonical, 4);
+  EXPECT_FALSE(result.skipped);
+  const DemoEpisode& episode = result.episode;
+  EXPECT_TRUE(episode.success) << episode.reason;
+  EXPECT_EQ(episode.expert_failure, "");
+  EXPECT_EQ(episode.expert_actions, 4);
+  EXPECT_EQ(episode.dir, dir.path() / kLift / "canonical" / "episode_4");
+  EXPECT_FALSE(fs::exists(dir.path() / kLift / "canonical" / "episode_4.partial"));
+
+  // Waypoints: pre-grasp (stop), grasp closed (the close replaces the arrival stop), and the
+  // lift (the end). Possibly a stop at the grasp if the settle shows motion.
+  ASSERT_GE(episode.keyframes.size(), 3u);
+  ASSERT_LE(episode.keyframes.size(), 4u);
+  const DemoKeyframe& pre_grasp = episode.keyframes.front();
+  const DemoKeyframe& last = episode.keyframes.back();
+  EXPECT_TRUE(pre_grasp.gripper_open);
+  EXPECT_FALSE(pre_grasp.ignore_collisions);
+  EXPECT_FALSE(last.gripper_open);
+  EXPECT_TRUE(last.ignore_collisions);
+  EXPECT_EQ(last.step, episode.steps);
+  int closes = 0;
+  for (size_t k = 1; k < episode.keyframes.size(); ++k) {
+    closes += episode.keyframes[k - 1].gripper_open && !episode.keyframes[k].gripper_open;
+    EXPECT_GT(episode.keyframes[k].step, episode.keyframes[k - 1].step);
+  }
+  EXPECT_EQ(closes, 1);
+  // The pre-grasp is 12 cm above the cube, the lift 15 cm; TCP pointing down.
+  EXPECT_GT(pre_grasp.tcp_position.z() - kTableTopHeightM, 0.12);
+  EXPECT_GT(last.tcp_position.z() - kTableTopHeightM, 0.15);
+  EXPECT_NEAR(std::abs(pre_grasp.tcp_quaternion.toRotationMatrix()(2, 2)), 1.0, 0.02);
+  // Targets are the expert's; the arm stopped close to them.
+  EXPECT_LT((pre_grasp.reached_tcp_position - pre_grasp.tcp_position).norm(), 0.01);
+  EXPECT_LT(pre_grasp.reached_tcp_quaternion.angularDistance(pre_grasp.tcp_quaternion), 0.05);
+  EXPECT_GE(pre_grasp.tcp_quaternion.w(), 0.0);
+  EXPECT_NEAR(last.joint_positions[7], last.joint_positions[8], 1e-3);  // coupled fingers
+  EXPECT_LT(last.joint_positions[7], 0.03);                             // closed on the cube
+
+  // Observations: the start, each keyframe, every 200 steps; keyframes point at theirs.
+  ASSERT_GE(episode.observations.size(), 1 + episode.keyframes.size());
+  EXPECT_EQ(episode.observations[0].step, 0);
+  EXPECT_EQ(episode.observations[0].keyframe, -1);
+  int every_count = 0;
+  for (size_t o = 0; o < episode.observations.size(); ++o) {
+    const DemoObservationRef& ref = episode.observations[o];
+    if (ref.keyframe >= 0) {
+      EXPECT_EQ(episode.keyframes[ref.keyframe].observation, static_cast<int>(o));
+      EXPECT_EQ(episode.keyframes[ref.keyframe].step, ref.step);
+    } else if (o > 0) {
+      EXPECT_EQ(ref.step % 200, 0);
+      ++every_count;
+    }
+    EXPECT_TRUE(fs::is_directory(episode.dir / ref.dir)) << ref.dir;
+  }
+  EXPECT_GE(every_count, episode.steps / 200 - static_cast<int>(episode.keyframes.size()));
+
+  // Read back: the same content, and the images in `gos render` format.
+  DatasetReader reader(dir.path());
+  const EpisodeListing listing = reader.ListEpisodes(/*check_images=*/true);
+  ASSERT_TRUE(listing.errors.empty()) << listing.errors[0];
+  ASSERT_EQ(listing.episodes.size(), 1u);
+  EXPECT_TRUE(listing.episodes[0].SameContent(episode));
+  const DemoObservation observation =
+      DatasetReader::LoadObservation(listing.episodes[0], last.observation);
+  ASSERT_EQ(observation.cameras.size(), 6u);
+  ASSERT_EQ(observation.frames.size(), 6u);
+  EXPECT_EQ(observation.cameras[0].name, "front");
+  EXPECT_EQ(observation.cameras[5].name, "wrist");
+  EXPECT_EQ(observation.frames[0].width, kSizePx);
+  EXPECT_EQ(observation.frames[0].rgb.size(), static_cast<size_t>(kSizePx * kSizePx * 3));
+  bool has_goal = false, has_robot = false;
+  uint32_t cube_id = 0;
+  for (const SegmentInfo& segment : observation.segments) {
+    has_goal |= segment.role == "goal";
+    has_robot |= segment.role == "robot";
+    if (segment.name == "cube/body") cube_id = segment.id;
+  }
+  EXPECT_TRUE(has_goal && has_robot);
+  ASSERT_NE(cube_id, 0u);
+  int cube_pixels = 0;
+  float max_depth = 0;
+  for (const RgbdFrame& frame : observation.frames) {
+    for (uint32_t id : frame.part_id) cube_pixels += id == cube_id;
+    for (float d : frame.depth_m) max_depth = std::max(max_depth, d);
+  }
+  EXPECT_GT(cube_pixels, 0);
+  EXPECT_GT(max_depth, 0.5f);  // metres, not millimetres
+  EXPECT_LT(max_depth, 10.0f);
+
+  // A second Record of the same seed skips it.
+  const RecordResult again = recorder.Record(kLift, Variant::kCanonical, 4);
+  EXPECT_TRUE(again.skipped);
+  EXPECT_TRUE(again.episode.SameContent(episode));
+  // Another size into the same folder is refused.
+  DemoOptions other = options;
+  other.camera_size_px = 48;
+  try {
+    DemoRecorder(dir.path(), other).Record(kLift, Variant::kCanonical, 4);
+    ADD_FAILURE() << "no error for a different size";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("--size 32"), std::string::npos) << error.what();
+  }
+
+  // Replaying the recorded keyframes lifts the cube again.
+  const ReplayResult replay = ReplayEpisode(listing.episodes[0]);
+  EXPECT_TRUE(replay.check.success) << replay.check.reason << " " << replay.failure;
+  EXPECT_EQ(replay.actions_executed, static_cast<int>(episode.keyframes.size()));
+  EXPECT_GT(replay.steps, 0);
+}
+
+TEST(DatasetTest, AFailedExpertIsRecordedAndCounted) {
+  RegisterTestTasksOnce();
+  gos::testing::TempDir dir;
+  DemoRecorder recorder(dir.path(), SmallOptions());
+  const RecordResult result = recorder.Record(kUnreachable, Variant::kCanonical, 0);
+  EXPECT_FALSE(result.episode.success);
+  EXPECT_EQ(result.episode.expert_failure, "action 0: unreachable pose");
+  EXPECT_NE(result.episode.reason.find("needs > 5 cm"), std::string::npos);
+  // Nothing moved: the only keyframe-free episode has just the start observation.
+  EXPECT_EQ(result.episode.steps, 0);
+  EXPECT_TRUE(result.episode.keyframes.empty());
+  ASSERT_EQ(result.episode.observations.size(), 1u);
+  const EpisodeListing listing = DatasetReader(dir.path()).ListEpisodes();
+  ASSERT_EQ(listing.episodes.size(), 1u);
+  EXPECT_FALSE(listing.episodes[0].success);
+}
+
+TEST(DatasetTest, SameSeedSameBytesAndAKilledRunResumesToTheSameDataset) {
+  RegisterTestTasksOnce();
+  gos::testing::TempDir a;
+  gos::testing::TempDir b;
+
+  // Kill a writer in the middle of episode 1's observations, then again between its
+  // meta.json and the rename. The writer is this binary run afresh (see KillChildEnvironment):
+  // a plain fork would inherit this process's EGL state, which hangs Mesa.
+  for (const char* kill_at : {"observation", "meta"}) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      const int null_fd = ::open("/dev/null", O_WRONLY);
+      ::dup2(null_fd, STDOUT_FILENO);  // the child's gtest banner
+      ::setenv("GOS_TEST_KILL_DIR", b.path().c_str(), 1);
+      ::setenv("GOS_TEST_KILL_AT", kill_at, 1);
+      const char* argv[] = {"/proc/self/exe",
+                            "--gtest_filter=DatasetSummaryTest.CountsEveryAttemptOnce", nullptr};
+      ::execv("/proc/self/exe", const_cast<char* const*>(argv));
+      ::_exit(4);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << kill_at << " " << status;
+    const fs::path variant_dir = b.path() / kLift / "canonical";
+    EXPECT_TRUE(fs::exists(variant_dir / "episode_0" / "meta.json"));
+    EXPECT_FALSE(fs::exists(variant_dir / "episode_1"));
+    EXPECT_TRUE(fs::is_directory(variant_dir / "episode_1.partial"));
+    // The reader sees the finished episode only.
+    const EpisodeListing listing = DatasetReader(b.path()).ListEpisodes();
+    EXPECT_EQ(listing.episodes.size(), 1u);
+    EXPECT_TRUE(listing.errors.empty());
+  }
+  // Junk from some other crash in a partial folder of episode 2 too.
+  b.Write(std::string(kLift) + "/canonical/episode_2.partial/obs_0000/front_rgb.png", "junk");
+
+  // Rerun: episode 0 is skipped, 1 and 2 are (re)done.
+  {
+    DemoRecorder recorder(b.path(), SmallOptions());
+    EXPECT_TRUE(recorder.Record(kLift, Variant::kCanonical, 0).skipped);
+    EXPECT_FALSE(recorder.Record(kLift, Variant::kCanonical, 1).skipped);
+    EXPECT_FALSE(recorder.Record(kLift, Variant::kCanonical, 2).skipped);
+  }
+  // Uninterrupted, in another order and another process state.
+  {
+    DemoRecorder recorder(a.path(), SmallOptions());
+    for (uint64_t seed : {2, 1, 0}) recorder.Record(kLift, Variant::kCanonical, seed);
+  }
+  ExpectSameTree(a.path(), b.path());
+  // Seeds differ from each other.
+  EXPECT_NE(ReadFile(a.path() / kLift / "canonical/episode_0/meta.json"),
+            ReadFile(a.path() / kLift / "canonical/episode_1/meta.json"));
+}
+
+TEST(DatasetTest, ACorruptOrMissingFileNamesItsEpisodeWhileTheOthersLoad) {
+  RegisterTestTasksOnce();
+  gos::testing::TempDir dir;
+  DemoRecorder recorder(dir.path(), SmallOptions());
+  for (uint64_t seed = 0; seed < 4; ++seed) recorder.Record(kLift, Variant::kCanonical, seed);
+  const fs::path variant_dir = dir.path() / kLift / "canonical";
+  // 1: a truncated image; 2: a missing cameras.json; 3: meta.json that is not JSON.
+  const fs::path png = variant_dir / "episode_1" / "obs_0001" / "front_rgb.png";
+  const std::string bytes = ReadFile(png);
+  std::ofstream(png, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  fs::remove(variant_dir / "episode_2" / "obs_0000" / "cameras.json");
+  std::ofstream(variant_dir / "episode_3" / "meta.json", std::ios::trunc) << "{\"format\": ";
+  // And a folder that never got its meta.json.
+  fs::create_directories(variant_dir / "episode_9");
+
+  DatasetReader reader(dir.path());
+  const auto expect_errors = [&](const EpisodeListing& listing,
+                                 const std::vector<std::string>& expected) {
+    ASSERT_EQ(listing.errors.size(), expected.size());
+    for (size_t i = 0; i < expected.size(); ++i) {
+      EXPECT_EQ(listing.errors[i].rfind(expected[i], 0), 0u) << listing.errors[i];
+      EXPECT_EQ(listing.errors[i].find('\n'), std::string::npos);
+    }
+  };
+  // Shallow listing: files are there, images are not decoded.
+  EpisodeListing listing = reader.ListEpisodes();
+  ASSERT_EQ(listing.episodes.size(), 2u);
+  EXPECT_EQ(listing.episodes[0].seed, 0u);
+  EXPECT_EQ(listing.episodes[1].seed, 1u);
+  expect_errors(listing, {(variant_dir / "episode_2").string() + ": obs_0000/cameras.json: missing",
+                          (variant_dir / "episode_3").string() + ": meta.json: not valid JSON",
+                          (variant_dir / "episode_9").string() + ": meta.json: missing"});
+  // Loading the broken image names the episode and the file.
+  try {
+    DatasetReader::LoadObservation(listing.episodes[1], 1);
+    ADD_FAILURE() << "no error for a truncated PNG";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.rfind((variant_dir / "episode_1").string() + ": obs_0001/front_rgb.png: ", 0),
+              0u)
+        << message;
+  }
+  EXPECT_EQ(DatasetReader::LoadObservation(listing.episodes[1], 0).frames.size(), 6u);
+  // Deep listing finds the image too; episode 0 still loads.
+  listing = reader.ListEpisodes(/*check_images=*/true);
+  ASSERT_EQ(listing.episodes.size(), 1u);
+  EXPECT_EQ(listing.episodes[0].seed, 0u);
+  EXPECT_EQ(listing.errors.size(), 4u);
+  EXPECT_EQ(listing.errors[0].rfind((variant_dir / "episode_1").string() + ": ", 0), 0u);
+
+  // A rerun redoes the broken ones it can detect without decoding (2, 3) and keeps the rest.
+  EXPECT_TRUE(recorder.Record(kLift, Variant::kCanonical, 0).skipped);
+  EXPECT_FALSE(recorder.Record(kLift, Variant::kCanonical, 2).skipped);
+  EXPECT_FALSE(recorder.Record(kLift, Variant::kCanonical, 3).skipped);
+  EXPECT_EQ(reader.ListEpisodes().episodes.size(), 4u);
+
+  EXPECT_THROW(DatasetReader(dir.path() / "nope"), InputError);
+}
+
+TEST(DatasetTest, SummaryFileIsWrittenAtomically) {
+  gos::testing::TempDir dir;
+  DatasetSummary summary;
+  DemoEpisode episode = SyntheticEpisode();
+  summary.Set(episode);
+  WriteDatasetSummary(dir.path(), summary);
+  EXPECT_EQ(ReadFile(dir.path() / "summary.json"), summary.ToJson());
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename(), "summary.json");
+  }
+}
+
+}  // namespace
+}  // namespace gos
