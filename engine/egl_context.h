@@ -7,6 +7,8 @@
 
 namespace gos {
 
+// Note: with Mesa, a process forked after its parent created an EGL context hangs on its own
+// first EGL call. Fork worker processes before any GL exists (gos demos --jobs does).
 class EglContext {
  public:
   // Creates a context and makes it current on the calling thread. Tries, in order,

@@ -22,11 +22,11 @@ struct KeyframeAction {
 };
 
 struct MotionOptions {
-  double tcp_speed_mps = 0.3;           // along the straight line
-  double tcp_angular_speed_radps = 1.2; // the slower of the two sets the duration
-  int gripper_steps = 72;               // 0.3 s at 240 Hz for the fingers to move
-  int max_settle_steps = 120;           // wait at most 0.5 s for the arm to stop
-  double settle_arm_speed_radps = 0.05; // norm of the 7 joint speeds that counts as stopped
+  double tcp_speed_mps = 0.3;            // along the straight line
+  double tcp_angular_speed_radps = 1.2;  // the slower of the two sets the duration
+  int gripper_steps = 72;                // 0.3 s at 240 Hz for the fingers to move
+  int max_settle_steps = 120;            // wait at most 0.5 s for the arm to stop
+  double settle_arm_speed_radps = 0.05;  // norm of the 7 joint speeds that counts as stopped
   double reached_position_tolerance_m = 0.01;
   double reached_rotation_tolerance_rad = 0.05;
 };
@@ -43,8 +43,7 @@ class MotionExecutor {
  public:
   // `step` advances the simulation one physics step (the scene's step, which also runs the
   // grasp rule); `panda` must belong to the world that `step` advances.
-  MotionExecutor(PandaRobot* panda, std::function<void()> step,
-                 const MotionOptions& options = {});
+  MotionExecutor(PandaRobot* panda, std::function<void()> step, const MotionOptions& options = {});
 
   // Moves to the action's pose, then sets the gripper and waits. Returns failure
   // "unreachable pose" without moving when IK finds no solution for the goal.

@@ -132,6 +132,11 @@ Eigen::Isometry3d PandaRobot::X_WorldTcp() const { return X_WorldHand() * PandaX
 Eigen::Isometry3d PandaRobot::X_WorldBase() const { return world_->GetRootPose(body_); }
 
 void PandaRobot::AddGraspable(const GraspablePart& part) {
+  // The root of a fixed body cannot move: welding it would silently pin the hand.
+  if (part.link == 0 && world_->body_fixed_base(part.body)) {
+    throw std::invalid_argument("panda: the root link of fixed body '" +
+                                world_->body_name(part.body) + "' cannot be graspable");
+  }
   for (const GraspablePart& existing : graspables_) {
     if (existing == part) return;
   }

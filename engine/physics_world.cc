@@ -404,6 +404,8 @@ const RobotModel& PhysicsWorld::body_model(BodyId body) const {
 
 const std::string& PhysicsWorld::body_name(BodyId body) const { return impl_->GetBody(body).name; }
 
+bool PhysicsWorld::body_fixed_base(BodyId body) const { return impl_->GetBody(body).fixed_base; }
+
 BodyId PhysicsWorld::FindBody(const std::string& name) const {
   for (size_t i = 0; i < impl_->bodies.size(); ++i) {
     if (impl_->bodies[i].name == name) return static_cast<BodyId>(i);

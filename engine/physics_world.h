@@ -75,6 +75,7 @@ class PhysicsWorld {
   int num_bodies() const;
   const RobotModel& body_model(BodyId body) const;
   const std::string& body_name(BodyId body) const;
+  bool body_fixed_base(BodyId body) const;
   BodyId FindBody(const std::string& name) const;  // -1 when absent
 
   // Teleports the joints (q in RobotModel::movable_joints order) and zeroes velocities.

@@ -182,3 +182,29 @@ TEST(PhysicsWorldTest, NonFiniteTargetsAndPositionsAreRejected) {
 
 }  // namespace
 }  // namespace gos
+
+namespace gos {
+namespace {
+
+TEST(PhysicsWorldTest, RootOfAFixedBodyCannotBeGraspable) {
+  PhysicsWorld world;
+  PandaRobot robot(&world,
+                   std::make_shared<const RobotModel>(LoadUrdfFile(DefaultPandaUrdfPath())));
+  const auto model =
+      std::make_shared<const RobotModel>(ParseUrdfString(R"(<?xml version="1.0"?>
+<robot name="block"><link name="body"><inertial><mass value="0.1"/>
+  <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.0001" iyz="0" izz="0.0001"/></inertial></link></robot>)",
+                                                         "block.urdf", "/tmp", "/tmp"));
+  BodyOptions fixed;
+  fixed.name = "fixed_block";
+  const BodyId fixed_block = world.AddBody(model, fixed);
+  EXPECT_THROW(robot.AddGraspable({fixed_block, 0}), std::invalid_argument);
+  BodyOptions loose;
+  loose.name = "loose_block";
+  loose.fixed_base = false;
+  const BodyId loose_block = world.AddBody(model, loose);
+  EXPECT_NO_THROW(robot.AddGraspable({loose_block, 0}));
+}
+
+}  // namespace
+}  // namespace gos
