@@ -23,6 +23,7 @@
 #include "scenes/expert.h"
 #include "scenes/keyframes.h"
 #include "scenes/task_scene.h"
+#include "tests/support/files.h"
 #include "tests/support/temp_dir.h"
 
 namespace gos {
@@ -108,36 +109,8 @@ DemoOptions SmallOptions() {
   return options;
 }
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream stream(path, std::ios::binary);
-  std::ostringstream text;
-  text << stream.rdbuf();
-  return text.str();
-}
-
-// Relative path -> bytes of every file under `root`.
-std::map<std::string, std::string> ReadTree(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file()) {
-      files[fs::relative(entry.path(), root).string()] = ReadFile(entry.path());
-    }
-  }
-  return files;
-}
-
-void ExpectSameTree(const fs::path& a, const fs::path& b) {
-  const auto tree_a = ReadTree(a);
-  const auto tree_b = ReadTree(b);
-  ASSERT_FALSE(tree_a.empty());
-  std::vector<std::string> names_a, names_b;
-  for (const auto& [name, bytes] : tree_a) names_a.push_back(name);
-  for (const auto& [name, bytes] : tree_b) names_b.push_back(name);
-  ASSERT_EQ(names_a, names_b);
-  for (const auto& [name, bytes] : tree_a) {
-    EXPECT_TRUE(bytes == tree_b.at(name)) << name << " differs";
-  }
-}
+using gos::testing::ExpectSameTree;
+using gos::testing::ReadFile;
 
 // In a child started by the kill test (GOS_TEST_KILL_DIR set): records seeds 0 and 1 and
 // kills itself at GOS_TEST_KILL_AT ("observation": the second of seed 1; "meta": seed 1's

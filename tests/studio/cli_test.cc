@@ -1,7 +1,5 @@
 // Runs the `gos` binary as a user would and checks outputs, messages and exit codes.
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,46 +9,18 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/image_io.h"
+#include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
 
 namespace gos {
 namespace {
 
-struct RunResult {
-  int exit_code = -1;
-  std::string stdout_text;
-  std::string stderr_text;
-};
+using gos::testing::ExpectOneLineError;
+using gos::testing::RunResult;
 
-// Runs `gos ARGS` with an optional environment prefix, capturing both streams.
+// Runs `gos ARGS` with an optional environment prefix.
 RunResult RunGos(const std::string& args, const std::string& env = "") {
-  gos::testing::TempDir dir;
-  const std::string err_file = (dir.path() / "stderr.txt").string();
-  const std::string command = env + " " + GOS_BINARY + " " + args + " 2>" + err_file;
-  RunResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.stdout_text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_file);
-  result.stderr_text.assign(std::istreambuf_iterator<char>(err), {});
-  return result;
-}
-
-int CountLines(const std::string& text) {
-  int lines = 0;
-  for (char c : text) lines += (c == '\n');
-  return lines;
-}
-
-void ExpectOneLineError(const RunResult& result, const std::string& fragment) {
-  EXPECT_NE(result.exit_code, 0);
-  EXPECT_EQ(CountLines(result.stderr_text), 1) << result.stderr_text;
-  EXPECT_NE(result.stderr_text.find(fragment), std::string::npos) << result.stderr_text;
+  return gos::testing::RunCommand(env + " " + GOS_BINARY + " " + args);
 }
 
 TEST(CliTest, UnknownVerbsAndFlagsAreOneLineErrors) {

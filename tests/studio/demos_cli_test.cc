@@ -1,8 +1,6 @@
 // `gos demos`, `gos replay` and `gos render --task`, run as a user would: outputs, messages,
 // exit codes, worker processes, resuming.
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/files.h"
+#include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
 
 namespace gos {
@@ -20,69 +20,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string stdout_text;
-  std::string stderr_text;
-};
+using gos::testing::CountLines;
+using gos::testing::ExpectOneLineError;
+using gos::testing::ExpectSameTree;
+using gos::testing::ReadFile;
+using gos::testing::RunResult;
 
-// Runs `gos ARGS` with an optional environment prefix, capturing both streams.
+// Runs `gos ARGS` with an optional environment prefix.
 RunResult RunGos(const std::string& args, const std::string& env = "") {
-  gos::testing::TempDir dir;
-  const std::string err_file = (dir.path() / "stderr.txt").string();
-  const std::string command = env + " " + GOS_BINARY + " " + args + " 2>" + err_file;
-  RunResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.stdout_text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_file);
-  result.stderr_text.assign(std::istreambuf_iterator<char>(err), {});
-  return result;
-}
-
-int CountLines(const std::string& text) {
-  int lines = 0;
-  for (char c : text) lines += (c == '\n');
-  return lines;
-}
-
-void ExpectOneLineError(const RunResult& result, const std::string& fragment) {
-  EXPECT_NE(result.exit_code, 0);
-  EXPECT_EQ(CountLines(result.stderr_text), 1) << result.stderr_text;
-  EXPECT_NE(result.stderr_text.find(fragment), std::string::npos) << result.stderr_text;
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream stream(path, std::ios::binary);
-  std::ostringstream text;
-  text << stream.rdbuf();
-  return text.str();
-}
-
-std::map<std::string, std::string> ReadTree(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file()) {
-      files[fs::relative(entry.path(), root).string()] = ReadFile(entry.path());
-    }
-  }
-  return files;
-}
-
-void ExpectSameTree(const fs::path& a, const fs::path& b) {
-  const auto tree_a = ReadTree(a);
-  const auto tree_b = ReadTree(b);
-  ASSERT_FALSE(tree_a.empty());
-  ASSERT_EQ(tree_a.size(), tree_b.size());
-  for (const auto& [name, bytes] : tree_a) {
-    ASSERT_TRUE(tree_b.count(name)) << name;
-    EXPECT_TRUE(bytes == tree_b.at(name)) << name << " differs";
-  }
+  return gos::testing::RunCommand(env + " " + GOS_BINARY + " " + args);
 }
 
 TEST(DemosCliTest, BadInputIsAOneLineError) {
