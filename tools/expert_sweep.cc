@@ -28,10 +28,12 @@ int main(int argc, char** argv) {
     }
     for (const std::string& task : tasks) {
       int successes = 0;
+      int with_constraints = 0;  // scenes that got at least one constraint object
       std::map<std::string, int> failures;
       const auto start = std::chrono::steady_clock::now();
       for (int i = 0; i < seeds; ++i) {
         gos::TaskScene scene = gos::MakeTaskScene(task, variant, first + i);
+        with_constraints += scene.episode.constraint_bodies.empty() ? 0 : 1;
         const gos::ExpertRun run = gos::RunExpert(scene);
         if (run.check.success) {
           ++successes;
@@ -43,9 +45,11 @@ int main(int argc, char** argv) {
       }
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::printf("%s %s: %d/%d successes (%.1f%%), %.2f s per episode\n", task.c_str(),
-                  gos::VariantName(variant), successes, seeds, 100.0 * successes / seeds,
-                  seconds / seeds);
+      std::printf(
+          "%s %s: %d/%d successes (%.1f%%), %.2f s per episode, %d/%d scenes with constraint "
+          "objects\n",
+          task.c_str(), gos::VariantName(variant), successes, seeds, 100.0 * successes / seeds,
+          seconds / seeds, with_constraints, seeds);
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "expert_sweep: %s\n", error.what());
