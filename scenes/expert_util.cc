@@ -24,14 +24,22 @@ bool PathHits(const std::vector<Eigen::Vector3d>& points, const std::vector<Worl
 }
 
 KeyframeAction Waypoint(const Eigen::Vector3d& p_W, const Eigen::Matrix3d& R_W, bool gripper_open) {
-  KeyframeAction action;
-  action.X_WorldTcp.linear() = R_W;
-  action.X_WorldTcp.translation() = p_W;
-  action.gripper_open = gripper_open;
-  return action;
+  Eigen::Isometry3d X_WorldTcp = Eigen::Isometry3d::Identity();
+  X_WorldTcp.linear() = R_W;
+  X_WorldTcp.translation() = p_W;
+  return MakeKeyframeAction(X_WorldTcp, gripper_open, false);
 }
 
 }  // namespace
+
+KeyframeAction MakeKeyframeAction(const Eigen::Isometry3d& X_WorldTcp, bool gripper_open,
+                                  bool ignore_collisions) {
+  KeyframeAction action;
+  action.X_WorldTcp = X_WorldTcp;
+  action.gripper_open = gripper_open;
+  action.ignore_collisions = ignore_collisions;
+  return action;
+}
 
 Eigen::Isometry3d TcpPose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& approach_W,
                           const Eigen::Vector3d& fingers_W) {

@@ -10,6 +10,10 @@
 
 namespace gos {
 
+// An action: go to X_WorldTcp, then set the gripper.
+KeyframeAction MakeKeyframeAction(const Eigen::Isometry3d& X_WorldTcp, bool gripper_open,
+                                  bool ignore_collisions = false);
+
 // A TCP pose at p_W with the gripper's approach axis (TCP z) along approach_W and the finger
 // axis (TCP y) as close as possible to fingers_W.
 Eigen::Isometry3d TcpPose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& approach_W,

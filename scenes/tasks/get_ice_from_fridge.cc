@@ -470,13 +470,7 @@ class GetIceFromFridgeTask : public TaskSpec {
                                          const std::vector<WorldBox>& obstacles) const override {
     const FridgePlan plan =
         MakePlan(DispenserPose(scene, episode), scene.world().GetRootPose(Cup(episode)));
-    const auto action = [](const Isometry3d& X_WTcp, bool open, bool ignore_collisions) {
-      KeyframeAction a;
-      a.X_WorldTcp = X_WTcp;
-      a.gripper_open = open;
-      a.ignore_collisions = ignore_collisions;
-      return a;
-    };
+    const auto action = MakeKeyframeAction;
     return {
         action(plan.X_WPreGrasp, true, false),
         action(plan.X_WGrasp, false, false),  // close on the handle

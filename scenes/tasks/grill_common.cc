@@ -38,15 +38,6 @@ Eigen::Isometry3d Translated(const Eigen::Isometry3d& X, const Eigen::Vector3d& 
   return result;
 }
 
-KeyframeAction Action(const Eigen::Isometry3d& X_WorldTcp, bool gripper_open,
-                      bool ignore_collisions) {
-  KeyframeAction action;
-  action.X_WorldTcp = X_WorldTcp;
-  action.gripper_open = gripper_open;
-  action.ignore_collisions = ignore_collisions;
-  return action;
-}
-
 // The grip on the bar, tilted by `tilt` about the bar (handle y): at 0 the gripper points into
 // the lid's face (approach -x) with the fingers across the bar along z; at pi/2 it approaches
 // along +z. The TCP is shifted along the finger axis away from the lid so that the pad between
@@ -119,17 +110,18 @@ std::vector<KeyframeAction> StrokeKeyframes(const GrillKinematics& kinematics, d
   std::vector<KeyframeAction> plan;
   const Eigen::Isometry3d X_grasp = tcp_at(start_angle);
   const Eigen::Vector3d approach_W = X_grasp.linear().col(2);
-  plan.push_back(Action(Translated(X_grasp, -kPregraspBackoffM * approach_W), true, false));
-  plan.push_back(Action(X_grasp, /*gripper_open=*/false, false));
+  plan.push_back(
+      MakeKeyframeAction(Translated(X_grasp, -kPregraspBackoffM * approach_W), true, false));
+  plan.push_back(MakeKeyframeAction(X_grasp, /*gripper_open=*/false, false));
   const double sweep = target_angle - start_angle;
   const int steps = std::max(2, static_cast<int>(std::ceil(std::abs(sweep) / kArcStepRad)));
   for (int k = 1; k <= steps; ++k) {
-    plan.push_back(Action(tcp_at(start_angle + sweep * k / steps), false, true));
+    plan.push_back(MakeKeyframeAction(tcp_at(start_angle + sweep * k / steps), false, true));
   }
   const Eigen::Isometry3d X_last = plan.back().X_WorldTcp;
-  plan.push_back(Action(X_last, /*gripper_open=*/true, true));
-  plan.push_back(
-      Action(Translated(X_last, -kPregraspBackoffM * X_last.linear().col(2)), true, false));
+  plan.push_back(MakeKeyframeAction(X_last, /*gripper_open=*/true, true));
+  plan.push_back(MakeKeyframeAction(Translated(X_last, -kPregraspBackoffM * X_last.linear().col(2)),
+                                    true, false));
   return plan;
 }
 

@@ -42,21 +42,6 @@ constexpr double kPreGraspM = 0.09;  // above the bar (along the door) before de
 constexpr double kRetreatM = 0.10;   // back along the door's up direction after release
 constexpr double kLiftM = 0.08;      // then straight up
 
-std::string Format(const char* format, double a, double b = 0) {
-  char buffer[160];
-  std::snprintf(buffer, sizeof(buffer), format, a, b);
-  return buffer;
-}
-
-KeyframeAction Action(const Eigen::Isometry3d& X_WorldTcp, bool gripper_open,
-                      bool ignore_collisions) {
-  KeyframeAction action;
-  action.X_WorldTcp = X_WorldTcp;
-  action.gripper_open = gripper_open;
-  action.ignore_collisions = ignore_collisions;
-  return action;
-}
-
 class OpenOvenTask : public TaskSpec {
  public:
   std::string name() const override { return "open_oven"; }
@@ -103,18 +88,19 @@ class OpenOvenTask : public TaskSpec {
     const double angle = oven::JointPosition(scene.world(), episode.task_body, oven::kDoorJoint);
     SuccessCheck check;
     if (angle < kOpenThresholdRad) {
-      check.reason = Format("door at %.2f rad, needs >= %.2f", angle, kOpenThresholdRad);
+      check.reason =
+          oven::FormatReason("door at %.2f rad, needs >= %.2f", angle, kOpenThresholdRad);
       return check;
     }
     const std::string grasped = oven::GraspedPartName(scene);
     if (!grasped.empty()) {
-      check.reason =
-          Format("door open (%.2f rad) but ", angle) + "the gripper still holds " + grasped;
+      check.reason = oven::FormatReason("door open (%.2f rad) but ", angle) +
+                     "the gripper still holds " + grasped;
       return check;
     }
     check.success = true;
-    check.reason =
-        Format("door opened to %.2f rad (needs >= %.2f), gripper free", angle, kOpenThresholdRad);
+    check.reason = oven::FormatReason("door opened to %.2f rad (needs >= %.2f), gripper free",
+                                      angle, kOpenThresholdRad);
     return check;
   }
 
@@ -123,17 +109,19 @@ class OpenOvenTask : public TaskSpec {
     const std::vector<Eigen::Isometry3d> path = Path(scene, episode, GraspInDoor(scene, episode));
     std::vector<KeyframeAction> plan;
     for (const Eigen::Isometry3d& X_WorldTcp : oven::ViaPoses(scene.panda(), path[0])) {
-      plan.push_back(Action(X_WorldTcp, true, false));  // where a direct move would flip the arm
+      plan.push_back(
+          MakeKeyframeAction(X_WorldTcp, true, false));  // where a direct move would flip the arm
     }
-    plan.push_back(Action(path[0], true, false));  // pre-grasp, above the bar
-    plan.push_back(Action(path[1], true, false));  // down onto the bar
-    plan.push_back(Action(path[1], false, true));  // close
-    for (int k = 1; k <= kPullWaypoints; ++k) {    // along the door's arc
-      plan.push_back(Action(path[1 + k], false, true));
+    plan.push_back(MakeKeyframeAction(path[0], true, false));  // pre-grasp, above the bar
+    plan.push_back(MakeKeyframeAction(path[1], true, false));  // down onto the bar
+    plan.push_back(MakeKeyframeAction(path[1], false, true));  // close
+    for (int k = 1; k <= kPullWaypoints; ++k) {                // along the door's arc
+      plan.push_back(MakeKeyframeAction(path[1 + k], false, true));
     }
-    plan.push_back(Action(path[1 + kPullWaypoints], true, true));   // release
-    plan.push_back(Action(path[2 + kPullWaypoints], true, false));  // off the bar, along the door
-    plan.push_back(Action(path[3 + kPullWaypoints], true, false));  // up
+    plan.push_back(MakeKeyframeAction(path[1 + kPullWaypoints], true, true));  // release
+    plan.push_back(
+        MakeKeyframeAction(path[2 + kPullWaypoints], true, false));  // off the bar, along the door
+    plan.push_back(MakeKeyframeAction(path[3 + kPullWaypoints], true, false));  // up
     return plan;
   }
 

@@ -1,10 +1,18 @@
 #include "scenes/tasks/oven_common.h"
 
+#include <cstdio>
+
 #include <algorithm>
 
 #include "engine/error.h"
 
 namespace gos::oven {
+
+std::string FormatReason(const char* format, double a, double b) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof(buffer), format, a, b);
+  return buffer;
+}
 
 namespace {
 

@@ -16,6 +16,9 @@
 
 namespace gos::oven {
 
+// printf-style text of a check's reason with up to two numbers.
+std::string FormatReason(const char* format, double a, double b = 0);
+
 inline constexpr char kObjectName[] = "oven";
 inline constexpr char kUrdf[] = "tasks/oven/oven.urdf";
 inline constexpr char kDoorJoint[] = "door_hinge";    // 0 = closed, > 0 opens outward and down

@@ -36,21 +36,6 @@ constexpr double kGraspDepthM = 0.009;  // TCP this far inside the knob's front 
 constexpr double kPreGraspM = 0.07;     // in front of the grasp, along the knob axis
 constexpr double kLiftM = 0.05;         // up after backing off
 
-std::string Format(const char* format, double a, double b = 0) {
-  char buffer[160];
-  std::snprintf(buffer, sizeof(buffer), format, a, b);
-  return buffer;
-}
-
-KeyframeAction Action(const Eigen::Isometry3d& X_WorldTcp, bool gripper_open,
-                      bool ignore_collisions) {
-  KeyframeAction action;
-  action.X_WorldTcp = X_WorldTcp;
-  action.gripper_open = gripper_open;
-  action.ignore_collisions = ignore_collisions;
-  return action;
-}
-
 // The grasp in the knob frame at the knob's current angle (x into the panel, z up at q = 0):
 // approach into the panel, finger line `alpha` anti-clockwise from vertical (seen from the
 // front), `flip` picks which finger is on which side (the hand's two orientations).
@@ -106,10 +91,11 @@ class TurnOvenOnTask : public TaskSpec {
                           episode.StartValue("knob_angle");
     SuccessCheck check;
     check.success = turned >= kTurnThresholdRad;
-    check.reason = check.success ? Format("knob_0 turned %.2f rad anti-clockwise (needs >= %.2f)",
-                                          turned, kTurnThresholdRad)
-                                 : Format("knob_0 turned %.2f rad anti-clockwise, needs >= %.2f",
-                                          turned, kTurnThresholdRad);
+    check.reason = check.success
+                       ? oven::FormatReason("knob_0 turned %.2f rad anti-clockwise (needs >= %.2f)",
+                                            turned, kTurnThresholdRad)
+                       : oven::FormatReason("knob_0 turned %.2f rad anti-clockwise, needs >= %.2f",
+                                            turned, kTurnThresholdRad);
     return check;
   }
 
@@ -127,20 +113,23 @@ class TurnOvenOnTask : public TaskSpec {
     std::vector<KeyframeAction> plan;
     for (const Eigen::Isometry3d& X_WorldTcp :
          oven::ViaPoses(scene.panda(), knob(start) * X_KnobTcpPre)) {
-      plan.push_back(Action(X_WorldTcp, true, false));  // where a direct move would flip the arm
-    }
-    plan.push_back(Action(knob(start) * X_KnobTcpPre, true, false));  // in front, on the axis
-    plan.push_back(Action(knob(start) * X_KnobTcp, true, false));     // onto the knob
-    plan.push_back(Action(knob(start) * X_KnobTcp, false, true));     // close
-    for (int k = 1; k <= kTurnWaypoints; ++k) {                       // turn about the axis
       plan.push_back(
-          Action(knob(start + kTurnByRad * k / kTurnWaypoints) * X_KnobTcp, false, true));
+          MakeKeyframeAction(X_WorldTcp, true, false));  // where a direct move would flip the arm
+    }
+    plan.push_back(
+        MakeKeyframeAction(knob(start) * X_KnobTcpPre, true, false));  // in front, on the axis
+    plan.push_back(MakeKeyframeAction(knob(start) * X_KnobTcp, true, false));  // onto the knob
+    plan.push_back(MakeKeyframeAction(knob(start) * X_KnobTcp, false, true));  // close
+    for (int k = 1; k <= kTurnWaypoints; ++k) {  // turn about the axis
+      plan.push_back(MakeKeyframeAction(knob(start + kTurnByRad * k / kTurnWaypoints) * X_KnobTcp,
+                                        false, true));
     }
     const double end = start + kTurnByRad;
-    plan.push_back(Action(knob(end) * X_KnobTcp, true, true));  // release
+    plan.push_back(MakeKeyframeAction(knob(end) * X_KnobTcp, true, true));  // release
     const Eigen::Isometry3d X_WorldTcpBack = knob(end) * X_KnobTcpPre;
-    plan.push_back(Action(X_WorldTcpBack, true, false));  // back off along the axis
-    plan.push_back(Action(Eigen::Translation3d(0, 0, kLiftM) * X_WorldTcpBack, true, false));
+    plan.push_back(MakeKeyframeAction(X_WorldTcpBack, true, false));  // back off along the axis
+    plan.push_back(
+        MakeKeyframeAction(Eigen::Translation3d(0, 0, kLiftM) * X_WorldTcpBack, true, false));
     return plan;
   }
 
