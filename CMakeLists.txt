@@ -31,6 +31,10 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# The policy: LibTorch (CPU) and OpenCV. Found here, since imported targets are per folder and
+# everything that links gos_policy needs torch's.
+find_package(Torch REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc ximgproc)
 
 # Warnings for our own targets only.
 add_library(gos_warnings INTERFACE)

@@ -12,6 +12,8 @@ packages=(
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   # images, JSON, command line, tests
   libpng-dev nlohmann-json3-dev libcli11-dev libgtest-dev
+  # the policy: LibTorch (CPU) with OpenBLAS (without it LibTorch is ~10x slower), OpenCV
+  libtorch-dev libopenblas0-pthread libopencv-dev libopencv-contrib-dev
 )
 
 missing=()

@@ -28,6 +28,7 @@ endfunction()
 
 gos_add_test_folder(engine gos_engine)
 gos_add_test_folder(scenes gos_scenes)
+gos_add_test_folder(policy gos_policy)
 gos_add_test_folder(studio gos_studio)
 
 # The CLI tests run the real `gos` binary.

@@ -1,0 +1,181 @@
+#include "policy/model_config.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "engine/error.h"
+
+namespace gos {
+
+namespace {
+
+struct VariantName {
+  ModelVariant variant;
+  const char* name;
+};
+constexpr VariantName kVariantNames[] = {
+    {ModelVariant::kDefault, "default"}, {ModelVariant::kClip, "clip"},
+    {ModelVariant::kVlm, "vlm"},         {ModelVariant::kSam, "sam"},
+    {ModelVariant::kMerge, "merge"},     {ModelVariant::kPrune, "prune"},
+    {ModelVariant::kGos, "gos"}};
+
+constexpr char kGosSchedule[] = "B10,C8,B6,C5,A5,B4,A4";
+
+}  // namespace
+
+const char* ModelVariantName(ModelVariant variant) {
+  for (const VariantName& entry : kVariantNames) {
+    if (entry.variant == variant) return entry.name;
+  }
+  return "?";
+}
+
+ModelVariant ParseModelVariant(const std::string& name) {
+  for (const VariantName& entry : kVariantNames) {
+    if (name == entry.name) return entry.variant;
+  }
+  throw InputError("unknown model '" + name +
+                   "' (known: default, clip, vlm, sam, merge, prune, gos)");
+}
+
+bool UsesSegments(ModelVariant variant) {
+  return variant != ModelVariant::kDefault && variant != ModelVariant::kClip;
+}
+
+const char* BlockKindName(BlockKind kind) {
+  switch (kind) {
+    case BlockKind::kPlain:
+      return "plain";
+    case BlockKind::kMerge:
+      return "merge";
+    case BlockKind::kPrune:
+      return "prune";
+  }
+  return "?";
+}
+
+std::vector<BlockSpec> ParseBlockSchedule(const std::string& text) {
+  const auto fail = [&](const std::string& problem) {
+    return InputError("block schedule '" + text + "': " + problem);
+  };
+  std::vector<BlockSpec> blocks;
+  int count_before = -1;  // unknown until the first counted block
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    start = comma + 1;
+    if (item.empty()) throw fail("empty block");
+    BlockSpec block;
+    switch (item[0]) {
+      case 'A':
+        block.kind = BlockKind::kPlain;
+        break;
+      case 'B':
+        block.kind = BlockKind::kMerge;
+        break;
+      case 'C':
+        block.kind = BlockKind::kPrune;
+        break;
+      default:
+        throw fail("unknown block '" + item + "' (A plain, B merge, C prune)");
+    }
+    const std::string digits = item.substr(1);
+    if (!std::all_of(digits.begin(), digits.end(),
+                     [](unsigned char c) { return std::isdigit(c); }) ||
+        digits.size() > 4) {
+      throw fail("bad token count in '" + item + "'");
+    }
+    if (digits.empty()) {
+      if (block.kind != BlockKind::kPlain) throw fail("'" + item + "' needs a token count");
+    } else {
+      block.tokens_after = std::stoi(digits);
+      if (block.tokens_after <= 0) throw fail("token count in '" + item + "' must be positive");
+      if (count_before >= 0) {
+        if (block.kind == BlockKind::kPlain && block.tokens_after != count_before) {
+          throw fail("plain block '" + item + "' cannot change the count " +
+                     std::to_string(count_before));
+        }
+        if (block.kind != BlockKind::kPlain && block.tokens_after >= count_before) {
+          throw fail("'" + item + "' does not reduce the count " + std::to_string(count_before));
+        }
+      }
+      count_before = block.tokens_after;
+    }
+    blocks.push_back(block);
+    if (comma == text.size()) break;
+  }
+  return blocks;
+}
+
+std::string BlockScheduleString(const std::vector<BlockSpec>& blocks) {
+  std::string text;
+  for (const BlockSpec& block : blocks) {
+    if (!text.empty()) text += ',';
+    text += block.kind == BlockKind::kPlain ? 'A' : block.kind == BlockKind::kMerge ? 'B' : 'C';
+    if (block.tokens_after > 0) text += std::to_string(block.tokens_after);
+  }
+  return text;
+}
+
+std::vector<int> TokenCountsAfterBlocks(const std::vector<BlockSpec>& blocks, int tokens_in) {
+  std::vector<int> counts;
+  int count = tokens_in;
+  for (const BlockSpec& block : blocks) {
+    if (block.kind != BlockKind::kPlain && block.tokens_after > 0) {
+      count = std::max(1, std::min(count, block.tokens_after));
+    }
+    counts.push_back(count);
+  }
+  return counts;
+}
+
+std::string DefaultBlockSchedule(ModelVariant variant) {
+  std::string schedule = kGosSchedule;
+  switch (variant) {
+    case ModelVariant::kGos:
+      return schedule;
+    case ModelVariant::kMerge:
+      std::replace(schedule.begin(), schedule.end(), 'C', 'B');
+      return schedule;
+    case ModelVariant::kPrune:
+      std::replace(schedule.begin(), schedule.end(), 'B', 'C');
+      return schedule;
+    default:
+      return "A,A,A,A,A,A,A";
+  }
+}
+
+ModelConfig SmallConfig() {
+  ModelConfig config;  // the defaults in model_config.h are the small config
+  config.name = "small";
+  return config;
+}
+
+ModelConfig PaperConfig() {
+  ModelConfig config;
+  config.name = "paper";
+  config.image_size_px = 192;
+  config.dim = 256;
+  config.heads = 8;
+  config.mlp_ratio = 4;
+  config.mask_crop_px = 64;
+  config.mask_patch_px = 8;
+  config.mask_encoder_layers = 2;
+  config.per_view_layers = 2;
+  config.cross_view_layers = 2;
+  config.layers_per_block = 1;
+  config.grid_patch_px = 16;
+  config.heatmap_size_px = 96;
+  config.workspace_grid = 64;
+  config.text_dim = 256;
+  return config;
+}
+
+ModelConfig ParseModelConfig(const std::string& name) {
+  if (name == "small") return SmallConfig();
+  if (name == "paper") return PaperConfig();
+  throw InputError("unknown config '" + name + "' (known: small, paper)");
+}
+
+}  // namespace gos

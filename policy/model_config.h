@@ -1,0 +1,83 @@
+// What a policy network is, without LibTorch: the seven model variants of the paper's Table 1,
+// the block schedule of the object encoder, and the two configs (`small`, `paper`). The
+// network (policy/network.h), the FLOP counter (policy/flops.h) and the trace all read this.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gos {
+
+// The paper's Table 1 rows (DESIGN.md, "Model variants").
+enum class ModelVariant { kDefault, kClip, kVlm, kSam, kMerge, kPrune, kGos };
+
+inline constexpr ModelVariant kAllModelVariants[] = {
+    ModelVariant::kDefault, ModelVariant::kClip,  ModelVariant::kVlm, ModelVariant::kSam,
+    ModelVariant::kMerge,   ModelVariant::kPrune, ModelVariant::kGos};
+
+const char* ModelVariantName(ModelVariant variant);  // "default", "clip", ...
+// Throws InputError("unknown model '...' (known: default, clip, vlm, sam, merge, prune, gos)").
+ModelVariant ParseModelVariant(const std::string& name);
+
+// True for the variants whose tokens are segments (vlm, sam, merge, prune, gos); default and
+// clip use a regular grid of image patches.
+bool UsesSegments(ModelVariant variant);
+
+// One block of the object encoder: A plain, B merge, C prune.
+enum class BlockKind { kPlain, kMerge, kPrune };
+const char* BlockKindName(BlockKind kind);  // "plain", "merge", "prune"
+
+struct BlockSpec {
+  BlockKind kind = BlockKind::kPlain;
+  // Object tokens per view after the block (the goal token not counted); -1 = unchanged
+  // (a plain block written without a count, "A").
+  int tokens_after = -1;
+  bool operator==(const BlockSpec&) const = default;
+};
+
+// Parses "B10,C8,B6,C5,A5,B4,A4". A plain block's count may be left out ("A") and must equal
+// the count before it when given. Throws InputError("block schedule '...': <problem>") for an
+// unknown letter, a missing or non-positive count, or a merge/prune that does not reduce.
+std::vector<BlockSpec> ParseBlockSchedule(const std::string& text);
+std::string BlockScheduleString(const std::vector<BlockSpec>& blocks);
+
+// Tokens per view after each block, starting from `tokens_in` (e.g. 20 -> 10 -> 8 ...). When a
+// view has fewer tokens than a block asks for, the block keeps what there is (a merge or prune
+// never goes below 1 token and never increases the count).
+std::vector<int> TokenCountsAfterBlocks(const std::vector<BlockSpec>& blocks, int tokens_in);
+
+// The schedule a variant runs with: gos "B10,C8,B6,C5,A5,B4,A4"; merge the same with every C
+// a B; prune with every B a C; default, clip, vlm and sam seven plain blocks.
+std::string DefaultBlockSchedule(ModelVariant variant);
+
+// Sizes of one network. `small` trains on two CPU cores; `paper` is 192 px, D = 256, with the
+// public GoS code's depths.
+struct ModelConfig {
+  std::string name;        // "small" | "paper"
+  int image_size_px = 96;  // each view is resized to this (square) before encoding
+  int dim = 64;            // token width D
+  int heads = 4;
+  int mlp_ratio = 2;            // MLP hidden = mlp_ratio * dim
+  int num_views = 6;            // front, back, left, right, overhead, wrist (kCameraNames)
+  int max_segments = 20;        // per view
+  int mask_crop_px = 32;        // each segment's bounding-box crop is resized to this
+  int mask_patch_px = 8;        // patch size inside the mask encoder
+  int mask_encoder_layers = 1;  // transformer layers within one mask's patches
+  int per_view_layers = 1;      // across the masks of a view
+  int cross_view_layers = 1;    // across all views' tokens
+  int layers_per_block = 1;     // transformer layers in each object-encoder block
+  int grid_patch_px = 16;       // default/clip: image patches of this size are the tokens
+  int heatmap_size_px = 48;     // per-view heatmap resolution (square)
+  int workspace_grid = 32;      // cells per axis of the 3D grid over the workspace
+  int rotation_bins = 72;       // per Euler angle (5 deg each)
+  int proprio_dim = 9;          // 7 arm joints + 2 finger positions
+  int text_dim = 64;            // width of the learned text encoder
+  int max_text_tokens = 16;     // words of a language goal (longer ones are cut)
+};
+
+ModelConfig SmallConfig();
+ModelConfig PaperConfig();
+// Throws InputError("unknown config '...' (known: small, paper)").
+ModelConfig ParseModelConfig(const std::string& name);
+
+}  // namespace gos

@@ -1,0 +1,58 @@
+#include "policy/model_config.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/error.h"
+
+namespace gos {
+namespace {
+
+TEST(ModelConfigTest, GosScheduleGivesThePapersTokenCounts) {
+  const std::vector<BlockSpec> blocks =
+      ParseBlockSchedule(DefaultBlockSchedule(ModelVariant::kGos));
+  ASSERT_EQ(blocks.size(), 7u);
+  EXPECT_EQ(TokenCountsAfterBlocks(blocks, 20), (std::vector<int>{10, 8, 6, 5, 5, 4, 4}));
+  // A view with fewer segments keeps what it has and still ends at most at 4.
+  EXPECT_EQ(TokenCountsAfterBlocks(blocks, 7), (std::vector<int>{7, 7, 6, 5, 5, 4, 4}));
+  EXPECT_EQ(TokenCountsAfterBlocks(blocks, 1), (std::vector<int>{1, 1, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(BlockScheduleString(blocks), "B10,C8,B6,C5,A5,B4,A4");
+}
+
+TEST(ModelConfigTest, MergeAndPruneOnlyReachTheSameEndCount) {
+  for (const ModelVariant variant : {ModelVariant::kMerge, ModelVariant::kPrune}) {
+    const std::vector<BlockSpec> blocks = ParseBlockSchedule(DefaultBlockSchedule(variant));
+    EXPECT_EQ(TokenCountsAfterBlocks(blocks, 20).back(), 4) << ModelVariantName(variant);
+    for (const BlockSpec& block : blocks) {
+      EXPECT_NE(block.kind,
+                variant == ModelVariant::kMerge ? BlockKind::kPrune : BlockKind::kMerge);
+    }
+  }
+  const std::vector<BlockSpec> plain = ParseBlockSchedule(DefaultBlockSchedule(ModelVariant::kSam));
+  EXPECT_EQ(TokenCountsAfterBlocks(plain, 20), std::vector<int>(7, 20));
+}
+
+TEST(ModelConfigTest, BadSchedulesAreRefused) {
+  for (const char* bad : {"", "B10,", "X4", "B", "B0", "B10,C12", "B10,A9", "C-3", "A5x"}) {
+    EXPECT_THROW(ParseBlockSchedule(bad), InputError) << bad;
+  }
+  try {
+    ParseBlockSchedule("B10,C12");
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "block schedule 'B10,C12': 'C12' does not reduce the count 10");
+  }
+}
+
+TEST(ModelConfigTest, NamesRoundTripAndUnknownOnesAreRefused) {
+  for (const ModelVariant variant : kAllModelVariants) {
+    EXPECT_EQ(ParseModelVariant(ModelVariantName(variant)), variant);
+  }
+  EXPECT_THROW(ParseModelVariant("tome"), InputError);
+  EXPECT_EQ(ParseModelConfig("paper").dim, 256);
+  EXPECT_EQ(ParseModelConfig("paper").image_size_px, 192);
+  EXPECT_THROW(ParseModelConfig("huge"), InputError);
+}
+
+}  // namespace
+}  // namespace gos
