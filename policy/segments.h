@@ -1,0 +1,65 @@
+// Segments per view: the object masks the policy turns into tokens. Three sources (DESIGN.md):
+//   parts - the renderer's part ids split into connected regions, small regions dropped,
+//           ranked by area (the fine-grained stand-in for MobileSAM);
+//   auto  - OpenCV on the RGB-D image alone (no simulator ids), for real camera images;
+//   vlm   - the `parts` segments whose part is on the task's oracle list of goal-related part
+//           names (emulating GPT + Grounded-SAM, which miss constraint objects).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/render_model.h"
+#include "scenes/dataset.h"
+
+namespace gos {
+
+enum class SegmentSource { kParts, kAuto, kVlm };
+const char* SegmentSourceName(SegmentSource source);  // "parts", "auto", "vlm"
+// Throws InputError("unknown segment source '...' (known: parts, auto, vlm)").
+SegmentSource ParseSegmentSource(const std::string& name);
+
+struct Segment {
+  int id = 0;              // 0..n-1 within its view, in rank order (largest area first)
+  std::string name;        // part name ("oven/handle") when known; "" for `auto`
+  uint32_t part_id = 0;    // renderer part id; 0 for `auto`
+  int area_px = 0;         // pixels in the mask
+  std::array<int, 4> bbox_px{0, 0, 0, 0};  // x_min, y_min, x_max, y_max; max exclusive
+  // Mean of the mask's back-projected pixels with depth (world, m); NaN when none has depth.
+  Eigen::Vector3d centroid_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::vector<uint8_t> mask;  // [height * width] of the frame, 1 inside, 0 outside
+};
+
+struct SegmentOptions {
+  int max_segments = 20;  // per view; the largest are kept
+  int min_area_px = 0;    // 0: a default that scales with the image (0.05% of it, at least 4)
+};
+
+// `parts`: each part id's connected regions (8-connected) become segments; regions smaller
+// than the minimum area are dropped; the largest max_segments are kept. Names come from
+// `parts` (segments.json); an id missing there is named "part_<id>".
+std::vector<Segment> ExtractPartSegments(const Camera& camera, const RgbdFrame& frame,
+                                         const std::vector<SegmentInfo>& parts,
+                                         const SegmentOptions& options = {});
+
+// `auto`: image-only segmentation of RGB + depth with OpenCV (no part ids are read).
+std::vector<Segment> ExtractAutoSegments(const Camera& camera, const RgbdFrame& frame,
+                                         const SegmentOptions& options = {});
+
+// `vlm`: the `parts` segments whose name is in `goal_part_names` (TaskSpec::GoalPartNames()),
+// renumbered 0..n-1.
+std::vector<Segment> FilterGoalSegments(const std::vector<Segment>& segments,
+                                        const std::vector<std::string>& goal_part_names);
+
+// All views of one observation from one source (`vlm` needs the goal part names).
+std::vector<std::vector<Segment>> ExtractSegments(
+    SegmentSource source, const std::vector<Camera>& cameras, const std::vector<RgbdFrame>& frames,
+    const std::vector<SegmentInfo>& parts, const std::vector<std::string>& goal_part_names,
+    const SegmentOptions& options = {});
+
+}  // namespace gos
