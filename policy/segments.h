@@ -25,10 +25,10 @@ const char* SegmentSourceName(SegmentSource source);  // "parts", "auto", "vlm"
 SegmentSource ParseSegmentSource(const std::string& name);
 
 struct Segment {
-  int id = 0;              // 0..n-1 within its view, in rank order (largest area first)
-  std::string name;        // part name ("oven/handle") when known; "" for `auto`
-  uint32_t part_id = 0;    // renderer part id; 0 for `auto`
-  int area_px = 0;         // pixels in the mask
+  int id = 0;            // 0..n-1 within its view, in rank order (largest area first)
+  std::string name;      // part name ("oven/handle") when known; "" for `auto`
+  uint32_t part_id = 0;  // renderer part id; 0 for `auto`
+  int area_px = 0;       // pixels in the mask
   std::array<int, 4> bbox_px{0, 0, 0, 0};  // x_min, y_min, x_max, y_max; max exclusive
   // Mean of the mask's back-projected pixels with depth (world, m); NaN when none has depth.
   Eigen::Vector3d centroid_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -47,7 +47,10 @@ std::vector<Segment> ExtractPartSegments(const Camera& camera, const RgbdFrame& 
                                          const std::vector<SegmentInfo>& parts,
                                          const SegmentOptions& options = {});
 
-// `auto`: image-only segmentation of RGB + depth with OpenCV (no part ids are read).
+// `auto`: image-only segmentation of RGB + depth with OpenCV (no part ids are read; the frame's
+// part_id may be empty). Graph segmentation (Felzenszwalb) of colour and depth normals; regions
+// are split at depth discontinuities, similar neighbours and regions under the minimum area
+// are merged, then ranked and limited as for `parts`. Deterministic.
 std::vector<Segment> ExtractAutoSegments(const Camera& camera, const RgbdFrame& frame,
                                          const SegmentOptions& options = {});
 
@@ -56,10 +59,16 @@ std::vector<Segment> ExtractAutoSegments(const Camera& camera, const RgbdFrame& 
 std::vector<Segment> FilterGoalSegments(const std::vector<Segment>& segments,
                                         const std::vector<std::string>& goal_part_names);
 
-// All views of one observation from one source (`vlm` needs the goal part names).
-std::vector<std::vector<Segment>> ExtractSegments(
-    SegmentSource source, const std::vector<Camera>& cameras, const std::vector<RgbdFrame>& frames,
-    const std::vector<SegmentInfo>& parts, const std::vector<std::string>& goal_part_names,
-    const SegmentOptions& options = {});
+// All views of one observation from one source (`vlm` needs the goal part names; it filters
+// all part regions before keeping the largest max_segments, so a small goal part is kept).
+// Bad input (InputError, one line naming the camera): an empty frame, a frame whose size
+// differs from its camera's, a channel of the wrong length, cameras.size() != frames.size(),
+// max_segments < 1 or min_area_px < 0.
+std::vector<std::vector<Segment>> ExtractSegments(SegmentSource source,
+                                                  const std::vector<Camera>& cameras,
+                                                  const std::vector<RgbdFrame>& frames,
+                                                  const std::vector<SegmentInfo>& parts,
+                                                  const std::vector<std::string>& goal_part_names,
+                                                  const SegmentOptions& options = {});
 
 }  // namespace gos
