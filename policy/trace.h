@@ -28,8 +28,8 @@ struct TraceSegment {
 };
 
 struct TraceToken {
-  std::vector<int> members;    // original segment ids this token holds (sorted)
-  double goal_attention = 0;   // head-mean attention the goal token pays it in this block
+  std::vector<int> members;   // original segment ids this token holds (sorted)
+  double goal_attention = 0;  // head-mean attention the goal token pays it in this block
   bool operator==(const TraceToken&) const = default;
 };
 
@@ -52,14 +52,14 @@ struct TracePrunedToken {
 
 struct TraceBlock {
   BlockKind kind = BlockKind::kPlain;
-  std::vector<TraceToken> tokens;          // alive after the block
-  std::vector<TraceMergeGroup> groups;     // merge blocks only
-  std::vector<TracePrunedToken> pruned;    // prune blocks only
+  std::vector<TraceToken> tokens;        // alive after the block
+  std::vector<TraceMergeGroup> groups;   // merge blocks only
+  std::vector<TracePrunedToken> pruned;  // prune blocks only
   bool operator==(const TraceBlock&) const = default;
 };
 
 struct TraceView {
-  std::string camera;  // "front", ...
+  std::string camera;         // "front", ...
   int width = 0, height = 0;  // of the image the segments are in
   std::vector<TraceSegment> segments;
   std::vector<TraceBlock> blocks;
@@ -82,9 +82,9 @@ struct TraceAction {
 
 struct Trace {
   int schema = kTraceSchema;
-  std::string model;     // "gos", ...
-  std::string config;    // "small" | "paper"
-  std::string schedule;  // "B10,C8,B6,C5,A5,B4,A4"
+  std::string model;           // "gos", ...
+  std::string config;          // "small" | "paper"
+  std::string schedule;        // "B10,C8,B6,C5,A5,B4,A4"
   std::string segment_source;  // "parts" | "auto" | "vlm" | "grid"
   std::string task, variant, language;
   uint64_t seed = 0;
@@ -94,13 +94,41 @@ struct Trace {
   bool operator==(const Trace&) const = default;
 };
 
-// Deterministic JSON (fixed key order, numbers with enough digits to round-trip).
+// Deterministic compact JSON: fixed key order, every key always present (groups and pruned
+// are [] where a block has none), one line plus a newline. Doubles are written so that they
+// read back bit-identical, except the heatmap values, which are rounded to 6 significant
+// digits (relative error < 5e-6) to keep a trace small: a trace read back equals the one
+// written once its heatmaps are rounded the same way (RoundHeatmapValue). Does not validate.
 std::string TraceToJson(const Trace& trace);
-// Throws InputError("<source_name>: <problem>") on malformed JSON, a missing or mistyped field,
-// a schema other than kTraceSchema, or inconsistent content (a member that is not a segment
-// id, a group input out of range, weights that do not sum to 1, ...).
+// The value a heatmap entry reads back as.
+double RoundHeatmapValue(double value);
+
+// Throws InputError("<source_name>: <path>: <problem>"), one line, where <path> is the JSON
+// path of the offending value ("views[2].blocks[1].tokens[0].members"), on malformed JSON, a
+// missing, unknown or mistyped field, a schema other than kTraceSchema ("<source_name>: trace
+// schema 2 is not supported (expected 1)"), or content that breaks ValidateTrace's rules.
 Trace ParseTraceJson(const std::string& text, const std::string& source_name);
-// Atomic write (temporary file, then rename); read throws InputError naming the file.
+
+// The consistency rules, for a trace read or about to be written (InputError as above):
+// - model, config, schedule, segment_source (parts|auto|vlm|grid) and variant are known
+//   names; views have distinct camera names and a positive size;
+// - segments[i].id == i; each bbox lies in the image and holds the segment's area (>= 1);
+// - each view has one block per schedule entry, of the schedule's kind;
+// - members are sorted segment ids. The tokens before the first block are the segments, one
+//   each; in every block the members of the alive tokens plus those of the pruned tokens are
+//   exactly the members alive before it, each once;
+// - plain blocks keep the tokens as they were; a merge group's token holds the union of its
+//   inputs' members, its inputs (indices into the previous tokens) are in range and in one
+//   group only, and its weights (one per input, in [0, 1]) sum to 1 within 1e-4; a pruned
+//   token's members are those of its input; merge blocks list no pruned tokens and prune
+//   blocks no groups;
+// - goal attentions and scores are in [0, 1]; a heatmap has heatmap_size^2 values >= 0
+//   summing to 1 within 1e-3 (or none, heatmap_size 0); argmax_px lies in the image;
+// - all numbers finite; the quaternion has norm 1 within 1e-3.
+void ValidateTrace(const Trace& trace, const std::string& source_name);
+
+// Validates (InputError naming the file), then writes atomically (temporary file, then
+// rename). Read throws InputError naming the file.
 void WriteTrace(const std::filesystem::path& path, const Trace& trace);
 Trace ReadTrace(const std::filesystem::path& path);
 

@@ -1,0 +1,649 @@
+// The trace's JSON. Sections:
+//   1. Writer      - ordered_json in the fixed key order of the structs
+//   2. Reader      - a JSON node that knows its path; types and fixed sizes
+//   3. Validation  - the consistency rules of ValidateTrace (trace.h)
+//   4. Files
+#include "policy/trace.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/error.h"
+#include "engine/file_io.h"
+#include "scenes/task.h"
+
+namespace gos {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kSegmentSources[] = {"parts", "auto", "vlm", "grid"};
+constexpr double kWeightSumTolerance = 1e-4;
+constexpr double kHeatmapSumTolerance = 1e-3;
+constexpr double kQuaternionNormTolerance = 1e-3;
+constexpr double kAttentionTolerance = 1e-6;  // softmax sums may overshoot 1 by rounding
+
+// ---------------------------------------------------------------------------------------------
+// 1. Writer
+
+template <typename Vector>
+Json NumberArray(const Vector& values) {
+  Json array = Json::array();
+  for (int i = 0; i < static_cast<int>(values.size()); ++i) array.push_back(values[i]);
+  return array;
+}
+
+Json SegmentJson(const TraceSegment& segment) {
+  Json json;
+  json["id"] = segment.id;
+  json["name"] = segment.name;
+  json["area_px"] = segment.area_px;
+  json["bbox_px"] = NumberArray(segment.bbox_px);
+  return json;
+}
+
+Json BlockJson(const TraceBlock& block) {
+  Json json;
+  json["kind"] = BlockKindName(block.kind);
+  json["tokens"] = Json::array();
+  for (const TraceToken& token : block.tokens) {
+    Json token_json;
+    token_json["members"] = token.members;
+    token_json["goal_attention"] = token.goal_attention;
+    json["tokens"].push_back(std::move(token_json));
+  }
+  json["groups"] = Json::array();
+  for (const TraceMergeGroup& group : block.groups) {
+    Json group_json;
+    group_json["token"] = group.token;
+    group_json["inputs"] = group.inputs;
+    group_json["weights"] = group.weights;
+    json["groups"].push_back(std::move(group_json));
+  }
+  json["pruned"] = Json::array();
+  for (const TracePrunedToken& pruned : block.pruned) {
+    Json pruned_json;
+    pruned_json["input"] = pruned.input;
+    pruned_json["members"] = pruned.members;
+    pruned_json["score"] = pruned.score;
+    json["pruned"].push_back(std::move(pruned_json));
+  }
+  return json;
+}
+
+Json ViewJson(const TraceView& view) {
+  Json json;
+  json["camera"] = view.camera;
+  json["width"] = view.width;
+  json["height"] = view.height;
+  json["segments"] = Json::array();
+  for (const TraceSegment& segment : view.segments)
+    json["segments"].push_back(SegmentJson(segment));
+  json["blocks"] = Json::array();
+  for (const TraceBlock& block : view.blocks) json["blocks"].push_back(BlockJson(block));
+  json["heatmap_size"] = view.heatmap_size;
+  Json heatmap = Json::array();
+  for (const double value : view.heatmap) heatmap.push_back(RoundHeatmapValue(value));
+  json["heatmap"] = std::move(heatmap);
+  json["argmax_px"] = NumberArray(view.argmax_px);
+  return json;
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Reader
+
+// A JSON value with its path from the root ("views[2].blocks[1]"; "" at the root) and the
+// source name, so that every error names both.
+class Node {
+ public:
+  Node(const Json& value, std::string path, const std::string& source)
+      : value_(value), path_(std::move(path)), source_(source) {}
+
+  [[noreturn]] void Fail(const std::string& problem) const {
+    throw InputError(source_ + ": " + (path_.empty() ? "" : path_ + ": ") + problem);
+  }
+
+  // Requires an object with exactly `keys` (a missing or an unknown key is an error).
+  void ExpectFields(std::initializer_list<const char*> keys) const {
+    if (!value_.is_object()) Fail("expected an object, got " + Describe());
+    for (const char* key : keys) {
+      if (!value_.contains(key)) Fail(std::string("missing field '") + key + "'");
+    }
+    for (const auto& item : value_.items()) {
+      if (std::find_if(keys.begin(), keys.end(),
+                       [&](const char* key) { return item.key() == key; }) == keys.end()) {
+        Fail("unknown field '" + item.key() + "'");
+      }
+    }
+  }
+
+  Node Field(const char* key) const {
+    return Node(value_.at(key), path_.empty() ? key : path_ + "." + key, source_);
+  }
+
+  // Requires an array; with `expected_size` >= 0, of that length.
+  std::vector<Node> Items(int expected_size = -1) const {
+    if (!value_.is_array()) Fail("expected an array, got " + Describe());
+    if (expected_size >= 0 && static_cast<int>(value_.size()) != expected_size) {
+      Fail("expected " + std::to_string(expected_size) + " values, got " +
+           std::to_string(value_.size()));
+    }
+    std::vector<Node> items;
+    for (size_t i = 0; i < value_.size(); ++i) {
+      items.emplace_back(value_[i], path_ + "[" + std::to_string(i) + "]", source_);
+    }
+    return items;
+  }
+
+  int Int() const {
+    if (!value_.is_number_integer()) Fail("expected an integer, got " + Describe());
+    if (value_.is_number_unsigned()) {
+      if (value_.get<uint64_t>() > static_cast<uint64_t>(std::numeric_limits<int>::max())) {
+        Fail("integer out of range: " + value_.dump());
+      }
+      return static_cast<int>(value_.get<uint64_t>());
+    }
+    const int64_t value = value_.get<int64_t>();
+    if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+      Fail("integer out of range: " + value_.dump());
+    }
+    return static_cast<int>(value);
+  }
+  uint64_t Uint64() const {
+    if (!value_.is_number_integer() ||
+        (!value_.is_number_unsigned() && value_.get<int64_t>() < 0)) {
+      Fail("expected a non-negative integer, got " + Describe());
+    }
+    return value_.get<uint64_t>();
+  }
+  double Number() const {
+    if (!value_.is_number()) Fail("expected a number, got " + Describe());
+    return value_.get<double>();
+  }
+  bool Bool() const {
+    if (!value_.is_boolean()) Fail("expected true or false, got " + Describe());
+    return value_.get<bool>();
+  }
+  std::string String() const {
+    if (!value_.is_string()) Fail("expected a string, got " + Describe());
+    return value_.get<std::string>();
+  }
+
+  std::vector<int> IntList() const {
+    std::vector<int> values;
+    for (const Node& item : Items()) values.push_back(item.Int());
+    return values;
+  }
+  std::vector<double> NumberList() const {
+    std::vector<double> values;
+    for (const Node& item : Items()) values.push_back(item.Number());
+    return values;
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> FixedVector() const {
+    Eigen::Matrix<double, N, 1> vector;
+    const std::vector<Node> items = Items(N);
+    for (int i = 0; i < N; ++i) vector[i] = items[i].Number();
+    return vector;
+  }
+
+ private:
+  // "string", "null", ..., or the number itself (1.5 is not an integer).
+  std::string Describe() const {
+    return value_.is_number() ? value_.dump() : std::string(value_.type_name());
+  }
+
+  const Json& value_;
+  std::string path_;
+  const std::string& source_;
+};
+
+BlockKind ParseBlockKind(const Node& node) {
+  const std::string name = node.String();
+  for (const BlockKind kind : {BlockKind::kPlain, BlockKind::kMerge, BlockKind::kPrune}) {
+    if (name == BlockKindName(kind)) return kind;
+  }
+  node.Fail("unknown block kind '" + name + "' (known: plain, merge, prune)");
+}
+
+TraceSegment ParseSegment(const Node& node) {
+  node.ExpectFields({"id", "name", "area_px", "bbox_px"});
+  TraceSegment segment;
+  segment.id = node.Field("id").Int();
+  segment.name = node.Field("name").String();
+  segment.area_px = node.Field("area_px").Int();
+  const std::vector<Node> bbox = node.Field("bbox_px").Items(4);
+  for (int i = 0; i < 4; ++i) segment.bbox_px[i] = bbox[i].Int();
+  return segment;
+}
+
+TraceBlock ParseBlock(const Node& node) {
+  node.ExpectFields({"kind", "tokens", "groups", "pruned"});
+  TraceBlock block;
+  block.kind = ParseBlockKind(node.Field("kind"));
+  for (const Node& item : node.Field("tokens").Items()) {
+    item.ExpectFields({"members", "goal_attention"});
+    block.tokens.push_back(
+        {item.Field("members").IntList(), item.Field("goal_attention").Number()});
+  }
+  for (const Node& item : node.Field("groups").Items()) {
+    item.ExpectFields({"token", "inputs", "weights"});
+    block.groups.push_back({item.Field("token").Int(), item.Field("inputs").IntList(),
+                            item.Field("weights").NumberList()});
+  }
+  for (const Node& item : node.Field("pruned").Items()) {
+    item.ExpectFields({"input", "members", "score"});
+    block.pruned.push_back(
+        {item.Field("input").Int(), item.Field("members").IntList(), item.Field("score").Number()});
+  }
+  return block;
+}
+
+TraceView ParseView(const Node& node) {
+  node.ExpectFields(
+      {"camera", "width", "height", "segments", "blocks", "heatmap_size", "heatmap", "argmax_px"});
+  TraceView view;
+  view.camera = node.Field("camera").String();
+  view.width = node.Field("width").Int();
+  view.height = node.Field("height").Int();
+  for (const Node& item : node.Field("segments").Items())
+    view.segments.push_back(ParseSegment(item));
+  for (const Node& item : node.Field("blocks").Items()) view.blocks.push_back(ParseBlock(item));
+  view.heatmap_size = node.Field("heatmap_size").Int();
+  view.heatmap = node.Field("heatmap").NumberList();
+  const Eigen::Vector2d argmax_px = node.Field("argmax_px").FixedVector<2>();
+  view.argmax_px = {argmax_px.x(), argmax_px.y()};
+  return view;
+}
+
+TraceAction ParseAction(const Node& node) {
+  node.ExpectFields(
+      {"target_W", "euler_xyz_deg", "quaternion_xyzw", "gripper_open", "ignore_collisions"});
+  TraceAction action;
+  action.target_W = node.Field("target_W").FixedVector<3>();
+  action.euler_xyz_deg = node.Field("euler_xyz_deg").FixedVector<3>();
+  action.quaternion_xyzw = node.Field("quaternion_xyzw").FixedVector<4>();
+  action.gripper_open = node.Field("gripper_open").Bool();
+  action.ignore_collisions = node.Field("ignore_collisions").Bool();
+  return action;
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. Validation
+
+// Throws InputError("<source>: <path>: <problem>").
+class Checker {
+ public:
+  explicit Checker(const std::string& source) : source_(source) {}
+
+  [[noreturn]] void Fail(const std::string& path, const std::string& problem) const {
+    throw InputError(source_ + ": " + path + ": " + problem);
+  }
+  void Check(bool condition, const std::string& path, const std::string& problem) const {
+    if (!condition) Fail(path, problem);
+  }
+  void Finite(double value, const std::string& path) const {
+    Check(std::isfinite(value), path, "not a finite number");
+  }
+  void UnitInterval(double value, const std::string& path) const {
+    Finite(value, path);
+    Check(value >= 0 && value <= 1 + kAttentionTolerance, path,
+          "must be in [0, 1], got " + FormatNumber(value));
+  }
+  // Run `parse`, turning its InputError into "<source>: <path>: <its message>".
+  template <typename Parse>
+  void Known(Parse parse, const std::string& path) const {
+    try {
+      parse();
+    } catch (const InputError& error) {
+      Fail(path, error.what());
+    }
+  }
+
+  static std::string FormatNumber(double value) {
+    std::ostringstream stream;
+    stream.precision(9);
+    stream << value;
+    return stream.str();
+  }
+
+ private:
+  const std::string& source_;
+};
+
+std::string ListString(const std::vector<int>& values) {
+  std::string text = "[";
+  for (size_t i = 0; i < values.size(); ++i) text += (i ? ", " : "") + std::to_string(values[i]);
+  return text + "]";
+}
+
+void ValidateSegments(const Checker& check, const TraceView& view, const std::string& path) {
+  for (size_t i = 0; i < view.segments.size(); ++i) {
+    const TraceSegment& segment = view.segments[i];
+    const std::string at = path + ".segments[" + std::to_string(i) + "]";
+    check.Check(segment.id == static_cast<int>(i), at + ".id",
+                std::to_string(segment.id) + ", expected " + std::to_string(i) +
+                    " (ids are 0..n-1 in order)");
+    const auto& [x_min, y_min, x_max, y_max] = segment.bbox_px;
+    check.Check(0 <= x_min && x_min < x_max && x_max <= view.width && 0 <= y_min && y_min < y_max &&
+                    y_max <= view.height,
+                at + ".bbox_px",
+                ListString({x_min, y_min, x_max, y_max}) + " is not a box in the " +
+                    std::to_string(view.width) + "x" + std::to_string(view.height) + " image");
+    const int64_t box_area = static_cast<int64_t>(x_max - x_min) * (y_max - y_min);
+    check.Check(segment.area_px >= 1 && segment.area_px <= box_area, at + ".area_px",
+                std::to_string(segment.area_px) + " does not fit its bbox (1.." +
+                    std::to_string(box_area) + ")");
+  }
+}
+
+// Members: sorted, distinct segment ids.
+void ValidateMembers(const Checker& check, const std::vector<int>& members, int num_segments,
+                     const std::string& path) {
+  check.Check(!members.empty(), path, "empty (a token holds at least one segment)");
+  for (size_t i = 0; i < members.size(); ++i) {
+    check.Check(members[i] >= 0 && members[i] < num_segments, path,
+                std::to_string(members[i]) + " is not a segment id");
+    check.Check(i == 0 || members[i - 1] < members[i], path,
+                "not sorted ascending without repeats: " + ListString(members));
+  }
+}
+
+// One block against the tokens alive before it (`previous`, members per token).
+void ValidateBlock(const Checker& check, const TraceBlock& block, int num_segments,
+                   const std::vector<std::vector<int>>& previous, const std::string& path) {
+  const int num_previous = static_cast<int>(previous.size());
+  // Members of the alive and the pruned tokens: each segment alive before, exactly once.
+  std::map<int, std::string> holder;  // segment -> "tokens[i]" / "pruned[i]"
+  std::set<int> alive_before;
+  for (const std::vector<int>& members : previous)
+    alive_before.insert(members.begin(), members.end());
+  const auto claim = [&](const std::vector<int>& members, const std::string& name) {
+    const std::string at = path + "." + name + ".members";
+    ValidateMembers(check, members, num_segments, at);
+    for (const int member : members) {
+      check.Check(alive_before.count(member) > 0, at,
+                  "segment " + std::to_string(member) + " was not alive before this block");
+      const auto [it, inserted] = holder.emplace(member, name);
+      check.Check(inserted, at, "segment " + std::to_string(member) + " is also in " + it->second);
+    }
+  };
+  for (size_t i = 0; i < block.tokens.size(); ++i) {
+    const std::string name = "tokens[" + std::to_string(i) + "]";
+    claim(block.tokens[i].members, name);
+    check.UnitInterval(block.tokens[i].goal_attention, path + "." + name + ".goal_attention");
+  }
+  for (size_t i = 0; i < block.pruned.size(); ++i) {
+    const std::string name = "pruned[" + std::to_string(i) + "]";
+    claim(block.pruned[i].members, name);
+    check.UnitInterval(block.pruned[i].score, path + "." + name + ".score");
+  }
+  for (const int member : alive_before) {
+    check.Check(holder.count(member) > 0, path,
+                "segment " + std::to_string(member) + " is in no token and was not pruned");
+  }
+
+  switch (block.kind) {
+    case BlockKind::kPlain: {
+      check.Check(block.groups.empty(), path + ".groups", "a plain block merges nothing");
+      check.Check(block.pruned.empty(), path + ".pruned", "a plain block prunes nothing");
+      check.Check(static_cast<int>(block.tokens.size()) == num_previous, path + ".tokens",
+                  std::to_string(block.tokens.size()) + " tokens, but a plain block keeps the " +
+                      std::to_string(num_previous) + " it gets");
+      for (int i = 0; i < num_previous; ++i) {
+        check.Check(block.tokens[i].members == previous[i],
+                    path + ".tokens[" + std::to_string(i) + "].members",
+                    "a plain block keeps its tokens (expected " + ListString(previous[i]) + ")");
+      }
+      break;
+    }
+    case BlockKind::kMerge: {
+      check.Check(block.pruned.empty(), path + ".pruned", "a merge block prunes nothing");
+      std::set<int> outputs, inputs;
+      for (size_t g = 0; g < block.groups.size(); ++g) {
+        const TraceMergeGroup& group = block.groups[g];
+        const std::string at = path + ".groups[" + std::to_string(g) + "]";
+        check.Check(group.token >= 0 && group.token < static_cast<int>(block.tokens.size()),
+                    at + ".token", std::to_string(group.token) + " is not a token of this block");
+        check.Check(outputs.insert(group.token).second, at + ".token",
+                    "token " + std::to_string(group.token) + " is the output of two groups");
+        check.Check(!group.inputs.empty(), at + ".inputs", "empty");
+        std::vector<int> union_members;
+        for (const int input : group.inputs) {
+          check.Check(input >= 0 && input < num_previous, at + ".inputs",
+                      std::to_string(input) + " is out of range (the block gets " +
+                          std::to_string(num_previous) + " tokens)");
+          check.Check(inputs.insert(input).second, at + ".inputs",
+                      "input " + std::to_string(input) + " is merged twice");
+          union_members.insert(union_members.end(), previous[input].begin(), previous[input].end());
+        }
+        std::sort(union_members.begin(), union_members.end());
+        check.Check(block.tokens[group.token].members == union_members, at,
+                    "token " + std::to_string(group.token) +
+                        "'s members are not the union of its inputs' members " +
+                        ListString(union_members));
+        check.Check(group.weights.size() == group.inputs.size(), at + ".weights",
+                    std::to_string(group.weights.size()) + " weights for " +
+                        std::to_string(group.inputs.size()) + " inputs");
+        double sum = 0;
+        for (size_t w = 0; w < group.weights.size(); ++w) {
+          check.UnitInterval(group.weights[w], at + ".weights[" + std::to_string(w) + "]");
+          sum += group.weights[w];
+        }
+        check.Check(std::abs(sum - 1) <= kWeightSumTolerance, at + ".weights",
+                    "sum to " + Checker::FormatNumber(sum) + " (expected 1)");
+      }
+      break;
+    }
+    case BlockKind::kPrune: {
+      check.Check(block.groups.empty(), path + ".groups", "a prune block merges nothing");
+      std::set<int> inputs;
+      for (size_t p = 0; p < block.pruned.size(); ++p) {
+        const TracePrunedToken& pruned = block.pruned[p];
+        const std::string at = path + ".pruned[" + std::to_string(p) + "]";
+        check.Check(pruned.input >= 0 && pruned.input < num_previous, at + ".input",
+                    std::to_string(pruned.input) + " is out of range (the block gets " +
+                        std::to_string(num_previous) + " tokens)");
+        check.Check(inputs.insert(pruned.input).second, at + ".input",
+                    "token " + std::to_string(pruned.input) + " is pruned twice");
+        check.Check(pruned.members == previous[pruned.input], at + ".members",
+                    "not the members of input " + std::to_string(pruned.input) + " " +
+                        ListString(previous[pruned.input]));
+      }
+      break;
+    }
+  }
+}
+
+void ValidateView(const Checker& check, const TraceView& view,
+                  const std::vector<BlockSpec>& schedule, const std::string& schedule_text,
+                  const std::string& path) {
+  check.Check(!view.camera.empty(), path + ".camera", "empty");
+  check.Check(view.width > 0 && view.height > 0, path + ".width",
+              "image size " + std::to_string(view.width) + "x" + std::to_string(view.height) +
+                  " is not positive");
+  ValidateSegments(check, view, path);
+
+  check.Check(view.blocks.size() == schedule.size(), path + ".blocks",
+              std::to_string(view.blocks.size()) + " blocks, but the schedule '" + schedule_text +
+                  "' has " + std::to_string(schedule.size()));
+  const int num_segments = static_cast<int>(view.segments.size());
+  std::vector<std::vector<int>> tokens;  // before the first block: one per segment
+  for (int id = 0; id < num_segments; ++id) tokens.push_back({id});
+  for (size_t b = 0; b < view.blocks.size(); ++b) {
+    const TraceBlock& block = view.blocks[b];
+    const std::string at = path + ".blocks[" + std::to_string(b) + "]";
+    check.Check(block.kind == schedule[b].kind, at + ".kind",
+                std::string("'") + BlockKindName(block.kind) + "', but the schedule '" +
+                    schedule_text + "' has '" + BlockKindName(schedule[b].kind) + "' here");
+    ValidateBlock(check, block, num_segments, tokens, at);
+    tokens.clear();
+    for (const TraceToken& token : block.tokens) tokens.push_back(token.members);
+  }
+
+  const int64_t cells = static_cast<int64_t>(view.heatmap_size) * view.heatmap_size;
+  check.Check(view.heatmap_size >= 0, path + ".heatmap_size", "negative");
+  check.Check(static_cast<int64_t>(view.heatmap.size()) == cells, path + ".heatmap",
+              std::to_string(view.heatmap.size()) +
+                  " values, expected heatmap_size^2 = " + std::to_string(cells));
+  double sum = 0;
+  for (size_t i = 0; i < view.heatmap.size(); ++i) {
+    const std::string at = path + ".heatmap[" + std::to_string(i) + "]";
+    check.Finite(view.heatmap[i], at);
+    check.Check(view.heatmap[i] >= 0, at, "negative: " + Checker::FormatNumber(view.heatmap[i]));
+    sum += view.heatmap[i];
+  }
+  check.Check(view.heatmap.empty() || std::abs(sum - 1) <= kHeatmapSumTolerance, path + ".heatmap",
+              "sums to " + Checker::FormatNumber(sum) + " (expected 1)");
+  for (int i = 0; i < 2; ++i) check.Finite(view.argmax_px[i], path + ".argmax_px");
+  check.Check(view.argmax_px[0] >= 0 && view.argmax_px[0] <= view.width && view.argmax_px[1] >= 0 &&
+                  view.argmax_px[1] <= view.height,
+              path + ".argmax_px",
+              "(" + Checker::FormatNumber(view.argmax_px[0]) + ", " +
+                  Checker::FormatNumber(view.argmax_px[1]) + ") is outside the " +
+                  std::to_string(view.width) + "x" + std::to_string(view.height) + " image");
+}
+
+void ValidateAction(const Checker& check, const TraceAction& action) {
+  for (int i = 0; i < 3; ++i) {
+    check.Finite(action.target_W[i], "action.target_W");
+    check.Finite(action.euler_xyz_deg[i], "action.euler_xyz_deg");
+  }
+  for (int i = 0; i < 4; ++i) check.Finite(action.quaternion_xyzw[i], "action.quaternion_xyzw");
+  const double norm = action.quaternion_xyzw.norm();
+  check.Check(std::abs(norm - 1) <= kQuaternionNormTolerance, "action.quaternion_xyzw",
+              "norm " + Checker::FormatNumber(norm) + " (expected 1)");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Public API
+
+double RoundHeatmapValue(double value) {
+  if (value == 0 || !std::isfinite(value)) return value;
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", value);
+  return std::strtod(text, nullptr);
+}
+
+std::string TraceToJson(const Trace& trace) {
+  Json json;
+  json["schema"] = trace.schema;
+  json["model"] = trace.model;
+  json["config"] = trace.config;
+  json["schedule"] = trace.schedule;
+  json["segment_source"] = trace.segment_source;
+  json["task"] = trace.task;
+  json["variant"] = trace.variant;
+  json["language"] = trace.language;
+  json["seed"] = trace.seed;
+  json["step"] = trace.step;
+  json["views"] = Json::array();
+  for (const TraceView& view : trace.views) json["views"].push_back(ViewJson(view));
+  Json action;
+  action["target_W"] = NumberArray(trace.action.target_W);
+  action["euler_xyz_deg"] = NumberArray(trace.action.euler_xyz_deg);
+  action["quaternion_xyzw"] = NumberArray(trace.action.quaternion_xyzw);
+  action["gripper_open"] = trace.action.gripper_open;
+  action["ignore_collisions"] = trace.action.ignore_collisions;
+  json["action"] = std::move(action);
+  return json.dump() + "\n";
+}
+
+Trace ParseTraceJson(const std::string& text, const std::string& source_name) {
+  Json json;
+  try {
+    json = Json::parse(text);
+  } catch (const Json::parse_error& error) {
+    // what(): "[json.exception.parse_error.101] parse error at line 1, column 2: ..."
+    std::string detail = error.what();
+    const size_t start = detail.find("parse error");
+    if (start != std::string::npos) detail = detail.substr(start);
+    throw InputError(source_name + ": not valid JSON (" + detail + ")");
+  }
+  const Node root(json, "", source_name);
+  if (!json.is_object()) root.Fail("expected a JSON object");
+  // The version first: a newer trace fails on its schema, not on a field it added.
+  if (!json.contains("schema")) root.Fail("missing field 'schema'");
+  const int schema = root.Field("schema").Int();
+  if (schema != kTraceSchema) {
+    root.Fail("trace schema " + std::to_string(schema) + " is not supported (expected " +
+              std::to_string(kTraceSchema) + ")");
+  }
+  root.ExpectFields({"schema", "model", "config", "schedule", "segment_source", "task", "variant",
+                     "language", "seed", "step", "views", "action"});
+  Trace trace;
+  trace.schema = schema;
+  trace.model = root.Field("model").String();
+  trace.config = root.Field("config").String();
+  trace.schedule = root.Field("schedule").String();
+  trace.segment_source = root.Field("segment_source").String();
+  trace.task = root.Field("task").String();
+  trace.variant = root.Field("variant").String();
+  trace.language = root.Field("language").String();
+  trace.seed = root.Field("seed").Uint64();
+  trace.step = root.Field("step").Int();
+  for (const Node& item : root.Field("views").Items()) trace.views.push_back(ParseView(item));
+  trace.action = ParseAction(root.Field("action"));
+  ValidateTrace(trace, source_name);
+  return trace;
+}
+
+void ValidateTrace(const Trace& trace, const std::string& source_name) {
+  const Checker check(source_name);
+  check.Check(trace.schema == kTraceSchema, "schema",
+              "trace schema " + std::to_string(trace.schema) + " is not supported (expected " +
+                  std::to_string(kTraceSchema) + ")");
+  check.Known([&] { ParseModelVariant(trace.model); }, "model");
+  check.Known([&] { ParseModelConfig(trace.config); }, "config");
+  std::vector<BlockSpec> schedule;
+  check.Known([&] { schedule = ParseBlockSchedule(trace.schedule); }, "schedule");
+  check.Check(
+      std::find(std::begin(kSegmentSources), std::end(kSegmentSources), trace.segment_source) !=
+          std::end(kSegmentSources),
+      "segment_source",
+      "unknown segment source '" + trace.segment_source + "' (known: parts, auto, vlm, grid)");
+  check.Check(!trace.task.empty(), "task", "empty");
+  check.Known([&] { ParseVariant(trace.variant); }, "variant");
+  check.Check(trace.step >= 0, "step", "negative: " + std::to_string(trace.step));
+  check.Check(!trace.views.empty(), "views", "no views");
+  std::set<std::string> cameras;
+  for (size_t v = 0; v < trace.views.size(); ++v) {
+    const std::string path = "views[" + std::to_string(v) + "]";
+    ValidateView(check, trace.views[v], schedule, trace.schedule, path);
+    check.Check(cameras.insert(trace.views[v].camera).second, path + ".camera",
+                "camera '" + trace.views[v].camera + "' appears twice");
+  }
+  ValidateAction(check, trace.action);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. Files
+
+void WriteTrace(const std::filesystem::path& path, const Trace& trace) {
+  ValidateTrace(trace, path.string());
+  WriteTextFileAtomically(path, TraceToJson(trace));
+}
+
+Trace ReadTrace(const std::filesystem::path& path) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw InputError(path.string() + ": cannot open");
+  std::ostringstream text;
+  text << stream.rdbuf();
+  if (stream.bad()) throw InputError(path.string() + ": cannot read");
+  return ParseTraceJson(text.str(), path.string());
+}
+
+}  // namespace gos

@@ -1,0 +1,364 @@
+#include "policy/trace.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/error.h"
+#include "tests/support/files.h"
+#include "tests/support/temp_dir.h"
+
+namespace gos {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// A small consistent trace, schedule "B3,C2,A".
+//   front: 5 segments. B3 merges {0, 3} and {1, 4}, keeps {2}; C2 prunes {1, 4}; A keeps
+//          {0, 3} and {2}. A 4x4 heatmap of exact binary fractions.
+//   wrist: 3 segments. B3 has nothing to merge; C2 prunes {2}; A keeps {0} and {1}. No heatmap.
+Trace MakeTrace() {
+  Trace trace;
+  trace.model = "gos";
+  trace.config = "small";
+  trace.schedule = "B3,C2,A";
+  trace.segment_source = "parts";
+  trace.task = "open_oven";
+  trace.variant = "canonical";
+  trace.language = "open the oven door";
+  trace.seed = 12345678901234ull;
+  trace.step = 3;
+
+  TraceView front;
+  front.camera = "front";
+  front.width = 96;
+  front.height = 64;
+  front.segments = {{0, "table/top", 2000, {0, 30, 96, 64}},
+                    {1, "oven/door", 400, {10, 10, 40, 30}},
+                    {2, "oven/handle", 30, {15, 12, 35, 14}},
+                    {3, "", 25, {50, 5, 55, 10}},
+                    {4, "panda/hand", 12, {60, 0, 64, 3}}};
+  TraceBlock merge{BlockKind::kMerge,
+                   {{{0, 3}, 0.5}, {{1, 4}, 1.0 / 3}, {{2}, 0.125}},
+                   {{0, {0, 3}, {0.25, 0.75}}, {1, {1, 4}, {0.6, 0.4}}},
+                   {}};
+  TraceBlock prune{BlockKind::kPrune, {{{0, 3}, 0.7}, {{2}, 0.25}}, {}, {{1, {1, 4}, 0.05}}};
+  TraceBlock plain{BlockKind::kPlain, {{{0, 3}, 0.6}, {{2}, 0.4}}, {}, {}};
+  front.blocks = {merge, prune, plain};
+  front.heatmap_size = 4;
+  front.heatmap.assign(16, 0.0);
+  front.heatmap[5] = 0.5;
+  front.heatmap[6] = 0.25;
+  front.heatmap[9] = 0.125;
+  front.heatmap[10] = 0.125;
+  front.argmax_px = {30.0, 22.5};
+
+  TraceView wrist;
+  wrist.camera = "wrist";
+  wrist.width = 96;
+  wrist.height = 64;
+  wrist.segments = {{0, "oven/handle", 900, {0, 0, 60, 30}},
+                    {1, "oven/door", 800, {0, 30, 96, 64}},
+                    {2, "", 10, {90, 0, 95, 2}}};
+  wrist.blocks = {
+      {BlockKind::kMerge, {{{0}, 0.4}, {{1}, 0.3}, {{2}, 0.1}}, {}, {}},
+      {BlockKind::kPrune, {{{0}, 0.5}, {{1}, 0.4}}, {}, {{2, {2}, 0.1}}},
+      {BlockKind::kPlain, {{{0}, 0.55}, {{1}, 0.45}}, {}, {}},
+  };
+
+  trace.views = {front, wrist};
+  trace.action.target_W = Eigen::Vector3d(0.31, -0.125, 0.9876543210123);
+  trace.action.euler_xyz_deg = Eigen::Vector3d(180, 2.5, 92.5);
+  trace.action.quaternion_xyzw = Eigen::Vector4d(0.7071067811865476, 0.7071067811865476, 0, 0);
+  trace.action.gripper_open = false;
+  trace.action.ignore_collisions = true;
+  return trace;
+}
+
+// The JSON of MakeTrace() changed by `edit`, parsed as "trace.json": expects exactly `message`.
+void ExpectRefused(const std::function<void(Json&)>& edit, const std::string& message) {
+  Json json = Json::parse(TraceToJson(MakeTrace()));
+  edit(json);
+  try {
+    ParseTraceJson(json.dump(), "trace.json");
+    ADD_FAILURE() << "accepted; expected: " << message;
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.what(), message);
+  }
+}
+
+TEST(TraceTest, TheTestTraceIsValid) { EXPECT_NO_THROW(ValidateTrace(MakeTrace(), "test")); }
+
+TEST(TraceTest, RoundTripsThroughJsonAndFiles) {
+  const Trace trace = MakeTrace();
+  EXPECT_EQ(ParseTraceJson(TraceToJson(trace), "trace.json"), trace);
+  testing::TempDir dir;
+  const auto path = dir.path() / "trace.json";
+  WriteTrace(path, trace);
+  const Trace read = ReadTrace(path);
+  EXPECT_EQ(read, trace);
+  // Doubles other than the heatmap read back bit-identical (1/3, 0.9876543210123).
+  EXPECT_EQ(read.views[0].blocks[0].tokens[1].goal_attention, 1.0 / 3);
+  EXPECT_EQ(read.action.target_W.z(), 0.9876543210123);
+  EXPECT_EQ(read.seed, 12345678901234ull);
+}
+
+TEST(TraceTest, HeatmapValuesAreRoundedToSixSignificantDigits) {
+  Trace trace = MakeTrace();
+  // 16 values (i + 1) / 136, summing to 1, none exact in 6 digits.
+  for (int i = 0; i < 16; ++i) trace.views[0].heatmap[i] = (i + 1) / 136.0;
+  const std::string json = TraceToJson(trace);
+  EXPECT_NE(json.find("0.00735294,"), std::string::npos) << "1/136 is written as 0.00735294";
+  const Trace read = ParseTraceJson(json, "trace.json");
+  for (int i = 0; i < 16; ++i) {
+    const double written = trace.views[0].heatmap[i];
+    EXPECT_EQ(read.views[0].heatmap[i], RoundHeatmapValue(written));
+    EXPECT_LE(std::abs(read.views[0].heatmap[i] - written), 5e-6 * written);
+  }
+  // Once rounded, a trace is a fixed point: the same bytes again, and equal.
+  EXPECT_EQ(TraceToJson(read), json);
+  Trace rounded = trace;
+  for (double& value : rounded.views[0].heatmap) value = RoundHeatmapValue(value);
+  EXPECT_EQ(read, rounded);
+}
+
+TEST(TraceTest, SameTraceGivesTheSameBytesInAFixedKeyOrder) {
+  const std::string json = TraceToJson(MakeTrace());
+  EXPECT_EQ(TraceToJson(MakeTrace()), json);
+  testing::TempDir dir;
+  WriteTrace(dir.path() / "a.json", MakeTrace());
+  WriteTrace(dir.path() / "b.json", MakeTrace());
+  EXPECT_EQ(testing::ReadFile(dir.path() / "a.json"), json);
+  EXPECT_EQ(testing::ReadFile(dir.path() / "b.json"), json);
+  // One line; keys in the order of the structs, every key present.
+  EXPECT_EQ(json.find('\n'), json.size() - 1);
+  EXPECT_EQ(json.rfind(R"({"schema":1,"model":"gos","config":"small","schedule":"B3,C2,A",)"
+                       R"("segment_source":"parts","task":"open_oven","variant":"canonical",)"
+                       R"("language":"open the oven door","seed":12345678901234,"step":3,)"
+                       R"("views":[{"camera":"front","width":96,"height":64,"segments":[)"
+                       R"({"id":0,"name":"table/top","area_px":2000,"bbox_px":[0,30,96,64]},)",
+                       0),
+            0u)
+      << json.substr(0, 400);
+  EXPECT_NE(json.find(R"({"kind":"plain","tokens":[{"members":[0,3],"goal_attention":0.6},)"
+                      R"({"members":[2],"goal_attention":0.4}],"groups":[],"pruned":[]})"),
+            std::string::npos);
+  EXPECT_NE(json.find(R"("pruned":[{"input":1,"members":[1,4],"score":0.05}])"), std::string::npos);
+  EXPECT_NE(json.find(R"("action":{"target_W":[0.31,-0.125,0.9876543210123],)"
+                      R"("euler_xyz_deg":[180.0,2.5,92.5],)"),
+            std::string::npos);
+}
+
+TEST(TraceTest, RefusesOtherSchemaVersions) {
+  ExpectRefused([](Json& json) { json["schema"] = 2; },
+                "trace.json: trace schema 2 is not supported (expected 1)");
+  // The version is checked before anything else: a future trace with new fields still
+  // fails on its schema.
+  ExpectRefused(
+      [](Json& json) {
+        json["schema"] = 2;
+        json["new_field"] = true;
+        json.erase("views");
+      },
+      "trace.json: trace schema 2 is not supported (expected 1)");
+  ExpectRefused([](Json& json) { json.erase("schema"); }, "trace.json: missing field 'schema'");
+  ExpectRefused([](Json& json) { json["schema"] = "1"; },
+                "trace.json: schema: expected an integer, got string");
+}
+
+TEST(TraceTest, RefusesMalformedJson) {
+  const std::string json = TraceToJson(MakeTrace());
+  for (const std::string& text :
+       {json.substr(0, json.size() / 2), std::string("{\"schema\":1,}"), std::string("")}) {
+    try {
+      ParseTraceJson(text, "trace.json");
+      ADD_FAILURE() << "accepted " << text.substr(0, 40);
+    } catch (const InputError& error) {
+      const std::string message = error.what();
+      EXPECT_EQ(message.rfind("trace.json: not valid JSON (parse error at line 1, column ", 0), 0u)
+          << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+  }
+  try {
+    ParseTraceJson("[1, 2]", "trace.json");
+    ADD_FAILURE() << "accepted an array";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "trace.json: expected a JSON object");
+  }
+}
+
+TEST(TraceTest, RefusesMissingUnknownAndMistypedFields) {
+  ExpectRefused(
+      [](Json& json) { json["views"][0]["blocks"][1]["tokens"][0].erase("goal_attention"); },
+      "trace.json: views[0].blocks[1].tokens[0]: missing field 'goal_attention'");
+  ExpectRefused([](Json& json) { json.erase("action"); }, "trace.json: missing field 'action'");
+  ExpectRefused([](Json& json) { json["views"][1]["colour"] = "red"; },
+                "trace.json: views[1]: unknown field 'colour'");
+  ExpectRefused([](Json& json) { json["views"][0]["width"] = "96"; },
+                "trace.json: views[0].width: expected an integer, got string");
+  ExpectRefused([](Json& json) { json["views"][0]["width"] = 96.5; },
+                "trace.json: views[0].width: expected an integer, got 96.5");
+  ExpectRefused([](Json& json) { json["views"][0]["heatmap"][3] = nullptr; },
+                "trace.json: views[0].heatmap[3]: expected a number, got null");
+  ExpectRefused([](Json& json) { json["action"]["gripper_open"] = 1; },
+                "trace.json: action.gripper_open: expected true or false, got 1");
+  ExpectRefused([](Json& json) { json["action"]["quaternion_xyzw"].erase(3); },
+                "trace.json: action.quaternion_xyzw: expected 4 values, got 3");
+  ExpectRefused([](Json& json) { json["seed"] = -1; },
+                "trace.json: seed: expected a non-negative integer, got -1");
+  ExpectRefused([](Json& json) { json["views"][0]["blocks"][0]["kind"] = "squash"; },
+                "trace.json: views[0].blocks[0].kind: unknown block kind 'squash' (known: plain, "
+                "merge, prune)");
+  ExpectRefused([](Json& json) { json["views"] = Json::object(); },
+                "trace.json: views: expected an array, got object");
+}
+
+TEST(TraceTest, RefusesUnknownNames) {
+  ExpectRefused([](Json& json) { json["model"] = "gpt"; },
+                "trace.json: model: unknown model 'gpt' (known: default, clip, vlm, sam, merge, "
+                "prune, gos)");
+  ExpectRefused([](Json& json) { json["segment_source"] = "sam"; },
+                "trace.json: segment_source: unknown segment source 'sam' (known: parts, auto, "
+                "vlm, grid)");
+  ExpectRefused([](Json& json) { json["variant"] = "hard"; },
+                "trace.json: variant: unknown variant 'hard' (known: canonical, challenging)");
+  ExpectRefused([](Json& json) { json["views"][1]["camera"] = "front"; },
+                "trace.json: views[1].camera: camera 'front' appears twice");
+}
+
+TEST(TraceTest, RefusesInconsistentMembers) {
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["blocks"][1]["tokens"][0]["members"] = {0, 31};
+      },
+      "trace.json: views[0].blocks[1].tokens[0].members: 31 is not a segment id");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["blocks"][1]["tokens"][1]["members"] = {2, 3};
+      },
+      "trace.json: views[0].blocks[1].tokens[1].members: segment 3 is also in tokens[0]");
+  // Segment 1 was pruned in block 1: it cannot come back in block 2.
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["blocks"][2]["tokens"][1]["members"] = {1, 2};
+      },
+      "trace.json: views[0].blocks[2].tokens[1].members: segment 1 was not alive "
+      "before this block");
+  ExpectRefused([](Json& json) { json["views"][0]["blocks"][0]["tokens"].erase(2); },
+                "trace.json: views[0].blocks[0]: segment 2 is in no token and was not pruned");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["blocks"][0]["tokens"][0]["members"] = {3, 0};
+      },
+      "trace.json: views[0].blocks[0].tokens[0].members: not sorted ascending without "
+      "repeats: [3, 0]");
+  // A pruned token's members are its input's.
+  ExpectRefused([](Json& json) { json["views"][0]["blocks"][1]["pruned"][0]["input"] = 0; },
+                "trace.json: views[0].blocks[1].pruned[0].members: not the members of input 0 "
+                "[0, 3]");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["blocks"][2]["tokens"] = Json::parse(R"([
+        {"members": [2], "goal_attention": 0.4}, {"members": [0, 3], "goal_attention": 0.6}])");
+      },
+      "trace.json: views[0].blocks[2].tokens[0].members: a plain block keeps its tokens "
+      "(expected [0, 3])");
+}
+
+TEST(TraceTest, RefusesInconsistentMergesHeatmapsAndActions) {
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["blocks"][0]["groups"][0]["weights"] = {0.25, 0.7};
+      },
+      "trace.json: views[0].blocks[0].groups[0].weights: sum to 0.95 (expected 1)");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["blocks"][0]["groups"][0]["inputs"] = {0, 7};
+      },
+      "trace.json: views[0].blocks[0].groups[0].inputs: 7 is out of range (the block "
+      "gets 5 tokens)");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["blocks"][0]["groups"][0]["inputs"] = {0, 2};
+      },
+      "trace.json: views[0].blocks[0].groups[0]: token 0's members are not the union "
+      "of its inputs' members [0, 2]");
+  ExpectRefused([](Json& json) { json["views"][0]["blocks"][0]["groups"][1]["weights"] = {1.0}; },
+                "trace.json: views[0].blocks[0].groups[1].weights: 1 weights for 2 inputs");
+  ExpectRefused([](Json& json) { json["views"][0]["blocks"][2]["kind"] = "merge"; },
+                "trace.json: views[0].blocks[2].kind: 'merge', but the schedule 'B3,C2,A' has "
+                "'plain' here");
+  ExpectRefused([](Json& json) { json["views"][1]["blocks"].erase(2); },
+                "trace.json: views[1].blocks: 2 blocks, but the schedule 'B3,C2,A' has 3");
+  ExpectRefused([](Json& json) { json["views"][0]["heatmap_size"] = 5; },
+                "trace.json: views[0].heatmap: 16 values, expected heatmap_size^2 = 25");
+  ExpectRefused([](Json& json) { json["views"][0]["heatmap"][5] = 0.25; },
+                "trace.json: views[0].heatmap: sums to 0.75 (expected 1)");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["argmax_px"] = {97.0, 3.0};
+      },
+      "trace.json: views[0].argmax_px: (97, 3) is outside the 96x64 image");
+  ExpectRefused([](Json& json) { json["views"][0]["segments"][1]["id"] = 7; },
+                "trace.json: views[0].segments[1].id: 7, expected 1 (ids are 0..n-1 in order)");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][0]["segments"][4]["bbox_px"] = {60, 0, 97, 3};
+      },
+      "trace.json: views[0].segments[4].bbox_px: [60, 0, 97, 3] is not a box in the "
+      "96x64 image");
+  ExpectRefused(
+      [](Json& json) { json["views"][0]["blocks"][0]["tokens"][1]["goal_attention"] = 1.5; },
+      "trace.json: views[0].blocks[0].tokens[1].goal_attention: must be in [0, 1], "
+      "got 1.5");
+  ExpectRefused(
+      [](Json& json) {
+        json["action"]["quaternion_xyzw"] = {0.0, 0.0, 0.0, 2.0};
+      },
+      "trace.json: action.quaternion_xyzw: norm 2 (expected 1)");
+}
+
+TEST(TraceTest, WriteRefusesAnInconsistentTraceAndLeavesNoFile) {
+  Trace trace = MakeTrace();
+  trace.views[0].blocks[0].groups[0].weights = {0.5, 0.75};
+  trace.action.target_W.x() = std::nan("");
+  testing::TempDir dir;
+  const auto path = dir.path() / "trace.json";
+  try {
+    WriteTrace(path, trace);
+    ADD_FAILURE() << "wrote an inconsistent trace";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.what(),
+              path.string() + ": views[0].blocks[0].groups[0].weights: sum to 1.25 (expected 1)");
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  trace = MakeTrace();
+  trace.action.target_W.x() = std::nan("");
+  EXPECT_THROW(WriteTrace(path, trace), InputError);
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(TraceTest, ReadNamesTheFile) {
+  testing::TempDir dir;
+  const auto missing = dir.path() / "missing.json";
+  try {
+    ReadTrace(missing);
+    ADD_FAILURE() << "read a missing file";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.what(), missing.string() + ": cannot open");
+  }
+  const auto path = dir.Write("bad.json", "{\"schema\": 2}");
+  try {
+    ReadTrace(path);
+    ADD_FAILURE() << "read schema 2";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.what(), path.string() + ": trace schema 2 is not supported (expected 1)");
+  }
+}
+
+}  // namespace
+}  // namespace gos
