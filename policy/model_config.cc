@@ -159,14 +159,19 @@ ModelConfig PaperConfig() {
   config.dim = 256;
   config.heads = 8;
   config.mlp_ratio = 4;
-  config.mask_crop_px = 64;
+  config.mask_crop_px = 32;
   config.mask_patch_px = 8;
+  config.mask_stem_channels = 16;
+  config.mask_encoder_dim = 64;
   config.mask_encoder_layers = 2;
   config.per_view_layers = 2;
   config.cross_view_layers = 2;
   config.layers_per_block = 1;
-  config.grid_patch_px = 16;
+  config.grid_patch_px = 32;  // 6 x 6 cells, as in the small config
   config.heatmap_size_px = 96;
+  config.decoder_channels = 128;
+  config.decoder_features = 16;
+  config.head_hidden = 256;
   config.workspace_grid = 64;
   config.text_dim = 256;
   return config;

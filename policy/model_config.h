@@ -60,14 +60,24 @@ struct ModelConfig {
   int mlp_ratio = 2;            // MLP hidden = mlp_ratio * dim
   int num_views = 6;            // front, back, left, right, overhead, wrist (kCameraNames)
   int max_segments = 20;        // per view
-  int mask_crop_px = 32;        // each segment's bounding-box crop is resized to this
-  int mask_patch_px = 8;        // patch size inside the mask encoder
+  int mask_crop_px = 16;        // each segment's bounding-box crop is resized to this
+  int mask_patch_px = 4;        // patch size inside the mask encoder
+  int mask_stem_channels = 8;   // the 1x1 conv over a mask's 5-channel crop
+  int mask_encoder_dim = 32;    // width of the transformer within one mask's patches
   int mask_encoder_layers = 1;  // transformer layers within one mask's patches
   int per_view_layers = 1;      // across the masks of a view
   int cross_view_layers = 1;    // across all views' tokens
   int layers_per_block = 1;     // transformer layers in each object-encoder block
   int grid_patch_px = 16;       // default/clip: image patches of this size are the tokens
   int heatmap_size_px = 48;     // per-view heatmap resolution (square)
+  // The per-token decoder: each final token becomes a coarse map of decoder_channels at
+  // heatmap_size_px / 2^decoder_stages, upsampled decoder_stages times (channels halve each
+  // stage, at least decoder_features) to decoder_features + 1 channels at heatmap size.
+  int decoder_stages = 3;
+  int decoder_channels = 96;
+  int decoder_features = 16;
+  int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
+  int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;      // cells per axis of the 3D grid over the workspace
   int rotation_bins = 72;       // per Euler angle (5 deg each)
   int proprio_dim = 9;          // 7 arm joints + 2 finger positions

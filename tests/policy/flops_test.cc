@@ -1,0 +1,104 @@
+#include "policy/flops.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace gos {
+namespace {
+
+double ModuleGflops(const FlopReport& report, const std::string& module) {
+  for (const ModuleFlops& entry : report.modules) {
+    if (entry.module == module) return entry.gflops;
+  }
+  ADD_FAILURE() << "no module " << module;
+  return 0;
+}
+
+TEST(FlopsTest, PerViewLayerMatchesAHandCount) {
+  const ModelConfig config = SmallConfig();
+  ASSERT_EQ(config.dim, 64);
+  ASSERT_EQ(config.mlp_ratio, 2);
+  ASSERT_EQ(config.per_view_layers, 1);
+  // One layer over the 20 tokens of a view, D = 64, MLP hidden 128, in multiply-adds:
+  const double qkv = 20.0 * 64 * (3 * 64);                             // 245760
+  const double scores = 20.0 * 20 * 64;                                // q k^T: 25600
+  const double mix = 20.0 * 20 * 64;                                   // p v: 25600
+  const double projection = 20.0 * 64 * 64;                            // 81920
+  const double mlp = 2 * 20.0 * 64 * 128;                              // 327680
+  const double per_view_macs = qkv + scores + mix + projection + mlp;  // 706560
+  ASSERT_EQ(per_view_macs, 706560.0);
+  const double expected_gflops = 6 * per_view_macs * 2 / 1e9;  // six views, 2 FLOPs per MAC
+  const FlopReport report = CountFlops(ModelVariant::kSam, config, 6, 20);
+  EXPECT_NEAR(ModuleGflops(report, "per_view_layers"), expected_gflops, 1e-12);
+  EXPECT_NEAR(TransformerLayerFlops(20, 64, 2), per_view_macs * 2, 1e-6);
+}
+
+TEST(FlopsTest, ModulesSumToTheTotal) {
+  for (const ModelVariant variant : kAllModelVariants) {
+    const FlopReport report = CountFlops(variant, PaperConfig());
+    double sum = 0;
+    for (const ModuleFlops& module : report.modules) {
+      EXPECT_GE(module.gflops, 0) << module.module;
+      sum += module.gflops;
+    }
+    EXPECT_NEAR(sum, report.total_gflops, 1e-9);
+    EXPECT_EQ(report.model, ModelVariantName(variant));
+  }
+}
+
+TEST(FlopsTest, GosNeedsAtLeastThreeTimesFewerFlopsThanSamInBothConfigs) {
+  for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
+    const double sam = CountFlops(ModelVariant::kSam, config).total_gflops;
+    const double gos = CountFlops(ModelVariant::kGos, config).total_gflops;
+    EXPECT_GE(sam / gos, 3.0) << config.name << ": sam " << sam << " gos " << gos;
+    // Merge-only and prune-only end at the same count, so they save about as much.
+    EXPECT_LT(CountFlops(ModelVariant::kMerge, config).total_gflops, sam / 2.5);
+    EXPECT_LT(CountFlops(ModelVariant::kPrune, config).total_gflops, sam / 2.5);
+    // vlm runs sam's network on fewer segments.
+    EXPECT_LT(CountFlops(ModelVariant::kVlm, config, 6, 8).total_gflops, sam);
+  }
+}
+
+TEST(FlopsTest, GridVariantsCountGridTokens) {
+  const ModelConfig config = SmallConfig();
+  const FlopReport report = CountFlops(ModelVariant::kDefault, config, 6, 20);
+  EXPECT_EQ(report.tokens_per_view, GridTokensPerView(config));
+  EXPECT_GT(CountFlops(ModelVariant::kClip, config).total_gflops, report.total_gflops);
+}
+
+TEST(FlopsTest, ReductionBlocksAreCheaperThanPlainOnes) {
+  const ModelConfig config = SmallConfig();
+  const FlopReport sam = CountFlops(ModelVariant::kSam, config);
+  const FlopReport gos = CountFlops(ModelVariant::kGos, config);
+  EXPECT_LT(ModuleGflops(gos, "blocks.1.prune"), ModuleGflops(sam, "blocks.1.plain"));
+  EXPECT_NEAR(ModuleGflops(gos, "mask_encoder.layers"), ModuleGflops(sam, "mask_encoder.layers"),
+              1e-12);
+  EXPECT_NEAR(ModuleGflops(gos, "decoder.tokens") * 5, ModuleGflops(sam, "decoder.tokens"), 1e-9);
+}
+
+}  // namespace
+}  // namespace gos
+
+namespace gos {
+namespace {
+
+// The table for the docs: --gtest_also_run_disabled_tests --gtest_filter='*FlopTable*'.
+TEST(FlopsTest, DISABLED_FlopTable) {
+  for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
+    for (const ModelVariant variant : kAllModelVariants) {
+      const FlopReport report = CountFlops(variant, config);
+      std::printf("%-6s %-8s %9.3f GFLOPs (%d tokens/view)\n", config.name.c_str(),
+                  report.model.c_str(), report.total_gflops, report.tokens_per_view);
+    }
+    for (const ModelVariant variant : {ModelVariant::kSam, ModelVariant::kGos}) {
+      for (const ModuleFlops& module : CountFlops(variant, config).modules) {
+        std::printf("    %-6s %-5s %-28s %9.4f\n", config.name.c_str(), ModelVariantName(variant),
+                    module.module.c_str(), module.gflops);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gos
