@@ -1,0 +1,174 @@
+// The GoS policy network and its six baselines (DESIGN.md, "The network", "Model variants"),
+// torch-free API. The LibTorch modules are in policy/torch_network.h (internal).
+//
+// Architecture, per sample (B samples, V = 6 views, S <= 20 tokens per view, D = dim):
+//   1. Mask encoder, per (view, token): the token's bounding-box crop of the frame, resized to
+//      mask_crop_px, 5 channels (RGB, depth, mask; clip adds a relevance channel) -> 1x1 conv
+//      (mask_stem_channels) -> patchify conv (mask_patch_px) -> mask_encoder_layers
+//      transformer layers over the patches at mask_encoder_dim -> mean -> linear to D; plus a
+//      box embedding (where the token is in the image), the view embedding (which camera) and
+//      the proprio embedding. default/clip: the tokens are the cells of a regular grid over
+//      the image (grid_patch_px of image_size_px) with an all-ones mask.
+//   2. per_view_layers transformer layers across the tokens of a view, then cross_view_layers
+//      across all views' tokens (padding masked out of every attention).
+//   3. A goal token per view from the text encoder (word embeddings + 1 transformer layer,
+//      masked mean, linear to D), prepended; the object encoder runs the block schedule
+//      (plain / merge / prune, policy/token_ops.h). A block's first layer attends, then
+//      reduces (prune: the goal token's head-mean attention; merge: cosine similarity, groups
+//      through the block's linear map), then runs its MLP on the reduced tokens; further
+//      layers of the block run on the reduced tokens.
+//   4. Per-token decoder (object-centric, after Slot Attention's spatial broadcast decoder):
+//      every final token of a translation view (not the wrist) is decoded on its own: linear
+//      to a coarse map (decoder_channels at heatmap/2^stages) -> decoder_stages x (1x1 conv +
+//      pixel shuffle up 2, 3x3 conv) -> decoder_features + 1 channels at heatmap size: per-pixel
+//      features and an alpha logit. A view's tokens are composited by a per-pixel softmax of
+//      their alphas (padding excluded); a 3x3 conv of the composite gives the heatmap logits.
+//   5. Translation: RVT's back-projection of the views' heatmap probabilities over a 3D grid
+//      of the workspace (policy/backproject.h). Rotation (3 x 72 bins), gripper (closed/open)
+//      and collision (avoid/ignore) from an MLP over each view's max-pooled final tokens, each
+//      translation view's heatmap-weighted features, and the goal token.
+//
+// Where the cost lives, and why merge/prune save it. Token reduction can only save the work
+// that runs after it and scales with the number of tokens; what runs per mask before it is
+// paid in full by every variant. The public GoS code (models/mvt_single_gos.py) has the same
+// split: its per-mask patch transformer runs on every mask; after the object encoder, the
+// final tokens are concatenated and mapped to the coarse map (fc_aft_attn, whose input grows
+// with the number of final tokens) before the upsampling decoder. Here:
+//   - the mask encoder is deliberately light: a crop of the segment's box (not the full frame
+//     per mask, as the GoS code does), a narrow stem and patch transformer; in both configs it
+//     is about 10% of `sam`'s FLOPs;
+//   - the object encoder's MLPs run after each reduction, so they scale with the tokens alive
+//     after a block (sam 20 per block, gos 10, 8, 6, 5, 5, 4, 4);
+//   - the decoder decodes each final token into its own map, so it scales with the final
+//     count (sam 20, gos 4 per view) and is the largest module -- as the decoder of an
+//     object-centric model is (Slot Attention decodes every slot to full resolution).
+// So GoS needs about 3.5x fewer FLOPs than sam in both configs (policy/flops.h counts them)
+// and runs about that much faster; the absolute numbers are the network's own, not the
+// paper's (124 vs 41.4 GFLOPs, which include a heavier per-mask encoder at full frame size).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/render_model.h"
+#include "policy/model_config.h"
+#include "policy/segments.h"
+#include "policy/text_tokenizer.h"
+#include "policy/trace.h"
+
+namespace gos {
+
+class GosNetImpl;  // policy/torch_network.h
+
+// One camera view of a sample.
+struct PolicyView {
+  Camera camera;                  // intrinsics and X_WorldCamera; width, height of the frame
+  RgbdFrame frame;                // rgb [h * w * 3] uint8, depth_m [h * w] (0 = no hit)
+  std::vector<Segment> segments;  // ranked largest first; the first max_segments are used
+  std::vector<float> relevance;   // clip only: [h * w] in [0, 1]; empty: zeros (reported)
+};
+
+// One observation: config.num_views views in kCameraNames order (the wrist last), proprio
+// (7 arm joints + 2 finger positions) and the language goal.
+struct PolicySample {
+  std::vector<PolicyView> views;
+  std::vector<double> proprio;
+  std::string language;
+};
+
+struct PolicyAction {
+  Eigen::Vector3d target_W = Eigen::Vector3d::Zero();             // TCP translation, world, m
+  std::array<int, 3> rotation_bins{0, 0, 0};                      // argmax per Euler angle
+  Eigen::Vector3d euler_xyz_deg = Eigen::Vector3d::Zero();        // bin * 360 / bins - 180
+  Eigen::Vector4d quaternion_xyzw = Eigen::Vector4d(0, 0, 0, 1);  // extrinsic xyz Euler
+  bool gripper_open = true;
+  bool ignore_collisions = false;
+};
+
+struct PolicySampleOutput {
+  int heatmap_size = 0;
+  std::vector<std::vector<float>> heatmaps;      // per translation view: [H * H], sums to 1
+  std::vector<std::array<double, 2>> argmax_px;  // per translation view: image pixels (u, v)
+  std::vector<float> rotation_logits;            // [3 * rotation_bins]
+  std::array<float, 2> gripper_logits{0, 0};     // closed, open
+  std::array<float, 2> collision_logits{0, 0};   // avoid, ignore
+  double translation_score = 0;                  // summed heatmap probability at the target
+  PolicyAction action;
+  std::vector<int> final_tokens_per_view;  // alive tokens after the last block
+  // When PolicyForwardOptions::record_blocks: [view][block] as the trace wants them (tokens'
+  // members are Segment ids; for default/clip, grid cell indices row-major).
+  std::vector<std::vector<TraceBlock>> blocks;
+};
+
+struct PolicyOutput {
+  std::vector<PolicySampleOutput> samples;
+  // E.g. "clip: no relevance map given; zeros were used" (once per call).
+  std::vector<std::string> warnings;
+};
+
+struct PolicyForwardOptions {
+  bool record_blocks = false;
+};
+
+// A network of one variant and config with its vocabulary; immutable during inference (many
+// episodes can share one).
+class Policy {
+ public:
+  // Vocabulary from every task's language goals; parameters initialised from `seed`.
+  Policy(ModelVariant variant, const ModelConfig& config, uint64_t seed = 0);
+  Policy(ModelVariant variant, const ModelConfig& config, const TextTokenizer& tokenizer,
+         uint64_t seed);
+  ~Policy();
+  Policy(Policy&&) noexcept;
+  Policy& operator=(Policy&&) noexcept;
+
+  // Inference: eval mode, no gradient. Throws InputError("policy input: ...") on bad input.
+  PolicyOutput Infer(const std::vector<PolicySample>& samples,
+                     const PolicyForwardOptions& options = {}) const;
+
+  ModelVariant variant() const { return variant_; }
+  const ModelConfig& config() const { return config_; }
+  std::string schedule() const;  // "B10,C8,B6,C5,A5,B4,A4"
+  const TextTokenizer& tokenizer() const { return tokenizer_; }
+  int64_t num_parameters() const;
+  GosNetImpl& net() const;  // the LibTorch module tree (training, checkpoints)
+
+ private:
+  ModelVariant variant_;
+  ModelConfig config_;
+  TextTokenizer tokenizer_;
+  std::shared_ptr<GosNetImpl> net_;
+};
+
+// Fills trace->model, config, schedule, language, views (camera names, image size, segments,
+// blocks, heatmaps, argmax) and action from one sample's forward pass (record_blocks must
+// have been set). task, variant, seed, step and segment_source are the caller's.
+void FillTrace(const Policy& policy, const PolicySample& sample, const PolicySampleOutput& output,
+               Trace* trace);
+
+// Once per process (the Policy constructor calls it): keeps glibc from returning and
+// re-mapping the activation blocks of every forward pass (page faults cost more than the
+// arithmetic on two cores). Changes process-wide malloc settings.
+void PreparePolicyRuntime();
+
+// A synthetic observation for benchmarks and tests: the camera rig at `image_px`, random
+// images, `segments_per_view` box segments per view, a task phrasing. Deterministic in seed.
+PolicySample MakeSyntheticSample(const ModelConfig& config, int segments_per_view, int image_px,
+                                 uint64_t seed);
+
+struct PolicyBenchResult {
+  std::string model, config;
+  int threads = 0, repeats = 0, segments_per_view = 0;
+  double mean_ms = 0, min_ms = 0;  // Infer() of one sample, after a warm-up pass
+};
+
+// Times Infer() of one synthetic sample with at::set_num_threads(threads) (restored after).
+PolicyBenchResult BenchPolicyForward(ModelVariant variant, const ModelConfig& config,
+                                     int repeats = 10, int threads = 2, int segments_per_view = 20);
+
+}  // namespace gos

@@ -1,0 +1,275 @@
+#include "policy/network.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include <ATen/ATen.h>
+#include <ATen/Parallel.h>
+
+#include "engine/error.h"
+#include "policy/backproject.h"
+#include "policy/flops.h"
+#include "policy/torch_network.h"
+
+namespace gos {
+namespace {
+
+constexpr int kImagePx = 64;  // small frames keep the suite fast
+
+// One sample whose views have the given segment counts (taken from a 20-segment sample).
+PolicySample SampleWithCounts(const std::vector<int>& counts, uint64_t seed) {
+  PolicySample sample = MakeSyntheticSample(SmallConfig(), 20, kImagePx, seed);
+  for (size_t v = 0; v < counts.size(); ++v) sample.views[v].segments.resize(counts[v]);
+  return sample;
+}
+
+// Sum of every output with fixed random weights (a plain sum would cancel through softmaxes).
+at::Tensor LossOverAllOutputs(const PolicyTensors& out) {
+  at::Tensor loss = at::zeros({});
+  for (const at::Tensor& t :
+       {out.heatmap_logits, out.rotation_logits, out.gripper_logits, out.collision_logits}) {
+    loss = loss + (t * at::randn(t.sizes())).sum() + t.pow(2).mean();
+  }
+  return loss;
+}
+
+void ExpectGradientReachesEveryParameter(ModelVariant variant) {
+  SCOPED_TRACE(ModelVariantName(variant));
+  at::manual_seed(11);
+  const Policy policy(variant, SmallConfig(), 1);
+  GosNetImpl& net = policy.net();
+  net.train();
+  const std::vector<PolicySample> samples = {SampleWithCounts({20, 20, 12, 7, 20, 3}, 2)};
+  const PolicyBatch batch = BuildPolicyBatch(samples, variant, SmallConfig(), policy.tokenizer());
+  const PolicyTensors out = net.forward(batch);
+  LossOverAllOutputs(out).backward();
+  int checked = 0;
+  for (const auto& item : net.named_parameters()) {
+    const at::Tensor& grad = item.value().grad();
+    ASSERT_TRUE(grad.defined()) << item.key();
+    EXPECT_TRUE(at::isfinite(grad).all().item<bool>()) << item.key();
+    EXPECT_GT(grad.abs().sum().item<double>(), 0.0) << item.key() << " has no gradient";
+    ++checked;
+  }
+  EXPECT_GT(checked, 40);
+  net.eval();
+}
+
+TEST(NetworkTest, GradientReachesEveryParameterGos) {
+  ExpectGradientReachesEveryParameter(ModelVariant::kGos);
+}
+TEST(NetworkTest, GradientReachesEveryParameterSam) {
+  ExpectGradientReachesEveryParameter(ModelVariant::kSam);
+}
+TEST(NetworkTest, GradientReachesEveryParameterDefault) {
+  ExpectGradientReachesEveryParameter(ModelVariant::kDefault);
+}
+
+TEST(NetworkTest, TokenCountsFollowTheScheduleInAPaddedBatch) {
+  const Policy policy(ModelVariant::kGos, SmallConfig(), 3);
+  const std::vector<std::vector<int>> counts = {{20, 20, 20, 20, 20, 20}, {20, 7, 3, 1, 0, 12}};
+  const std::vector<PolicySample> samples = {SampleWithCounts(counts[0], 4),
+                                             SampleWithCounts(counts[1], 5)};
+  const PolicyOutput output = policy.Infer(samples, {.record_blocks = true});
+  ASSERT_EQ(output.samples.size(), 2u);
+  const std::vector<BlockSpec> blocks = ParseBlockSchedule(policy.schedule());
+  EXPECT_EQ(TokenCountsAfterBlocks(blocks, 20), (std::vector<int>{10, 8, 6, 5, 5, 4, 4}));
+  for (int b = 0; b < 2; ++b) {
+    for (int v = 0; v < 6; ++v) {
+      const int n = counts[b][v];
+      const std::vector<TraceBlock>& view_blocks = output.samples[b].blocks[v];
+      ASSERT_EQ(view_blocks.size(), blocks.size());
+      std::vector<int> expected = TokenCountsAfterBlocks(blocks, n);
+      if (n == 0) expected.assign(blocks.size(), 0);  // nothing to keep
+      std::set<int> alive;
+      for (int s = 0; s < n; ++s) alive.insert(s);
+      int before = n;
+      for (size_t k = 0; k < blocks.size(); ++k) {
+        const TraceBlock& block = view_blocks[k];
+        EXPECT_EQ(static_cast<int>(block.tokens.size()), expected[k])
+            << "sample " << b << " view " << v << " (" << n << " segments) block " << k;
+        EXPECT_EQ(block.kind, blocks[k].kind);
+        // Pruned tokens leave; the alive tokens' members partition what is left.
+        for (const TracePrunedToken& pruned : block.pruned) {
+          EXPECT_LT(pruned.input, before);
+          for (const int s : pruned.members) EXPECT_EQ(alive.erase(s), 1u);
+        }
+        std::set<int> seen;
+        for (const TraceToken& token : block.tokens) {
+          EXPECT_FALSE(token.members.empty());
+          for (const int s : token.members) EXPECT_TRUE(seen.insert(s).second);
+        }
+        EXPECT_EQ(seen, alive) << "block " << k;
+        for (const TraceMergeGroup& group : block.groups) {
+          double total = 0;
+          for (const double w : group.weights) total += w;
+          EXPECT_NEAR(total, 1.0, 1e-9);
+          EXPECT_GE(group.inputs.size(), 2u);
+          for (const int input : group.inputs) EXPECT_LT(input, before);
+        }
+        before = static_cast<int>(block.tokens.size());
+      }
+      EXPECT_EQ(output.samples[b].final_tokens_per_view[v], expected.back());
+    }
+    for (const float value : output.samples[b].rotation_logits) EXPECT_TRUE(std::isfinite(value));
+  }
+}
+
+TEST(NetworkTest, SamKeepsEveryTokenAndMergeAndPruneEndAtFour) {
+  const std::vector<PolicySample> samples = {SampleWithCounts({20, 20, 20, 20, 20, 20}, 6)};
+  const std::vector<std::pair<ModelVariant, int>> expected = {
+      {ModelVariant::kSam, 20}, {ModelVariant::kMerge, 4}, {ModelVariant::kPrune, 4}};
+  for (const auto& [variant, count] : expected) {
+    const PolicyOutput output = Policy(variant, SmallConfig(), 0).Infer(samples);
+    EXPECT_EQ(output.samples[0].final_tokens_per_view, std::vector<int>(6, count))
+        << ModelVariantName(variant);
+  }
+  const PolicyOutput grid = Policy(ModelVariant::kDefault, SmallConfig(), 0).Infer(samples);
+  EXPECT_EQ(grid.samples[0].final_tokens_per_view,
+            std::vector<int>(6, GridTokensPerView(SmallConfig())));
+}
+
+TEST(NetworkTest, InferGivesHeatmapsAndAnActionInTheWorkspace) {
+  const Policy policy(ModelVariant::kGos, SmallConfig(), 7);
+  const std::vector<PolicySample> samples = {SampleWithCounts({20, 15, 20, 9, 20, 20}, 8)};
+  const PolicyOutput output = policy.Infer(samples);
+  ASSERT_EQ(output.samples.size(), 1u);
+  const PolicySampleOutput& sample = output.samples[0];
+  ASSERT_EQ(sample.heatmaps.size(), 5u);  // the wrist has none
+  for (const std::vector<float>& heatmap : sample.heatmaps) {
+    ASSERT_EQ(heatmap.size(), 48u * 48u);
+    double total = 0;
+    for (const float p : heatmap) total += p;
+    EXPECT_NEAR(total, 1.0, 1e-4);
+  }
+  const WorkspaceBox box;
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_GE(sample.action.target_W[axis], box.min_W[axis]);
+    EXPECT_LE(sample.action.target_W[axis], box.max_W[axis]);
+  }
+  EXPECT_EQ(sample.rotation_logits.size(), 3u * 72u);
+  EXPECT_NEAR(sample.action.quaternion_xyzw.norm(), 1.0, 1e-9);
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_DOUBLE_EQ(sample.action.euler_xyz_deg[axis],
+                     sample.action.rotation_bins[axis] * 5.0 - 180);
+  }
+  EXPECT_TRUE(output.warnings.empty());
+  // Deterministic.
+  EXPECT_EQ(policy.Infer(samples).samples[0].rotation_logits, sample.rotation_logits);
+}
+
+TEST(NetworkTest, FillTraceHasEveryViewBlockAndTheAction) {
+  const Policy policy(ModelVariant::kGos, SmallConfig(), 9);
+  const PolicySample sample = SampleWithCounts({20, 20, 6, 20, 20, 20}, 10);
+  const PolicyOutput output = policy.Infer({sample}, {.record_blocks = true});
+  Trace trace;
+  FillTrace(policy, sample, output.samples[0], &trace);
+  EXPECT_EQ(trace.model, "gos");
+  EXPECT_EQ(trace.config, "small");
+  EXPECT_EQ(trace.schedule, "B10,C8,B6,C5,A5,B4,A4");
+  EXPECT_EQ(trace.language, sample.language);
+  ASSERT_EQ(trace.views.size(), 6u);
+  EXPECT_EQ(trace.views[0].camera, "front");
+  EXPECT_EQ(trace.views[5].camera, "wrist");
+  EXPECT_TRUE(trace.views[5].heatmap.empty());
+  EXPECT_EQ(trace.views[0].heatmap.size(), 48u * 48u);
+  EXPECT_EQ(trace.views[2].segments.size(), 6u);
+  for (const TraceView& view : trace.views) {
+    ASSERT_EQ(view.blocks.size(), 7u);
+    std::set<int> ids;
+    for (const TraceSegment& segment : view.segments) ids.insert(segment.id);
+    for (const TraceBlock& block : view.blocks) {
+      for (const TraceToken& token : block.tokens) {
+        for (const int member : token.members) EXPECT_TRUE(ids.count(member)) << member;
+      }
+    }
+  }
+  // The first block merges 20 -> 10 and reports its groups; the second prunes 2.
+  EXPECT_FALSE(trace.views[0].blocks[0].groups.empty());
+  EXPECT_EQ(trace.views[0].blocks[1].pruned.size(), 2u);
+  EXPECT_EQ(trace.action.target_W, output.samples[0].action.target_W);
+}
+
+TEST(NetworkTest, ClipReportsAMissingRelevanceMap) {
+  const Policy policy(ModelVariant::kClip, SmallConfig(), 0);
+  PolicySample sample = SampleWithCounts({20, 20, 20, 20, 20, 20}, 12);
+  EXPECT_EQ(policy.Infer({sample}).warnings.size(), 1u);
+  for (PolicyView& view : sample.views) view.relevance.assign(kImagePx * kImagePx, 0.5f);
+  EXPECT_TRUE(policy.Infer({sample}).warnings.empty());
+}
+
+TEST(NetworkTest, BadInputThrowsInputError) {
+  const Policy policy(ModelVariant::kSam, SmallConfig(), 0);
+  PolicySample sample = SampleWithCounts({20, 20, 20, 20, 20, 20}, 13);
+  sample.proprio.pop_back();
+  EXPECT_THROW(policy.Infer({sample}), InputError);
+  sample = SampleWithCounts({20, 20, 20, 20, 20, 20}, 13);
+  sample.views.pop_back();
+  EXPECT_THROW(policy.Infer({sample}), InputError);
+}
+
+TEST(NetworkTest, ParameterNamesAreStable) {
+  const Policy policy(ModelVariant::kGos, SmallConfig(), 0);
+  std::set<std::string> names;
+  for (const auto& item : policy.net().named_parameters()) names.insert(item.key());
+  for (const char* name :
+       {"mask_encoder.stem.weight", "mask_encoder.position",
+        "mask_encoder.layers.0.attention.qkv.weight", "box_embedding.weight",
+        "view_embedding.weight", "proprio_in.weight", "per_view_layers.0.fc1.weight",
+        "cross_view_layers.0.norm1.weight", "text_encoder.embedding.weight",
+        "blocks.0.layers.0.attention.proj.weight", "blocks.0.merge_map.weight",
+        "blocks.2.merge_map.bias", "decoder.coarse.weight", "decoder.up.0.weight",
+        "decoder.refine.2.weight", "decoder.combine.weight", "head.fc2.bias"}) {
+    EXPECT_TRUE(names.count(name)) << name;
+  }
+  EXPECT_FALSE(names.count("blocks.1.merge_map.weight"));  // a prune block
+}
+
+TEST(TextEncoderTest, VocabularyComesFromEveryTasksPhrasings) {
+  const TextTokenizer tokenizer = TextTokenizer::FromAllTasks();
+  EXPECT_EQ(tokenizer.words()[TextTokenizer::kPad], "<pad>");
+  EXPECT_EQ(tokenizer.words()[TextTokenizer::kUnknown], "<unk>");
+  const std::vector<std::string> goals = AllLanguageGoals();
+  ASSERT_FALSE(goals.empty());
+  for (const std::string& goal : goals) {
+    for (const int id : tokenizer.Encode(goal, 64)) EXPECT_GT(id, TextTokenizer::kUnknown) << goal;
+  }
+  // Deterministic: the same vocabulary twice.
+  EXPECT_EQ(TextTokenizer::FromAllTasks().words(), tokenizer.words());
+}
+
+TEST(TextEncoderTest, EncodeLowercasesCutsAndMapsUnknownWords) {
+  const TextTokenizer tokenizer({"Open the oven", "close the grill"});
+  EXPECT_EQ(tokenizer.words(),
+            (std::vector<std::string>{"<pad>", "<unk>", "close", "grill", "open", "oven", "the"}));
+  EXPECT_EQ(tokenizer.Encode("OPEN the  fridge!", 16), (std::vector<int>{4, 6, 1}));
+  EXPECT_EQ(tokenizer.Encode("open the oven", 2), (std::vector<int>{4, 6}));
+  EXPECT_EQ(tokenizer.Encode("", 16), (std::vector<int>{TextTokenizer::kUnknown}));
+}
+
+TEST(TextEncoderTest, TheGoalChangesTheOutput) {
+  const Policy policy(ModelVariant::kGos, SmallConfig(), 0);
+  PolicySample sample = SampleWithCounts({20, 20, 20, 20, 20, 20}, 14);
+  const std::vector<float> open = policy.Infer({sample}).samples[0].rotation_logits;
+  sample.language = "close the grill";
+  EXPECT_NE(policy.Infer({sample}).samples[0].rotation_logits, open);
+}
+
+// Timing, not a check: --gtest_also_run_disabled_tests --gtest_filter='*ForwardTimes*'.
+TEST(NetworkBench, DISABLED_ForwardTimes) {
+  for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
+    for (const ModelVariant variant : kAllModelVariants) {
+      const PolicyBenchResult result =
+          BenchPolicyForward(variant, config, config.name == "small" ? 20 : 5, 2);
+      std::printf("%-6s %-8s %8.2f ms (min %8.2f)  %8.3f GFLOPs\n", config.name.c_str(),
+                  result.model.c_str(), result.mean_ms, result.min_ms,
+                  CountFlops(variant, config).total_gflops);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gos
