@@ -146,6 +146,38 @@ std::string DefaultBlockSchedule(ModelVariant variant) {
   }
 }
 
+const std::vector<ModelConfigField>& ModelConfigIntFields() {
+  static const std::vector<ModelConfigField> fields = {
+      {"image_size_px", &ModelConfig::image_size_px},
+      {"dim", &ModelConfig::dim},
+      {"heads", &ModelConfig::heads},
+      {"mlp_ratio", &ModelConfig::mlp_ratio},
+      {"num_views", &ModelConfig::num_views},
+      {"max_segments", &ModelConfig::max_segments},
+      {"mask_crop_px", &ModelConfig::mask_crop_px},
+      {"mask_patch_px", &ModelConfig::mask_patch_px},
+      {"mask_stem_channels", &ModelConfig::mask_stem_channels},
+      {"mask_encoder_dim", &ModelConfig::mask_encoder_dim},
+      {"mask_encoder_layers", &ModelConfig::mask_encoder_layers},
+      {"per_view_layers", &ModelConfig::per_view_layers},
+      {"cross_view_layers", &ModelConfig::cross_view_layers},
+      {"layers_per_block", &ModelConfig::layers_per_block},
+      {"grid_patch_px", &ModelConfig::grid_patch_px},
+      {"heatmap_size_px", &ModelConfig::heatmap_size_px},
+      {"decoder_stages", &ModelConfig::decoder_stages},
+      {"decoder_channels", &ModelConfig::decoder_channels},
+      {"decoder_features", &ModelConfig::decoder_features},
+      {"translation_views", &ModelConfig::translation_views},
+      {"head_hidden", &ModelConfig::head_hidden},
+      {"workspace_grid", &ModelConfig::workspace_grid},
+      {"rotation_bins", &ModelConfig::rotation_bins},
+      {"proprio_dim", &ModelConfig::proprio_dim},
+      {"text_dim", &ModelConfig::text_dim},
+      {"max_text_tokens", &ModelConfig::max_text_tokens},
+  };
+  return fields;
+}
+
 ModelConfig SmallConfig() {
   ModelConfig config;  // the defaults in model_config.h are the small config
   config.name = "small";

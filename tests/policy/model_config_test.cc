@@ -1,5 +1,8 @@
 #include "policy/model_config.h"
 
+#include <set>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "engine/error.h"
@@ -52,6 +55,17 @@ TEST(ModelConfigTest, NamesRoundTripAndUnknownOnesAreRefused) {
   EXPECT_EQ(ParseModelConfig("paper").dim, 256);
   EXPECT_EQ(ParseModelConfig("paper").image_size_px, 192);
   EXPECT_THROW(ParseModelConfig("huge"), InputError);
+}
+
+TEST(ModelConfigTest, EveryIntFieldIsListedForCheckpoints) {
+  // sizeof counts the name string too, and up to one int of tail padding (8-byte alignment);
+  // every other member is an int.
+  const size_t ints = (sizeof(ModelConfig) - sizeof(std::string)) / sizeof(int);
+  const size_t listed = ModelConfigIntFields().size();
+  EXPECT_TRUE(listed == ints || listed + 1 == ints) << listed << " listed, " << ints << " ints";
+  std::set<std::string> names;
+  for (const ModelConfigField& field : ModelConfigIntFields()) names.insert(field.name);
+  EXPECT_EQ(names.size(), ModelConfigIntFields().size());
 }
 
 }  // namespace

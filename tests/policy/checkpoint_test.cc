@@ -1,0 +1,169 @@
+// Checkpoints: a round trip gives the same outputs; bad files are refused with clear errors.
+#include "policy/checkpoint.h"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <torch/csrc/jit/serialization/import.h>
+#include <torch/serialize/input-archive.h>
+#include <torch/serialize/output-archive.h>
+
+#include "engine/error.h"
+#include "policy/torch_network.h"
+#include "tests/support/temp_dir.h"
+
+namespace gos {
+namespace {
+
+void ExpectInputError(const std::function<void()>& load, const std::string& fragment) {
+  try {
+    load();
+    ADD_FAILURE() << "no error; expected one containing '" << fragment << "'";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+    EXPECT_EQ(std::string(error.what()).find('\n'), std::string::npos) << error.what();
+  }
+}
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  CheckpointTest() : policy_(ModelVariant::kGos, SmallConfig(), /*seed=*/7) {
+    CheckpointMeta meta;
+    meta.training_json = R"({"epoch":3})";
+    SaveCheckpoint(path(), policy_, meta);
+  }
+  std::filesystem::path path() const { return dir_.path() / "gos.ckpt"; }
+
+  gos::testing::TempDir dir_;
+  Policy policy_;
+};
+
+TEST_F(CheckpointTest, RoundTripGivesTheSameOutputs) {
+  const LoadedCheckpoint loaded = LoadCheckpoint(path(), ModelVariant::kGos);
+  EXPECT_EQ(loaded.policy.variant(), ModelVariant::kGos);
+  EXPECT_EQ(loaded.policy.schedule(), "B10,C8,B6,C5,A5,B4,A4");
+  EXPECT_EQ(loaded.policy.tokenizer().words(), policy_.tokenizer().words());
+  EXPECT_EQ(loaded.policy.num_parameters(), policy_.num_parameters());
+  EXPECT_EQ(loaded.meta.training_json, R"({"epoch":3})");
+  EXPECT_EQ(ModelConfigToJson(loaded.policy.config()), ModelConfigToJson(policy_.config()));
+
+  const PolicySample sample = MakeSyntheticSample(SmallConfig(), 20, 96, /*seed=*/3);
+  const PolicyOutput a = policy_.Infer({sample});
+  const PolicyOutput b = loaded.policy.Infer({sample});
+  ASSERT_EQ(a.samples.size(), 1u);
+  EXPECT_EQ(a.samples[0].rotation_logits, b.samples[0].rotation_logits);
+  EXPECT_EQ(a.samples[0].heatmaps, b.samples[0].heatmaps);
+  EXPECT_EQ(a.samples[0].action.target_W, b.samples[0].action.target_W);
+  // A differently initialised network really differs (the comparison above can fail).
+  const Policy other(ModelVariant::kGos, SmallConfig(), /*seed=*/8);
+  EXPECT_NE(other.Infer({sample}).samples[0].rotation_logits, a.samples[0].rotation_logits);
+}
+
+TEST_F(CheckpointTest, WrongVariantIsRefused) {
+  ExpectInputError([&] { LoadCheckpoint(path(), ModelVariant::kSam); },
+                   "holds a 'gos' network, not 'sam'");
+}
+
+TEST_F(CheckpointTest, TruncatedMissingAndForeignFilesAreRefused) {
+  const std::filesystem::path truncated = dir_.path() / "truncated.ckpt";
+  {
+    std::ifstream in(path(), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(truncated, std::ios::binary).write(bytes.data(), bytes.size() / 2);
+  }
+  ExpectInputError([&] { LoadCheckpoint(truncated); }, "truncated.ckpt: not a GoS checkpoint");
+  const std::filesystem::path text = dir_.Write("notes.ckpt", "hello\n");
+  ExpectInputError([&] { LoadCheckpoint(text); }, "notes.ckpt: not a GoS checkpoint");
+  ExpectInputError([&] { LoadCheckpoint(dir_.path() / "absent.ckpt"); },
+                   "absent.ckpt: no such checkpoint file");
+}
+
+TEST_F(CheckpointTest, ConfigJsonRefusesUnknownAndBadFields) {
+  EXPECT_EQ(ModelConfigToJson(ModelConfigFromJson(ModelConfigToJson(PaperConfig()), "x")),
+            ModelConfigToJson(PaperConfig()));
+  ExpectInputError([] { ModelConfigFromJson(R"({"name":"small","depth":3})", "c.json"); },
+                   "c.json: config has an unknown field 'depth'");
+  ExpectInputError([] { ModelConfigFromJson(R"({"dim":"wide"})", "c.json"); },
+                   "config.dim is not a valid size");
+}
+
+TEST_F(CheckpointTest, OptimizerStateRoundTripsAndIsLeftOutOfTheParameters) {
+  EXPECT_TRUE(LoadCheckpoint(path()).meta.optimizer_state.empty());
+  CheckpointMeta meta;
+  meta.training_json = R"({"epoch":1,"step":7})";
+  meta.optimizer_state = std::string("PK\0\x01\xff binary", 12);
+  const std::filesystem::path with_optimizer = dir_.path() / "with_optimizer.ckpt";
+  SaveCheckpoint(with_optimizer, policy_, meta);
+  const LoadedCheckpoint loaded = LoadCheckpoint(with_optimizer);
+  EXPECT_EQ(loaded.meta.optimizer_state, meta.optimizer_state);
+  EXPECT_FALSE(std::filesystem::exists(dir_.path() / "with_optimizer.ckpt.partial"));
+
+  // What PyTorch's torch.jit.load(path).state_dict() reads: the TorchScript module's parameters
+  // and buffers, recursively, under the network's own names -- and nothing else.
+  const torch::jit::Module module = torch::jit::load(with_optimizer.string());
+  std::set<std::string> names;
+  for (const auto& parameter : module.named_parameters(/*recurse=*/true))
+    names.insert(parameter.name);
+  for (const auto& buffer : module.named_buffers(/*recurse=*/true)) names.insert(buffer.name);
+  std::set<std::string> expected;
+  for (const auto& parameter : policy_.net().named_parameters(/*recurse=*/true)) {
+    expected.insert(parameter.key());
+  }
+  for (const auto& buffer : policy_.net().named_buffers(/*recurse=*/true))
+    expected.insert(buffer.key());
+  EXPECT_EQ(names, expected);
+  EXPECT_TRUE(names.count("mask_encoder.stem.weight"));
+  EXPECT_TRUE(module.hasattr("gos_meta"));
+  EXPECT_TRUE(module.hasattr("gos_optimizer"));
+}
+
+TEST_F(CheckpointTest, ArchivesWithoutOrWithBadMetadataAreRefused) {
+  const auto write = [&](const std::string& name, const std::string* meta) {
+    torch::serialize::OutputArchive archive;
+    archive.write("weight", at::ones({2, 2}));
+    if (meta != nullptr) archive.write("gos_meta", c10::IValue(*meta));
+    const std::filesystem::path file = dir_.path() / name;
+    archive.save_to(file.string());
+    return file;
+  };
+  ExpectInputError([&] { LoadCheckpoint(write("plain.ckpt", nullptr)); },
+                   "plain.ckpt: not a GoS checkpoint (no metadata)");
+  const std::string not_json = "{oops";
+  ExpectInputError([&] { LoadCheckpoint(write("text.ckpt", &not_json)); },
+                   "text.ckpt: checkpoint metadata is not JSON");
+  const std::string other_format = R"({"format":"gos-checkpoint-0"})";
+  ExpectInputError([&] { LoadCheckpoint(write("old.ckpt", &other_format)); },
+                   "old.ckpt: checkpoint format \"gos-checkpoint-0\" is not supported");
+  const std::string unknown_model =
+      R"({"format":"gos-checkpoint-1","model":"nonsense","config":{},"schedule":"","vocabulary":[]})";
+  ExpectInputError([&] { LoadCheckpoint(write("model.ckpt", &unknown_model)); },
+                   "model.ckpt: unknown model 'nonsense'");
+  // Metadata that fits, parameters that do not.
+  torch::serialize::InputArchive original;
+  original.load_from(path().string());
+  c10::IValue meta;
+  ASSERT_TRUE(original.try_read("gos_meta", meta));
+  const std::string good_meta = meta.toStringRef();
+  ExpectInputError([&] { LoadCheckpoint(write("weights.ckpt", &good_meta)); },
+                   "weights.ckpt: parameters do not fit the stored network");
+}
+
+TEST_F(CheckpointTest, ConfigsTheNetworkCannotBeBuiltWithAreRefused) {
+  ExpectInputError(
+      [] { ModelConfigFromJson(R"({"mask_crop_px":10,"mask_patch_px":4})", "c.json"); },
+      "c.json: config: mask_crop_px is not a multiple of mask_patch_px");
+  ExpectInputError(
+      [] { ModelConfigFromJson(R"({"heatmap_size_px":20,"decoder_stages":3})", "c.json"); },
+      "heatmap_size_px is not a multiple of 2^decoder_stages");
+  ExpectInputError([] { ModelConfigFromJson(R"({"dim":0})", "c.json"); },
+                   "c.json: config: dim is 0");
+  ExpectInputError([] { ModelConfigFromJson(R"({"heads":3})", "c.json"); },
+                   "dim is not a multiple of heads");
+}
+
+}  // namespace
+}  // namespace gos
