@@ -74,7 +74,7 @@ struct ModelConfig {
   // heatmap_size_px / 2^decoder_stages, upsampled decoder_stages times (channels halve each
   // stage, at least decoder_features) to decoder_features + 1 channels at heatmap size.
   int decoder_stages = 3;
-  int decoder_channels = 128;
+  int decoder_channels = 96;
   int decoder_features = 16;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
