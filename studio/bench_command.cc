@@ -9,6 +9,8 @@
 
 #include "engine/panda.h"
 #include "engine/renderer.h"
+#include "policy/flops.h"
+#include "policy/network.h"
 #include "scenes/scene.h"
 #include "studio/commands.h"
 
@@ -103,6 +105,24 @@ int RunBench(const BenchArgs& args) {
   json["grasped"] = panda.grasped().has_value();
   json["triangles"] = renderer->num_triangles();
   json["parts"] = scene->render_model()->parts.size();
+  if (args.policy) {
+    // One sample of 6 views x 20 segments, two threads (the CI machine's cores).
+    const ModelConfig config = SmallConfig();
+    const PolicyBenchResult gos = BenchPolicyForward(ModelVariant::kGos, config, 20, 2, 20);
+    const PolicyBenchResult sam = BenchPolicyForward(ModelVariant::kSam, config, 20, 2, 20);
+    json["policy_config"] = config.name;
+    json["policy_threads"] = gos.threads;
+    json["gos_forward_ms"] = gos.mean_ms;
+    json["gos_forward_ms_min"] = gos.min_ms;
+    json["sam_forward_ms"] = sam.mean_ms;
+    json["sam_forward_ms_min"] = sam.min_ms;
+    json["sam_over_gos_time"] = sam.mean_ms / gos.mean_ms;
+    const double gos_gflops = CountFlops(ModelVariant::kGos, config).total_gflops;
+    const double sam_gflops = CountFlops(ModelVariant::kSam, config).total_gflops;
+    json["gos_gflops"] = gos_gflops;
+    json["sam_gflops"] = sam_gflops;
+    json["sam_over_gos_flops"] = sam_gflops / gos_gflops;
+  }
   json["gl_renderer"] = renderer->gl_renderer();
   json["gl_version"] = renderer->gl_version();
   json["cpu"] = CpuModel();

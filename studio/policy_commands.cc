@@ -1,0 +1,157 @@
+// gos infer (one forward pass on a task scene's first observation, written as a trace) and
+// gos flops (the analytic FLOP count of a model variant and config).
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/error.h"
+#include "engine/renderer.h"
+#include "policy/checkpoint.h"
+#include "policy/flops.h"
+#include "policy/network.h"
+#include "policy/segments.h"
+#include "policy/trace.h"
+#include "scenes/task_scene.h"
+#include "studio/commands.h"
+
+namespace gos {
+
+namespace {
+
+std::vector<SegmentInfo> PartList(const RenderModel& model) {
+  std::vector<SegmentInfo> parts;
+  for (const RenderPart& part : model.parts) {
+    parts.push_back({part.id, part.name, part.object, part.role});
+  }
+  return parts;
+}
+
+// The source a variant's tokens come from: vlm filters the fine-grained parts; default and
+// clip use no segments (a grid of patches).
+std::string SegmentSourceFor(ModelVariant variant, const std::string& requested) {
+  if (!UsesSegments(variant)) return "grid";
+  if (variant == ModelVariant::kVlm) return "vlm";
+  return requested;
+}
+
+// The scene's current observation as the policy's input: the six cameras rendered, segments
+// from `segment_source` ("grid": none), proprio and the episode's language goal.
+PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
+                              const std::string& segment_source, std::vector<Camera>* cameras_out) {
+  const std::unique_ptr<Renderer> renderer = Renderer::Create(scene.render_model());
+  RenderPose pose;
+  scene.CalcRenderPose(&pose);
+  const std::vector<Camera> cameras = scene.Cameras();
+  std::vector<RgbdFrame> frames;
+  renderer->Render(pose, cameras, &frames);
+  std::vector<std::vector<Segment>> segments(cameras.size());
+  if (segment_source != "grid") {
+    segments = ExtractSegments(ParseSegmentSource(segment_source), cameras, frames,
+                               PartList(*scene.render_model()), task_scene.task->GoalPartNames());
+  }
+  PolicySample sample;
+  for (size_t v = 0; v < cameras.size(); ++v) {
+    PolicyView view;
+    view.camera = cameras[v];
+    view.frame = std::move(frames[v]);
+    view.segments = std::move(segments[v]);
+    sample.views.push_back(std::move(view));
+  }
+  const Eigen::VectorXd arm = scene.panda().arm_positions();
+  const Eigen::Vector2d fingers = scene.panda().finger_positions();
+  sample.proprio.assign(arm.data(), arm.data() + arm.size());
+  sample.proprio.push_back(fingers[0]);
+  sample.proprio.push_back(fingers[1]);
+  sample.language = task_scene.episode.language_goal;
+  if (cameras_out) *cameras_out = cameras;
+  return sample;
+}
+
+}  // namespace
+
+int RunInfer(const InferArgs& args) {
+  // A checkpoint brings its own variant and config; otherwise an untrained network.
+  std::unique_ptr<Policy> policy_storage;
+  if (!args.checkpoint.empty()) {
+    policy_storage = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
+  } else {
+    policy_storage = std::make_unique<Policy>(ParseModelVariant(args.model),
+                                              ParseModelConfig(args.config), args.init_seed);
+  }
+  const Policy& policy = *policy_storage;
+  const ModelVariant variant = policy.variant();
+  const ModelConfig& config = policy.config();
+  if (args.segments != "parts" && args.segments != "auto") {
+    throw InputError("--segments: unknown source '" + args.segments + "' (known: parts, auto)");
+  }
+  const Variant scene_variant = ParseVariant(args.variant);
+  SceneOptions options;
+  options.camera_size_px = args.size_px > 0 ? args.size_px : config.image_size_px;
+  const TaskScene task_scene = MakeTaskScene(args.task, scene_variant, args.seed, options);
+  const std::string source = SegmentSourceFor(variant, args.segments);
+  const PolicySample sample =
+      MakePolicySample(*task_scene.scene, task_scene, variant, source, nullptr);
+
+  PolicyForwardOptions forward;
+  forward.record_blocks = true;
+  const PolicyOutput output = policy.Infer({sample}, forward);
+  for (const std::string& warning : output.warnings) {
+    std::fprintf(stderr, "gos infer: warning: %s\n", warning.c_str());
+  }
+  Trace trace;
+  FillTrace(policy, sample, output.samples[0], &trace);
+  trace.task = args.task;
+  trace.variant = VariantName(scene_variant);
+  trace.seed = args.seed;
+  trace.step = 0;
+  trace.segment_source = source;
+  WriteTrace(args.trace, trace);
+
+  // A one-line summary per view: tokens after each block.
+  std::printf("gos infer: %s (%s, %s) on %s %s seed %llu (\"%s\") -> %s\n", trace.model.c_str(),
+              trace.config.c_str(), trace.schedule.c_str(), args.task.c_str(),
+              trace.variant.c_str(), static_cast<unsigned long long>(args.seed),
+              trace.language.c_str(), args.trace.c_str());
+  for (const TraceView& view : trace.views) {
+    std::string counts = std::to_string(view.segments.size());
+    for (const TraceBlock& block : view.blocks)
+      counts += " -> " + std::to_string(block.tokens.size());
+    std::printf("  %-8s tokens %s\n", view.camera.c_str(), counts.c_str());
+  }
+  const TraceAction& action = trace.action;
+  std::printf(
+      "  action: target (%.3f, %.3f, %.3f) m, euler (%.0f, %.0f, %.0f) deg, gripper %s, "
+      "collisions %s\n",
+      action.target_W.x(), action.target_W.y(), action.target_W.z(), action.euler_xyz_deg.x(),
+      action.euler_xyz_deg.y(), action.euler_xyz_deg.z(), action.gripper_open ? "open" : "closed",
+      action.ignore_collisions ? "ignored" : "avoided");
+  return 0;
+}
+
+int RunFlops(const FlopsArgs& args) {
+  const ModelVariant variant = ParseModelVariant(args.model);
+  const ModelConfig config = ParseModelConfig(args.config);
+  const FlopReport report = CountFlops(variant, config, config.num_views, args.segments);
+  if (args.json) {
+    nlohmann::ordered_json json;
+    json["model"] = report.model;
+    json["config"] = report.config;
+    json["views"] = report.num_views;
+    json["tokens_per_view"] = report.tokens_per_view;
+    nlohmann::ordered_json modules = nlohmann::ordered_json::object();
+    for (const ModuleFlops& module : report.modules) modules[module.module] = module.gflops;
+    json["modules_gflops"] = modules;
+    json["total_gflops"] = report.total_gflops;
+    std::printf("%s\n", json.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s (%s): %d views x %d tokens, %.3f GFLOPs (1 multiply-add = 2 FLOPs)\n",
+              report.model.c_str(), report.config.c_str(), report.num_views, report.tokens_per_view,
+              report.total_gflops);
+  for (const ModuleFlops& module : report.modules) {
+    std::printf("  %-40s %10.4f\n", module.module.c_str(), module.gflops);
+  }
+  return 0;
+}
+
+}  // namespace gos

@@ -1,0 +1,95 @@
+// `gos infer` and `gos flops` run as a user would: outputs, messages and exit codes.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "policy/trace.h"
+#include "tests/support/files.h"
+#include "tests/support/subprocess.h"
+#include "tests/support/temp_dir.h"
+
+namespace gos {
+namespace {
+
+using gos::testing::ExpectOneLineError;
+using gos::testing::RunResult;
+
+RunResult RunGos(const std::string& args) {
+  return gos::testing::RunCommand(std::string(GOS_BINARY) + " " + args);
+}
+
+TEST(PolicyCliTest, FlopsJsonHasEveryModuleAndTheTotal) {
+  const RunResult result = RunGos("flops --model gos --config small --json");
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json json = nlohmann::json::parse(result.stdout_text);
+  EXPECT_EQ(json.at("model"), "gos");
+  EXPECT_EQ(json.at("config"), "small");
+  double sum = 0;
+  for (const auto& [name, gflops] : json.at("modules_gflops").items()) sum += gflops.get<double>();
+  EXPECT_NEAR(sum, json.at("total_gflops").get<double>(), 1e-9 + 1e-9 * sum);
+  EXPECT_GT(json.at("total_gflops").get<double>(), 0);
+  // sam runs every block on 20 tokens per view: it costs more than gos.
+  const RunResult sam = RunGos("flops --model sam --config small --json");
+  ASSERT_EQ(sam.exit_code, 0) << sam.stderr_text;
+  EXPECT_GT(nlohmann::json::parse(sam.stdout_text).at("total_gflops").get<double>(),
+            json.at("total_gflops").get<double>());
+}
+
+TEST(PolicyCliTest, InferWritesATraceThatFollowsTheSchedule) {
+  gos::testing::TempDir dir;
+  const std::filesystem::path trace_path = dir.path() / "trace.json";
+  const RunResult result = RunGos(
+      "infer --task open_oven --variant canonical --seed 0 --model gos "
+      "--config small --trace " +
+      trace_path.string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const Trace trace = ReadTrace(trace_path);
+  EXPECT_EQ(trace.model, "gos");
+  EXPECT_EQ(trace.task, "open_oven");
+  EXPECT_EQ(trace.segment_source, "parts");
+  ASSERT_EQ(trace.views.size(), 6u);
+  for (const TraceView& view : trace.views) {
+    ASSERT_EQ(view.blocks.size(), 7u) << view.camera;
+    const int segments = static_cast<int>(view.segments.size());
+    ASSERT_GE(segments, 1) << view.camera;
+    ASSERT_LE(segments, 20) << view.camera;
+    // 20 -> 10 -> 8 -> 6 -> 5 -> 5 -> 4 -> 4, or fewer when the view has fewer segments.
+    const int targets[] = {10, 8, 6, 5, 5, 4, 4};
+    int count = segments;
+    for (int b = 0; b < 7; ++b) {
+      count = std::max(1, std::min(count, targets[b]));
+      EXPECT_EQ(static_cast<int>(view.blocks[b].tokens.size()), count)
+          << view.camera << " block " << b;
+    }
+  }
+  // The oven's handle is a named segment of the overhead view (the door faces the robot; the
+  // front camera looks at the oven's back).
+  bool handle = false;
+  for (const TraceSegment& segment : trace.views[4].segments)
+    handle |= segment.name == "oven/handle";
+  EXPECT_TRUE(handle);
+}
+
+TEST(PolicyCliTest, BadInputIsAOneLineError) {
+  gos::testing::TempDir dir;
+  const std::string trace = " --trace " + (dir.path() / "t.json").string();
+  ExpectOneLineError(RunGos("infer --task open_oven --model tome" + trace), "unknown model 'tome'");
+  ExpectOneLineError(RunGos("infer --task open_oven --config huge" + trace),
+                     "unknown config 'huge'");
+  ExpectOneLineError(RunGos("infer --task bake_cake" + trace), "unknown task 'bake_cake'");
+  ExpectOneLineError(RunGos("infer --task open_oven --segments sam" + trace), "--segments");
+  ExpectOneLineError(RunGos("infer --task open_oven"), "--trace");
+  ExpectOneLineError(RunGos("flops --model tome"), "unknown model 'tome'");
+  ExpectOneLineError(RunGos("flops --segments 0"), "--segments");
+  ExpectOneLineError(RunGos("infer --task open_oven --trace /proc/no/such/dir/t.json"), "t.json");
+  for (const char* verb : {"infer", "flops"}) {
+    const RunResult help = RunGos(std::string(verb) + " --help");
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_NE(help.stdout_text.find("Usage"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace gos
