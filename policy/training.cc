@@ -305,8 +305,9 @@ struct Trainer::Impl {
     return (static_cast<int64_t>(size()) + options.batch_size - 1) / options.batch_size;
   }
   LearningRateSchedule schedule() const {
-    return {options.learning_rate, options.warmup_steps,
-            std::max<int64_t>(1, options.epochs * steps_per_epoch()), options.final_lr_fraction};
+    const int64_t total = std::max<int64_t>(1, options.epochs * steps_per_epoch());
+    return {options.learning_rate, std::min(options.warmup_steps, total / 10), total,
+            options.final_lr_fraction};
   }
   bool printing() const { return options.progress && rank() == 0; }
 
@@ -541,6 +542,8 @@ struct Trainer::Impl {
     if (printing()) {
       PrintLine("done epoch", epoch + 1, steps, stats.mean, schedule().At(progress.step - 1),
                 stats.samples_per_s);
+      std::fprintf(stderr, "%s: epoch %d took %.1f s, %.1f s of it waiting for data\n",
+                   options.progress_prefix.c_str(), epoch + 1, stats.seconds, stats.load_seconds);
       if (!options.checkpoint.empty()) {
         std::fprintf(stderr, "%s: wrote %s (epoch %d, step %lld)\n",
                      options.progress_prefix.c_str(), options.checkpoint.string().c_str(),

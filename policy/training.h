@@ -96,7 +96,7 @@ struct TrainerOptions {
   int batch_size = 8;           // samples per optimizer step, all ranks together
   double learning_rate = 5e-4;  // the peak of the schedule
   double weight_decay = 0.01;   // AdamW's decoupled decay; not applied to biases and norms
-  int64_t warmup_steps = 200;
+  int64_t warmup_steps = 200;  // at most a tenth of all steps (epochs x steps per epoch)
   double final_lr_fraction = 0.01;
   double gradient_clip_norm = 1.0;  // global L2 norm; <= 0: no clipping
   uint64_t seed = 0;                // shuffling and augmentation (the caller seeds the network)

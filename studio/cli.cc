@@ -97,6 +97,57 @@ int Main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(8, 4096));
 
+  TrainArgs train;
+  CLI::App* train_command = app.add_subcommand(
+      "train",
+      "train a policy by imitation on a dataset folder (every task in it); a checkpoint "
+      "every epoch");
+  train_command->add_option("--data", train.data, "dataset folder (gos demos)")->required();
+  train_command->add_option("--model", train.model, "default, clip, vlm, sam, merge, prune or gos")
+      ->capture_default_str();
+  train_command
+      ->add_option("--config", train.config, "small, paper, or a JSON file of config fields")
+      ->capture_default_str();
+  train_command->add_option("--out", train.out, "checkpoint to write (every epoch)")->required();
+  train_command->add_flag("--resume", train.resume, "continue the checkpoint at --out");
+  train_command->add_option("--epochs", train.epochs, "epochs in all (with --resume: the total)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  train_command->add_option("--batch", train.batch, "samples per step (all ranks together)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 65536));
+  train_command->add_option("--lr", train.lr, "peak learning rate (AdamW)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-9, 10.0));
+  train_command->add_option("--weight-decay", train.weight_decay, "AdamW weight decay")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  train_command
+      ->add_option("--warmup", train.warmup,
+                   "linear warm-up steps (at most a tenth of all steps), then cosine decay")
+      ->capture_default_str()
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  train_command->add_option("--seed", train.seed, "initialisation, shuffling, augmentation")
+      ->capture_default_str();
+  train_command->add_option("--threads", train.threads, "LibTorch threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  train_command->add_option("--tasks", train.tasks, "only these tasks, comma-separated");
+  train_command->add_flag("--no-augment", train.no_augment, "train without augmentation");
+  train_command->add_flag("--no-prefetch", train.no_prefetch,
+                          "load each batch on the training thread (no loader thread)");
+  train_command->add_option("--cache-mb", train.cache_mb, "decoded samples kept in memory, MiB")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 24));
+  train_command->add_option("--world-size", train.world_size, "data-parallel processes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  train_command->add_option("--rank", train.rank, "this process's rank, 0 .. world size - 1")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 4095));
+  train_command->add_option("--master", train.master, "HOST:PORT of rank 0's rendezvous")
+      ->capture_default_str();
+
   ReplayArgs replay;
   CLI::App* replay_command = app.add_subcommand(
       "replay", "re-execute a recorded demo's keyframes; prints success and reason as JSON");
@@ -105,12 +156,13 @@ int Main(int argc, char** argv) {
 
   // A clearer message than CLI11's for a verb we do not have.
   if (argc >= 2 && argv[1][0] != '-') {
-    const std::set<std::string> verbs = {"render", "robot", "bench", "demos", "replay"};
+    const std::set<std::string> verbs = {"render", "robot", "bench", "demos", "replay", "train"};
     if (!verbs.count(argv[1])) {
-      std::fprintf(stderr,
-                   "gos: unknown command '%s' (commands: render, robot, bench, demos, replay; see "
-                   "gos --help)\n",
-                   argv[1]);
+      std::fprintf(
+          stderr,
+          "gos: unknown command '%s' (commands: render, robot, bench, demos, replay, train; "
+          "see gos --help)\n",
+          argv[1]);
       return kExitBadInput;
     }
   }
@@ -139,6 +191,12 @@ int Main(int argc, char** argv) {
     if (replay_command->parsed()) return RunReplay(replay);
     if (fk_command->parsed()) return RunRobotFk(fk);
     if (bench_command->parsed()) return RunBench(bench);
+    if (train_command->parsed()) {
+      for (const CLI::Option* option : train_command->get_options()) {
+        if (option->count() > 0) train.given.insert(option->get_name());
+      }
+      return RunTrain(train);
+    }
   } catch (const std::exception& error) {
     // Bad input (a file, a value) exits 2; a failing system (EGL, disk) exits 1.
     std::fprintf(stderr, "gos: error: %s\n", error.what());

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <string>
 
 namespace gos {
@@ -52,5 +53,30 @@ struct ReplayArgs {
   std::filesystem::path demo;  // an episode folder
 };
 int RunReplay(const ReplayArgs& args);
+
+struct TrainArgs {
+  std::filesystem::path data;    // a dataset folder (gos demos); every task in it
+  std::string model = "gos";     // default, clip, vlm, sam, merge, prune or gos
+  std::string config = "small";  // small, paper, or a JSON file of ModelConfig fields
+  std::filesystem::path out;     // the checkpoint, rewritten at the end of every epoch
+  bool resume = false;           // continue `out`
+  int epochs = 10;
+  int batch = 8;
+  double lr = 5e-4;
+  double weight_decay = 0.01;
+  int64_t warmup = 200;  // steps
+  uint64_t seed = 0;
+  int threads = 2;
+  std::string tasks;  // "a,b": only these; empty: all
+  bool no_augment = false;
+  bool no_prefetch = false;  // load batches on the training thread
+  int cache_mb = 1024;       // decoded samples kept in memory
+  int world_size = 1;
+  int rank = 0;
+  std::string master = "127.0.0.1:29500";  // HOST:PORT of rank 0's rendezvous
+  // The flags given on the command line ("--lr"), for --resume.
+  std::set<std::string> given;
+};
+int RunTrain(const TrainArgs& args);
 
 }  // namespace gos
