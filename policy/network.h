@@ -35,16 +35,19 @@
 // final tokens are concatenated and mapped to the coarse map (fc_aft_attn, whose input grows
 // with the number of final tokens) before the upsampling decoder. Here:
 //   - the mask encoder is deliberately light: a crop of the segment's box (not the full frame
-//     per mask, as the GoS code does), a narrow stem and patch transformer; in both configs it
-//     is about 10% of `sam`'s FLOPs;
+//     per mask, as the GoS code does), a narrow stem and patch transformer: 2% (small) and 3%
+//     (paper) of `sam`'s FLOPs;
 //   - the object encoder's MLPs run after each reduction, so they scale with the tokens alive
 //     after a block (sam 20 per block, gos 10, 8, 6, 5, 5, 4, 4);
 //   - the decoder decodes each final token into its own map, so it scales with the final
 //     count (sam 20, gos 4 per view) and is the largest module -- as the decoder of an
 //     object-centric model is (Slot Attention decodes every slot to full resolution).
-// So GoS needs about 3.5x fewer FLOPs than sam in both configs (policy/flops.h counts them)
-// and runs about that much faster; the absolute numbers are the network's own, not the
-// paper's (124 vs 41.4 GFLOPs, which include a heavier per-mask encoder at full frame size).
+// So GoS needs 4.4x (small: 0.68 vs 3.02 GFLOPs) and 3.6x (paper: 5.5 vs 20.0) fewer FLOPs
+// than sam (policy/flops.h). Wall time gains less than the FLOPs (measured with two threads
+// on the shared two-core build machine: small about 15 vs 38 ms, paper about 1.0 vs 3.1 s)
+// because each of the few hundred small LibTorch ops costs the same for both variants. The
+// absolute numbers are this network's, not the paper's (124 vs 41.4 GFLOPs, which include a
+// heavier per-mask encoder at full frame size).
 #pragma once
 
 #include <array>
