@@ -14,6 +14,8 @@ packages=(
   libpng-dev nlohmann-json3-dev libcli11-dev libgtest-dev
   # the policy: LibTorch (CPU) with OpenBLAS (without it LibTorch is ~10x slower), OpenCV
   libtorch-dev libopenblas0-pthread libopencv-dev libopencv-contrib-dev
+  # data-parallel training: the Gloo headers behind LibTorch's ProcessGroupGloo
+  libgloo-dev
 )
 
 missing=()
