@@ -269,8 +269,7 @@ TrainingProgress ParseTrainingState(const std::string& training_json,
 
 namespace {
 
-// A batch ready for the network: the inputs' tensors and the labels, built off the main thread
-// when prefetching.
+// A batch ready for the network: the inputs' tensors and the labels.
 struct PreparedBatch {
   int64_t count = 0;  // samples loaded (a sample that failed to load is left out)
   PolicyBatch batch;
@@ -364,18 +363,23 @@ struct Trainer::Impl {
     return MixSeed(options.seed ^ kAugmentationStream, static_cast<uint64_t>(epoch));
   }
 
-  PreparedBatch Prepare(const std::vector<size_t>& shard, int epoch) {
+  // This rank's samples of a batch, augmented. No LibTorch here: it runs on the loader thread
+  // when prefetching (LibTorch ops there start a second OpenMP team, and on two cores the two
+  // teams' spinning threads slowed training 3x).
+  std::vector<TrainingSample> Load(const std::vector<size_t>& shard, int epoch) {
     const AugmentationOptions* augmentation = options.augment ? &options.augmentation : nullptr;
+    if (set != nullptr) return set->GetBatch(shard, augmentation, AugmentationSeed(epoch)).samples;
     std::vector<TrainingSample> samples;
-    if (set != nullptr) {
-      samples = set->GetBatch(shard, augmentation, AugmentationSeed(epoch)).samples;
-    } else {
-      for (const size_t i : shard) {
-        samples.push_back(memory.at(i));
-        if (augmentation)
-          Augment(*augmentation, MixSeed(AugmentationSeed(epoch), i), &samples.back());
-      }
+    for (const size_t i : shard) {
+      samples.push_back(memory.at(i));
+      if (augmentation)
+        Augment(*augmentation, MixSeed(AugmentationSeed(epoch), i), &samples.back());
     }
+    return samples;
+  }
+
+  // The tensors of loaded samples (on the training thread).
+  PreparedBatch Prepare(std::vector<TrainingSample> samples) const {
     PreparedBatch prepared;
     prepared.count = static_cast<int64_t>(samples.size());
     if (samples.empty()) return prepared;
@@ -489,22 +493,21 @@ struct Trainer::Impl {
     stats.epoch = epoch + 1;
     HeadLosses sum;
     auto last_print = Clock::now();
-    std::future<PreparedBatch> next;
-    if (options.prefetch) {
-      next = std::async(std::launch::async,
-                        [this, b = Shard(global_batch(0)), epoch] { return Prepare(b, epoch); });
-    }
+    std::future<std::vector<TrainingSample>> next;
+    const auto load_async = [&](int64_t s) {
+      return std::async(std::launch::async, [this, shard = Shard(global_batch(s)), epoch] {
+        return Load(shard, epoch);
+      });
+    };
+    if (options.prefetch) next = load_async(0);
     for (int64_t s = 0; s < steps; ++s) {
       const auto step_start = Clock::now();
       const auto load_start = Clock::now();
-      PreparedBatch prepared =
-          options.prefetch ? next.get() : Prepare(Shard(global_batch(s)), epoch);
+      std::vector<TrainingSample> samples =
+          options.prefetch ? next.get() : Load(Shard(global_batch(s)), epoch);
       stats.load_seconds += Seconds(load_start);
-      if (options.prefetch && s + 1 < steps) {
-        next = std::async(std::launch::async, [this, b = Shard(global_batch(s + 1)), epoch] {
-          return Prepare(b, epoch);
-        });
-      }
+      if (options.prefetch && s + 1 < steps) next = load_async(s + 1);
+      PreparedBatch prepared = Prepare(std::move(samples));
       const auto [mean, count] = Gradients(std::move(prepared));
       const double lr = schedule().At(progress.step);
       if (count > 0) {
@@ -643,7 +646,7 @@ int64_t Trainer::steps_per_epoch() const { return impl_->steps_per_epoch(); }
 size_t Trainer::num_samples() const { return impl_->size(); }
 
 std::vector<float> Trainer::BatchGradientForTesting(const std::vector<size_t>& indices, int epoch) {
-  impl_->Gradients(impl_->Prepare(impl_->Shard(indices), epoch));
+  impl_->Gradients(impl_->Prepare(impl_->Load(impl_->Shard(indices), epoch)));
   std::vector<float> gradient;
   gradient.reserve(impl_->num_values);
   for (const at::Tensor& parameter : impl_->parameters) {

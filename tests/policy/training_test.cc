@@ -213,6 +213,7 @@ TEST(TrainerTest, TinyModelOverfitsAHandfulOfSamples) {
   const HeadLosses after = EvaluateLoss(trainer.policy(), samples);
   EXPECT_EQ(trainer.progress().epoch, 120);
   EXPECT_EQ(trainer.progress().step, 120);
+  EXPECT_LT(after.heatmap * 3, before.heatmap) << before.heatmap << " -> " << after.heatmap;
   EXPECT_LT(after.total * 10, before.total)
       << "before " << before.total << " (heatmap " << before.heatmap << ", rotation "
       << before.rotation << ") after " << after.total << " (heatmap " << after.heatmap
