@@ -344,17 +344,22 @@ PolicyBenchResult BenchPolicyForward(ModelVariant variant, const ModelConfig& co
   result.threads = threads;
   result.repeats = repeats;
   result.segments_per_view = segments_per_view;
-  result.min_ms = 1e30;
-  double total_ms = 0;
+  std::vector<double> times_ms;
   for (int i = 0; i < repeats; ++i) {
     const auto start = std::chrono::steady_clock::now();
     policy.Infer(samples);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    total_ms += ms;
-    result.min_ms = std::min(result.min_ms, ms);
+    times_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
   }
+  double total_ms = 0;
+  for (const double ms : times_ms) total_ms += ms;
   result.mean_ms = total_ms / repeats;
+  std::sort(times_ms.begin(), times_ms.end());
+  result.min_ms = times_ms.front();
+  // The median: on a shared machine the mean follows whoever else ran.
+  result.median_ms = repeats % 2 ? times_ms[repeats / 2]
+                                 : 0.5 * (times_ms[repeats / 2 - 1] + times_ms[repeats / 2]);
   at::set_num_threads(threads_before);
   return result;
 }

@@ -167,7 +167,7 @@ PolicySample MakeSyntheticSample(const ModelConfig& config, int segments_per_vie
 struct PolicyBenchResult {
   std::string model, config;
   int threads = 0, repeats = 0, segments_per_view = 0;
-  double mean_ms = 0, min_ms = 0;  // Infer() of one sample, after a warm-up pass
+  double mean_ms = 0, median_ms = 0, min_ms = 0;  // Infer() of one sample, after a warm-up pass
 };
 
 // Times Infer() of one synthetic sample with at::set_num_threads(threads) (restored after).

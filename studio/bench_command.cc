@@ -108,15 +108,16 @@ int RunBench(const BenchArgs& args) {
   if (args.policy) {
     // One sample of 6 views x 20 segments, two threads (the CI machine's cores).
     const ModelConfig config = SmallConfig();
-    const PolicyBenchResult gos = BenchPolicyForward(ModelVariant::kGos, config, 20, 2, 20);
-    const PolicyBenchResult sam = BenchPolicyForward(ModelVariant::kSam, config, 20, 2, 20);
+    // Medians of 40 passes each, after a warm-up pass.
+    const PolicyBenchResult gos = BenchPolicyForward(ModelVariant::kGos, config, 40, 2, 20);
+    const PolicyBenchResult sam = BenchPolicyForward(ModelVariant::kSam, config, 40, 2, 20);
     json["policy_config"] = config.name;
     json["policy_threads"] = gos.threads;
-    json["gos_forward_ms"] = gos.mean_ms;
+    json["gos_forward_ms"] = gos.median_ms;
     json["gos_forward_ms_min"] = gos.min_ms;
-    json["sam_forward_ms"] = sam.mean_ms;
+    json["sam_forward_ms"] = sam.median_ms;
     json["sam_forward_ms_min"] = sam.min_ms;
-    json["sam_over_gos_time"] = sam.mean_ms / gos.mean_ms;
+    json["sam_over_gos_time"] = sam.median_ms / gos.median_ms;
     const double gos_gflops = CountFlops(ModelVariant::kGos, config).total_gflops;
     const double sam_gflops = CountFlops(ModelVariant::kSam, config).total_gflops;
     json["gos_gflops"] = gos_gflops;
