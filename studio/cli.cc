@@ -73,6 +73,49 @@ int Main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(8, 4096));
 
+  bench_command->add_flag("--policy", bench.policy,
+                          "also time the gos and sam forward passes (small config, 6 views x 20 "
+                          "segments, 2 threads) and count their FLOPs");
+
+  InferArgs infer;
+  CLI::App* infer_command = app.add_subcommand(
+      "infer", "one policy forward pass on a task scene's first observation, written as a trace");
+  infer_command->add_option("--task", infer.task, "task name")->required();
+  infer_command->add_option("--variant", infer.variant, "canonical or challenging")
+      ->capture_default_str();
+  infer_command->add_option("--seed", infer.seed, "scene seed")->capture_default_str();
+  CLI::Option* infer_checkpoint =
+      infer_command->add_option("--checkpoint", infer.checkpoint, "a trained policy (gos train)");
+  infer_command
+      ->add_option("--model", infer.model,
+                   "without --checkpoint: default, clip, vlm, sam, merge, prune or gos (untrained)")
+      ->capture_default_str()
+      ->excludes(infer_checkpoint);
+  infer_command->add_option("--config", infer.config, "without --checkpoint: small or paper")
+      ->capture_default_str()
+      ->excludes(infer_checkpoint);
+  infer_command
+      ->add_option("--init-seed", infer.init_seed,
+                   "seed of the parameter initialisation (untrained network)")
+      ->capture_default_str()
+      ->excludes(infer_checkpoint);
+  infer_command->add_option("--segments", infer.segments, "segment source: parts or auto")
+      ->capture_default_str();
+  infer_command->add_option("--size", infer.size_px, "camera size, px (default: the config's)")
+      ->check(CLI::Range(8, 4096));
+  infer_command->add_option("--trace", infer.trace, "trace JSON to write")->required();
+
+  FlopsArgs flops;
+  CLI::App* flops_command =
+      app.add_subcommand("flops", "analytic FLOP count of a model variant and config, per module");
+  flops_command->add_option("--model", flops.model, "default, clip, vlm, sam, merge, prune or gos")
+      ->capture_default_str();
+  flops_command->add_option("--config", flops.config, "small or paper")->capture_default_str();
+  flops_command->add_option("--segments", flops.segments, "segments per view")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 20));
+  flops_command->add_flag("--json", flops.json, "print one JSON object");
+
   DemosArgs demos;
   CLI::App* demos_command = app.add_subcommand(
       "demos", "record scripted expert demonstrations (keyframes + observations) into a dataset");
@@ -154,14 +197,56 @@ int Main(int argc, char** argv) {
   replay_command->add_option("--demo", replay.demo, "episode folder (DIR/TASK/VARIANT/episode_N)")
       ->required();
 
+  EvalArgs eval;
+  CLI::App* eval_command = app.add_subcommand(
+      "eval",
+      "closed-loop evaluation in the simulator (up to --max-steps keyframe steps per episode); "
+      "writes per-episode results and success rates with 95% Wilson intervals as JSON");
+  CLI::Option* eval_checkpoint =
+      eval_command->add_option("--checkpoint", eval.checkpoint, "the policy (gos train)");
+  eval_command
+      ->add_flag("--expert", eval.expert,
+                 "instead of a policy: the scripted expert's plan through the same loop")
+      ->excludes(eval_checkpoint);
+  eval_command->add_option("--task", eval.task, "task name, or all")->required();
+  eval_command->add_option("--variant", eval.variant, "canonical or challenging")
+      ->capture_default_str();
+  eval_command->add_option("--episodes", eval.episodes, "episodes per task")
+      ->required()
+      ->check(CLI::Range(1, 1000000));
+  eval_command->add_option("--seed", eval.seed, "first seed (seeds S .. S+N-1 per task)")
+      ->capture_default_str();
+  eval_command
+      ->add_option("--shard", eval.shard,
+                   "I/N: run only episodes I, I+N, I+2N, ... of the sweep (0 <= I < N); join "
+                   "the shards with gos eval-merge")
+      ->capture_default_str();
+  eval_command->add_option("--out", eval.out, "results JSON to write")->required();
+  eval_command->add_option("--size", eval.size_px, "camera width and height, px")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 4096));
+  eval_command->add_option("--max-steps", eval.max_steps, "keyframe steps per episode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  eval_command->add_option("--segments", eval.segments, "segment source: parts or auto")
+      ->capture_default_str();
+
+  EvalMergeArgs eval_merge;
+  CLI::App* eval_merge_command = app.add_subcommand(
+      "eval-merge", "join gos eval shards into one results JSON and recompute the aggregates");
+  eval_merge_command->add_option("inputs", eval_merge.inputs, "results JSON files")->required();
+  eval_merge_command->add_option("--out", eval_merge.out, "merged results JSON to write")
+      ->required();
+
   // A clearer message than CLI11's for a verb we do not have.
   if (argc >= 2 && argv[1][0] != '-') {
-    const std::set<std::string> verbs = {"render", "robot", "bench", "demos", "replay", "train"};
+    const std::set<std::string> verbs = {"render", "robot", "bench", "demos", "replay",
+                                         "infer",  "flops", "train", "eval",  "eval-merge"};
     if (!verbs.count(argv[1])) {
       std::fprintf(
           stderr,
-          "gos: unknown command '%s' (commands: render, robot, bench, demos, replay, train; "
-          "see gos --help)\n",
+          "gos: unknown command '%s' (commands: render, robot, bench, demos, replay, infer, "
+          "flops, train, eval, eval-merge; see gos --help)\n",
           argv[1]);
       return kExitBadInput;
     }
@@ -189,8 +274,12 @@ int Main(int argc, char** argv) {
       return render.task.empty() ? RunRender(render) : RunRenderTask(render);
     if (demos_command->parsed()) return RunDemos(demos);
     if (replay_command->parsed()) return RunReplay(replay);
+    if (eval_command->parsed()) return RunEval(eval);
+    if (eval_merge_command->parsed()) return RunEvalMerge(eval_merge);
     if (fk_command->parsed()) return RunRobotFk(fk);
     if (bench_command->parsed()) return RunBench(bench);
+    if (infer_command->parsed()) return RunInfer(infer);
+    if (flops_command->parsed()) return RunFlops(flops);
     if (train_command->parsed()) {
       for (const CLI::Option* option : train_command->get_options()) {
         if (option->count() > 0) train.given.insert(option->get_name());

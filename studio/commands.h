@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace gos {
 
@@ -34,6 +35,7 @@ struct BenchArgs {
   int observations = 60;     // rendered observations; the median is reported
   int physics_steps = 4800;  // 20 s of simulated time at 240 Hz
   int size_px = 192;
+  bool policy = false;  // also time the gos and sam forward passes (small config)
 };
 int RunBench(const BenchArgs& args);
 
@@ -53,6 +55,28 @@ struct ReplayArgs {
   std::filesystem::path demo;  // an episode folder
 };
 int RunReplay(const ReplayArgs& args);
+
+struct InferArgs {
+  std::string task;
+  std::string variant = "canonical";
+  uint64_t seed = 0;
+  std::filesystem::path checkpoint;  // set: its network; else --model/--config, untrained
+  std::string model = "gos";
+  std::string config = "small";
+  uint64_t init_seed = 0;          // parameter initialisation when no checkpoint is given
+  std::string segments = "parts";  // parts | auto (vlm always filters parts)
+  int size_px = 0;                 // 0: the config's image size
+  std::filesystem::path trace;
+};
+int RunInfer(const InferArgs& args);
+
+struct FlopsArgs {
+  std::string model = "gos";
+  std::string config = "small";
+  int segments = 20;  // per view
+  bool json = false;
+};
+int RunFlops(const FlopsArgs& args);
 
 struct TrainArgs {
   std::filesystem::path data;    // a dataset folder (gos demos); every task in it
@@ -78,5 +102,26 @@ struct TrainArgs {
   std::set<std::string> given;
 };
 int RunTrain(const TrainArgs& args);
+
+struct EvalArgs {
+  std::filesystem::path checkpoint;  // the policy; or --expert
+  bool expert = false;               // the scripted expert's plan through the same loop
+  std::string task;                  // a task name or "all"
+  std::string variant = "canonical";
+  int episodes = 0;  // per task, seeds seed .. seed + episodes - 1
+  uint64_t seed = 0;
+  std::string shard = "0/1";       // I/N: every N-th episode from the I-th (policy/evaluation.h)
+  std::filesystem::path out;       // results.json
+  int size_px = 192;               // camera size (the demos' default)
+  int max_steps = 25;              // keyframe steps per episode
+  std::string segments = "parts";  // parts | auto
+};
+int RunEval(const EvalArgs& args);
+
+struct EvalMergeArgs {
+  std::vector<std::filesystem::path> inputs;  // results.json files of gos eval (shards)
+  std::filesystem::path out;
+};
+int RunEvalMerge(const EvalMergeArgs& args);
 
 }  // namespace gos

@@ -9,65 +9,13 @@
 #include "policy/checkpoint.h"
 #include "policy/flops.h"
 #include "policy/network.h"
+#include "policy/observation.h"
 #include "policy/segments.h"
 #include "policy/trace.h"
 #include "scenes/task_scene.h"
 #include "studio/commands.h"
 
 namespace gos {
-
-namespace {
-
-std::vector<SegmentInfo> PartList(const RenderModel& model) {
-  std::vector<SegmentInfo> parts;
-  for (const RenderPart& part : model.parts) {
-    parts.push_back({part.id, part.name, part.object, part.role});
-  }
-  return parts;
-}
-
-// The source a variant's tokens come from: vlm filters the fine-grained parts; default and
-// clip use no segments (a grid of patches).
-std::string SegmentSourceFor(ModelVariant variant, const std::string& requested) {
-  if (!UsesSegments(variant)) return "grid";
-  if (variant == ModelVariant::kVlm) return "vlm";
-  return requested;
-}
-
-// The scene's current observation as the policy's input: the six cameras rendered, segments
-// from `segment_source` ("grid": none), proprio and the episode's language goal.
-PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
-                              const std::string& segment_source, std::vector<Camera>* cameras_out) {
-  const std::unique_ptr<Renderer> renderer = Renderer::Create(scene.render_model());
-  RenderPose pose;
-  scene.CalcRenderPose(&pose);
-  const std::vector<Camera> cameras = scene.Cameras();
-  std::vector<RgbdFrame> frames;
-  renderer->Render(pose, cameras, &frames);
-  std::vector<std::vector<Segment>> segments(cameras.size());
-  if (segment_source != "grid") {
-    segments = ExtractSegments(ParseSegmentSource(segment_source), cameras, frames,
-                               PartList(*scene.render_model()), task_scene.task->GoalPartNames());
-  }
-  PolicySample sample;
-  for (size_t v = 0; v < cameras.size(); ++v) {
-    PolicyView view;
-    view.camera = cameras[v];
-    view.frame = std::move(frames[v]);
-    view.segments = std::move(segments[v]);
-    sample.views.push_back(std::move(view));
-  }
-  const Eigen::VectorXd arm = scene.panda().arm_positions();
-  const Eigen::Vector2d fingers = scene.panda().finger_positions();
-  sample.proprio.assign(arm.data(), arm.data() + arm.size());
-  sample.proprio.push_back(fingers[0]);
-  sample.proprio.push_back(fingers[1]);
-  sample.language = task_scene.episode.language_goal;
-  if (cameras_out) *cameras_out = cameras;
-  return sample;
-}
-
-}  // namespace
 
 int RunInfer(const InferArgs& args) {
   // A checkpoint brings its own variant and config; otherwise an untrained network.
@@ -89,8 +37,11 @@ int RunInfer(const InferArgs& args) {
   options.camera_size_px = args.size_px > 0 ? args.size_px : config.image_size_px;
   const TaskScene task_scene = MakeTaskScene(args.task, scene_variant, args.seed, options);
   const std::string source = SegmentSourceFor(variant, args.segments);
+  const std::unique_ptr<Renderer> renderer = Renderer::Create(task_scene.scene->render_model());
+  SegmentOptions segment_options;
+  segment_options.max_segments = config.max_segments;
   const PolicySample sample =
-      MakePolicySample(*task_scene.scene, task_scene, variant, source, nullptr);
+      MakePolicySample(*task_scene.scene, task_scene, variant, source, *renderer, segment_options);
 
   PolicyForwardOptions forward;
   forward.record_blocks = true;

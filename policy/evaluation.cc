@@ -1,0 +1,502 @@
+#include "policy/evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/error.h"
+#include "engine/file_io.h"
+#include "policy/observation.h"
+#include "scenes/expert.h"
+
+namespace gos {
+
+// ---- 1. Action sources ------------------------------------------------------------------------
+
+KeyframeAction KeyframeActionFromPolicy(const PolicyAction& action) {
+  KeyframeAction keyframe;
+  Eigen::Quaterniond q(action.quaternion_xyzw[3], action.quaternion_xyzw[0],
+                       action.quaternion_xyzw[1], action.quaternion_xyzw[2]);
+  // A zero quaternion cannot come from the decoder; keep the identity rather than NaNs.
+  if (q.norm() > 1e-12)
+    q.normalize();
+  else
+    q = Eigen::Quaterniond::Identity();
+  keyframe.X_WorldTcp = Eigen::Isometry3d::Identity();
+  keyframe.X_WorldTcp.linear() = q.toRotationMatrix();
+  keyframe.X_WorldTcp.translation() = action.target_W;
+  keyframe.gripper_open = action.gripper_open;
+  keyframe.ignore_collisions = action.ignore_collisions;
+  return keyframe;
+}
+
+PolicyActionSource::PolicyActionSource(const Policy& policy, PolicySourceOptions options)
+    : policy_(policy), options_(std::move(options)) {
+  if (options_.segments != "parts" && options_.segments != "auto") {
+    throw InputError("unknown segment source '" + options_.segments + "' (known: parts, auto)");
+  }
+  segment_source_ = SegmentSourceFor(policy_.variant(), options_.segments);
+}
+
+PolicyActionSource::~PolicyActionSource() = default;
+
+void PolicyActionSource::BeginEpisode(const TaskScene& task_scene) {
+  // Each scene has its own render model; the EGL context is shared by all episodes.
+  renderer_.reset();
+  if (!context_) context_ = EglContext::Create();
+  renderer_ = Renderer::Create(task_scene.scene->render_model(), context_);
+}
+
+std::optional<ProposedAction> PolicyActionSource::NextAction(const TaskScene& task_scene,
+                                                             int step) {
+  GOS_CHECK(renderer_ != nullptr);
+  SegmentOptions segment_options;
+  segment_options.max_segments = policy_.config().max_segments;
+  batch_.resize(1);
+  batch_[0] = MakePolicySample(*task_scene.scene, task_scene, policy_.variant(), segment_source_,
+                               *renderer_, segment_options);
+  PolicyForwardOptions forward;
+  forward.record_blocks = options_.record_blocks;
+  output_ = policy_.Infer(batch_, forward);
+  for (const std::string& warning : output_.warnings) {
+    if (std::find(warnings_.begin(), warnings_.end(), warning) == warnings_.end()) {
+      warnings_.push_back(warning);
+    }
+  }
+  ProposedAction proposed;
+  proposed.action = KeyframeActionFromPolicy(output_.samples[0].action);
+  proposed.sample = &batch_[0];
+  proposed.output = &output_.samples[0];
+  return proposed;
+}
+
+std::string PolicyActionSource::name() const { return ModelVariantName(policy_.variant()); }
+
+RecordedActionSource::RecordedActionSource(std::vector<KeyframeAction> actions)
+    : actions_(std::move(actions)) {}
+
+RecordedActionSource RecordedActionSource::FromDemo(const DemoEpisode& episode) {
+  std::vector<KeyframeAction> actions;
+  actions.reserve(episode.keyframes.size());
+  for (const DemoKeyframe& keyframe : episode.keyframes) actions.push_back(keyframe.ToAction());
+  return RecordedActionSource(std::move(actions));
+}
+
+void RecordedActionSource::BeginEpisode(const TaskScene&) {}
+
+std::optional<ProposedAction> RecordedActionSource::NextAction(const TaskScene&, int step) {
+  if (step < 0 || step >= static_cast<int>(actions_.size())) return std::nullopt;
+  ProposedAction proposed;
+  proposed.action = actions_[step];
+  return proposed;
+}
+
+void ExpertActionSource::BeginEpisode(const TaskScene& task_scene) {
+  plan_ = PlanExpertWithDetours(task_scene);
+}
+
+std::optional<ProposedAction> ExpertActionSource::NextAction(const TaskScene&, int step) {
+  if (step < 0 || step >= static_cast<int>(plan_.size())) return std::nullopt;
+  ProposedAction proposed;
+  proposed.action = plan_[step];
+  return proposed;
+}
+
+// ---- 2. The closed loop -----------------------------------------------------------------------
+
+namespace {
+
+std::string FormatTarget(const Eigen::Vector3d& p_W) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "target %.3f, %.3f, %.3f m", p_W.x(), p_W.y(), p_W.z());
+  return text;
+}
+
+}  // namespace
+
+EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& source,
+                                 const EvalOptions& options) {
+  GOS_CHECK(options.max_steps >= 1);
+  const auto start = std::chrono::steady_clock::now();
+  EvalEpisodeResult result;
+  result.task = spec.task;
+  result.variant = spec.variant;
+  result.seed = spec.seed;
+
+  TaskScene task_scene = MakeTaskScene(spec.task, spec.variant, spec.seed, options.scene);
+  Scene& scene = *task_scene.scene;
+  MotionExecutor executor(
+      &scene.panda(),
+      [&] {
+        scene.Step();
+        ++result.physics_steps;
+      },
+      options.motion);
+  source.BeginEpisode(task_scene);
+
+  // Stages per step: observation => action (the source); action => joint targets, physics
+  // (the executor); scene => check.
+  bool ended = false;
+  SuccessCheck check;
+  for (int step = 0; step < options.max_steps && !ended; ++step) {
+    const auto before_action = std::chrono::steady_clock::now();
+    std::optional<ProposedAction> proposed = source.NextAction(task_scene, step);
+    const auto before_execute = std::chrono::steady_clock::now();
+    result.action_s += std::chrono::duration<double>(before_execute - before_action).count();
+    if (!proposed) {
+      check = CheckEpisode(task_scene);
+      result.reason = "actions ran out after " + std::to_string(step) + " steps: " + check.reason;
+      ended = true;
+      break;
+    }
+    EvalStep executed;
+    executed.step = step;
+    executed.proposed = *proposed;
+    executed.motion = executor.Execute(proposed->action);
+    result.execute_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - before_execute).count();
+    ++result.steps;
+    executed.check = CheckEpisode(task_scene);
+    check = executed.check;
+    if (options.on_step) options.on_step(task_scene, executed);
+    const std::string& failure = executed.motion.failure;
+    if (failure == "unreachable pose") {
+      result.reason = "step " + std::to_string(step) + ": unreachable pose (" +
+                      FormatTarget(proposed->action.X_WorldTcp.translation()) + ")";
+      ended = true;
+    } else if (failure == "non-finite target pose") {
+      result.reason = "step " + std::to_string(step) + ": non-finite target pose";
+      ended = true;
+    } else if (check.success) {
+      result.success = true;
+      result.reason = check.reason;
+      ended = true;
+    }
+  }
+  if (!ended) {
+    result.reason =
+        "no success after " + std::to_string(options.max_steps) + " steps: " + check.reason;
+  }
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+// ---- 3. Episode lists and shards --------------------------------------------------------------
+
+std::vector<EvalEpisodeSpec> PlanEvalEpisodes(const std::vector<std::string>& tasks,
+                                              Variant variant, int episodes_per_task,
+                                              uint64_t seed) {
+  std::vector<EvalEpisodeSpec> plan;
+  for (const std::string& task : tasks) {
+    for (int i = 0; i < episodes_per_task; ++i) {
+      plan.push_back({task, variant, seed + static_cast<uint64_t>(i)});
+    }
+  }
+  return plan;
+}
+
+Shard ParseShard(const std::string& text) {
+  const std::string usage = "--shard: '" + text + "' is not I/N with 0 <= I < N (e.g. 0/4)";
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) {
+    throw InputError(usage);
+  }
+  const auto parse = [&](const std::string& part) {
+    if (part.size() > 9 ||
+        !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      throw InputError(usage);
+    }
+    return std::stoi(part);
+  };
+  Shard shard;
+  shard.index = parse(text.substr(0, slash));
+  shard.count = parse(text.substr(slash + 1));
+  if (shard.count < 1 || shard.index >= shard.count) throw InputError(usage);
+  return shard;
+}
+
+std::vector<EvalEpisodeSpec> SelectShard(const std::vector<EvalEpisodeSpec>& plan, Shard shard) {
+  GOS_CHECK(shard.count >= 1 && shard.index >= 0 && shard.index < shard.count);
+  std::vector<EvalEpisodeSpec> selected;
+  for (size_t i = shard.index; i < plan.size(); i += shard.count) selected.push_back(plan[i]);
+  return selected;
+}
+
+// ---- 4. Aggregates ----------------------------------------------------------------------------
+
+std::pair<double, double> WilsonInterval(int successes, int trials, double z) {
+  if (trials <= 0) return {0.0, 1.0};
+  const double n = trials;
+  const double p = static_cast<double>(successes) / n;
+  const double z2 = z * z;
+  const double denominator = 1 + z2 / n;
+  const double center = (p + z2 / (2 * n)) / denominator;
+  const double half = z / denominator * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n));
+  return {std::max(0.0, center - half), std::min(1.0, center + half)};
+}
+
+SuccessStats Aggregate(const std::vector<EvalEpisodeResult>& episodes) {
+  SuccessStats stats;
+  double wall_s = 0;
+  for (const EvalEpisodeResult& episode : episodes) {
+    ++stats.episodes;
+    if (episode.success) ++stats.successes;
+    wall_s += episode.wall_s;
+  }
+  if (stats.episodes > 0) {
+    stats.success_rate = static_cast<double>(stats.successes) / stats.episodes;
+    stats.mean_wall_s = wall_s / stats.episodes;
+  }
+  std::tie(stats.ci95_low, stats.ci95_high) = WilsonInterval(stats.successes, stats.episodes);
+  return stats;
+}
+
+// ---- 5. results.json --------------------------------------------------------------------------
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+int TaskOrder(const std::string& task) {
+  const auto& tasks = AllTasks();
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    if (tasks[i]->name() == task) return static_cast<int>(i);
+  }
+  return static_cast<int>(tasks.size());
+}
+
+Json StatsJson(const std::vector<EvalEpisodeResult>& episodes) {
+  const SuccessStats stats = Aggregate(episodes);
+  Json json;
+  json["episodes"] = stats.episodes;
+  json["successes"] = stats.successes;
+  json["success_rate"] = stats.success_rate;
+  json["ci95"] = {stats.ci95_low, stats.ci95_high};
+  json["mean_wall_s"] = stats.mean_wall_s;
+  return json;
+}
+
+// Episodes grouped by task, in the sorted episodes' order.
+std::vector<std::pair<std::string, std::vector<EvalEpisodeResult>>> ByTask(
+    const std::vector<EvalEpisodeResult>& sorted) {
+  std::vector<std::pair<std::string, std::vector<EvalEpisodeResult>>> groups;
+  for (const EvalEpisodeResult& episode : sorted) {
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto& group) { return group.first == episode.task; });
+    if (it == groups.end()) {
+      groups.push_back({episode.task, {}});
+      it = groups.end() - 1;
+    }
+    it->second.push_back(episode);
+  }
+  return groups;
+}
+
+Json TasksJson(const std::vector<EvalEpisodeResult>& sorted) {
+  Json tasks = Json::object();
+  for (const auto& [task, episodes] : ByTask(sorted)) tasks[task] = StatsJson(episodes);
+  return tasks;
+}
+
+Json AggregatesJson(const std::vector<EvalEpisodeResult>& sorted) {
+  Json aggregates;
+  aggregates["overall"] = StatsJson(sorted);
+  double rate_sum = 0;
+  const auto groups = ByTask(sorted);
+  for (const auto& group : groups) rate_sum += Aggregate(group.second).success_rate;
+  aggregates["mean_task_success_rate"] = groups.empty() ? 0.0 : rate_sum / groups.size();
+  aggregates["tasks"] = TasksJson(sorted);
+  Json variants = Json::object();
+  for (const Variant variant : {Variant::kCanonical, Variant::kChallenging}) {
+    std::vector<EvalEpisodeResult> of_variant;
+    for (const EvalEpisodeResult& episode : sorted) {
+      if (episode.variant == variant) of_variant.push_back(episode);
+    }
+    if (of_variant.empty()) continue;
+    variants[VariantName(variant)] = {{"overall", StatsJson(of_variant)},
+                                      {"tasks", TasksJson(of_variant)}};
+  }
+  aggregates["variants"] = variants;
+  return aggregates;
+}
+
+// Field readers that name the source and the field.
+const Json& Field(const Json& object, const char* name, const std::string& where) {
+  if (!object.is_object() || !object.contains(name)) {
+    throw InputError(where + ": missing field '" + name + "'");
+  }
+  return object[name];
+}
+
+std::string StringField(const Json& object, const char* name, const std::string& where) {
+  const Json& value = Field(object, name, where);
+  if (!value.is_string()) throw InputError(where + ": '" + name + "' is not a string");
+  return value.get<std::string>();
+}
+
+int IntField(const Json& object, const char* name, const std::string& where) {
+  const Json& value = Field(object, name, where);
+  if (!value.is_number_integer() || value.get<int64_t>() < 0 ||
+      value.get<int64_t>() > (int64_t{1} << 30)) {
+    throw InputError(where + ": '" + name + "' is not a non-negative integer");
+  }
+  return value.get<int>();
+}
+
+double NonNegativeNumber(const Json& object, const char* name, const std::string& where) {
+  const Json& value = Field(object, name, where);
+  if (!value.is_number() || value.get<double>() < 0) {
+    throw InputError(where + ": '" + name + "' is not a non-negative number");
+  }
+  return value.get<double>();
+}
+
+}  // namespace
+
+void SortEpisodes(std::vector<EvalEpisodeResult>* episodes) {
+  std::stable_sort(episodes->begin(), episodes->end(),
+                   [](const EvalEpisodeResult& a, const EvalEpisodeResult& b) {
+                     return std::make_tuple(TaskOrder(a.task), a.task, a.variant, a.seed) <
+                            std::make_tuple(TaskOrder(b.task), b.task, b.variant, b.seed);
+                   });
+}
+
+std::string EvalResultsJson(const EvalResults& results) {
+  std::vector<EvalEpisodeResult> sorted = results.episodes;
+  SortEpisodes(&sorted);
+  Json json;
+  json["format"] = kEvalResultsFormat;
+  json["model"] = results.model;
+  json["config"] = results.config;
+  json["checkpoint"] = results.checkpoint;
+  json["shard"] = results.shard;
+  json["max_steps"] = results.max_steps;
+  json["camera_size_px"] = results.camera_size_px;
+  Json episodes = Json::array();
+  for (const EvalEpisodeResult& episode : sorted) {
+    episodes.push_back({{"task", episode.task},
+                        {"variant", VariantName(episode.variant)},
+                        {"seed", episode.seed},
+                        {"success", episode.success},
+                        {"reason", episode.reason},
+                        {"steps", episode.steps},
+                        {"physics_steps", episode.physics_steps},
+                        {"wall_s", episode.wall_s},
+                        {"action_s", episode.action_s},
+                        {"execute_s", episode.execute_s}});
+  }
+  json["episodes"] = episodes;
+  json["aggregates"] = AggregatesJson(sorted);
+  return json.dump(2) + "\n";
+}
+
+EvalResults ParseEvalResultsJson(const std::string& text, const std::string& source_name) {
+  const Json json = Json::parse(text, nullptr, false);
+  if (json.is_discarded()) throw InputError(source_name + ": not valid JSON");
+  if (!json.is_object()) throw InputError(source_name + ": not a JSON object");
+  const std::string format = StringField(json, "format", source_name);
+  if (format != kEvalResultsFormat) {
+    throw InputError(source_name + ": format '" + format + "', expected '" + kEvalResultsFormat +
+                     "'");
+  }
+  EvalResults results;
+  results.model = StringField(json, "model", source_name);
+  results.config = StringField(json, "config", source_name);
+  results.checkpoint = StringField(json, "checkpoint", source_name);
+  results.shard = StringField(json, "shard", source_name);
+  results.max_steps = IntField(json, "max_steps", source_name);
+  results.camera_size_px = IntField(json, "camera_size_px", source_name);
+  const Json& episodes = Field(json, "episodes", source_name);
+  if (!episodes.is_array()) throw InputError(source_name + ": 'episodes' is not a list");
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const std::string where = source_name + ": episodes[" + std::to_string(i) + "]";
+    const Json& item = episodes[i];
+    if (!item.is_object()) throw InputError(where + ": not an object");
+    EvalEpisodeResult episode;
+    episode.task = StringField(item, "task", where);
+    const std::string variant = StringField(item, "variant", where);
+    try {
+      episode.variant = ParseVariant(variant);
+    } catch (const InputError& error) {
+      throw InputError(where + ": " + error.what());
+    }
+    const Json& seed = Field(item, "seed", where);
+    if (!seed.is_number_unsigned()) {
+      throw InputError(where + ": 'seed' is not a non-negative integer");
+    }
+    episode.seed = seed.get<uint64_t>();
+    const Json& success = Field(item, "success", where);
+    if (!success.is_boolean()) throw InputError(where + ": 'success' is not true or false");
+    episode.success = success.get<bool>();
+    episode.reason = StringField(item, "reason", where);
+    episode.steps = IntField(item, "steps", where);
+    episode.physics_steps = IntField(item, "physics_steps", where);
+    episode.wall_s = NonNegativeNumber(item, "wall_s", where);
+    episode.action_s = NonNegativeNumber(item, "action_s", where);
+    episode.execute_s = NonNegativeNumber(item, "execute_s", where);
+    results.episodes.push_back(std::move(episode));
+  }
+  return results;
+}
+
+EvalResults ReadEvalResults(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseEvalResultsJson(text.str(), path.string());
+}
+
+void WriteEvalResults(const std::filesystem::path& path, const EvalResults& results) {
+  WriteTextFileAtomically(path, EvalResultsJson(results));
+}
+
+EvalResults MergeEvalResults(const std::vector<EvalResults>& parts,
+                             const std::vector<std::string>& names) {
+  GOS_CHECK(parts.size() == names.size());
+  EvalResults merged;
+  merged.shard = "merged";
+  if (parts.empty()) return merged;
+  merged.model = parts[0].model;
+  merged.config = parts[0].config;
+  merged.checkpoint = parts[0].checkpoint;
+  merged.max_steps = parts[0].max_steps;
+  merged.camera_size_px = parts[0].camera_size_px;
+  std::map<std::tuple<std::string, Variant, uint64_t>, size_t> owner;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const EvalResults& part = parts[i];
+    const auto differs = [&](const char* what, const std::string& a, const std::string& b) {
+      if (a != b) {
+        throw InputError(names[i] + ": " + what + " '" + b + "' differs from " + names[0] + "'s '" +
+                         a + "'");
+      }
+    };
+    differs("model", merged.model, part.model);
+    differs("config", merged.config, part.config);
+    differs("max_steps", std::to_string(merged.max_steps), std::to_string(part.max_steps));
+    differs("camera_size_px", std::to_string(merged.camera_size_px),
+            std::to_string(part.camera_size_px));
+    for (const EvalEpisodeResult& episode : part.episodes) {
+      const auto key = std::make_tuple(episode.task, episode.variant, episode.seed);
+      const auto [it, inserted] = owner.emplace(key, i);
+      if (!inserted) {
+        throw InputError(names[i] + ": episode " + episode.task + " " +
+                         VariantName(episode.variant) + " seed " + std::to_string(episode.seed) +
+                         " is also in " + names[it->second]);
+      }
+      merged.episodes.push_back(episode);
+    }
+  }
+  SortEpisodes(&merged.episodes);
+  return merged;
+}
+
+}  // namespace gos

@@ -1,0 +1,30 @@
+// The policy's view of a live task scene: the six cameras rendered, segments extracted, proprio
+// and the episode's language goal, as one PolicySample. Used by `gos infer` and closed-loop
+// evaluation (policy/evaluation.h), so both see what training saw (policy/training_data.h).
+#pragma once
+
+#include <string>
+
+#include "engine/renderer.h"
+#include "policy/model_config.h"
+#include "policy/network.h"
+#include "policy/segments.h"
+#include "scenes/task_scene.h"
+
+namespace gos {
+
+// The segment source a variant's tokens come from, as a name: "grid" (no segments: default
+// and clip tokenise a grid of patches), "vlm" for vlm (the task's goal parts), otherwise
+// `requested` ("parts" or "auto").
+std::string SegmentSourceFor(ModelVariant variant, const std::string& requested);
+
+// The scene's current observation: every camera of scene.Cameras() rendered by `renderer`
+// (which must have been created for scene.render_model()), in kCameraNames order (the wrist
+// last); segments from `segment_source` ("grid": none; "vlm" keeps the task's GoalPartNames());
+// proprio = 7 arm joints (rad) + 2 finger positions (m); the episode's language goal. Frames
+// keep their part ids. Throws InputError for an unknown segment source.
+PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
+                              const std::string& segment_source, Renderer& renderer,
+                              const SegmentOptions& segment_options = {});
+
+}  // namespace gos
