@@ -48,6 +48,7 @@ add_subdirectory(scenes)
 add_subdirectory(policy)
 add_subdirectory(studio)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 if(GOS_BUILD_TESTS)
   enable_testing()

@@ -19,6 +19,7 @@
 #include <torch/serialize/output-archive.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/duration_text.h"
 #include "engine/error.h"
 #include "policy/backproject.h"
 #include "policy/distributed.h"
@@ -36,17 +37,6 @@ constexpr uint64_t kAugmentationStream = 0x4155474d454e54ULL;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
-std::string FormatDuration(double seconds) {
-  const long total = static_cast<long>(std::max(0.0, seconds) + 0.5);
-  char text[32];
-  if (total >= 3600) {
-    std::snprintf(text, sizeof(text), "%ld:%02ld:%02ld", total / 3600, total / 60 % 60, total % 60);
-  } else {
-    std::snprintf(text, sizeof(text), "%ld:%02ld", total / 60, total % 60);
-  }
-  return text;
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/duration_text.h"
 #include "engine/error.h"
 #include "engine/file_io.h"
 #include "engine/renderer.h"
@@ -39,17 +40,6 @@ struct WorkItem {
   std::string task;
   uint64_t seed = 0;
 };
-
-std::string FormatDuration(double seconds) {
-  const long total = static_cast<long>(seconds + 0.5);
-  char text[32];
-  if (total >= 3600) {
-    std::snprintf(text, sizeof(text), "%ld:%02ld:%02ld", total / 3600, total / 60 % 60, total % 60);
-  } else {
-    std::snprintf(text, sizeof(text), "%ld:%02ld", total / 60, total % 60);
-  }
-  return text;
-}
 
 // One stderr line per episode, with the elapsed time and an ETA from the episodes recorded so
 // far in this run (skipped ones cost nothing).

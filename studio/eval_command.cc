@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/duration_text.h"
 #include "engine/error.h"
 #include "policy/checkpoint.h"
 #include "policy/evaluation.h"
@@ -59,18 +60,6 @@ void CheckWritableOutput(const std::filesystem::path& out) {
   if (::access(parent.c_str(), W_OK) != 0) {
     throw InputError("--out: folder " + parent.string() + " is not writable");
   }
-}
-
-std::string FormatSeconds(double seconds) {
-  char text[32];
-  if (seconds < 120) {
-    std::snprintf(text, sizeof(text), "%.0f s", seconds);
-  } else if (seconds < 7200) {
-    std::snprintf(text, sizeof(text), "%.1f min", seconds / 60);
-  } else {
-    std::snprintf(text, sizeof(text), "%.1f h", seconds / 3600);
-  }
-  return text;
 }
 
 void PrintSummary(const char* verb, const EvalResults& results, const std::filesystem::path& out) {
@@ -145,7 +134,7 @@ int RunEval(const EvalArgs& args) {
                  i + 1, episodes.size(), spec.task.c_str(), VariantName(spec.variant),
                  static_cast<unsigned long long>(spec.seed),
                  episode.success ? "success" : "failure", episode.steps, episode.wall_s,
-                 episode.reason.c_str(), successes, i + 1, FormatSeconds(eta).c_str());
+                 episode.reason.c_str(), successes, i + 1, FormatDuration(eta).c_str());
   }
   if (const auto* policy_source = dynamic_cast<const PolicyActionSource*>(source.get())) {
     for (const std::string& warning : policy_source->warnings()) {

@@ -79,26 +79,3 @@ TEST(FlopsTest, ReductionBlocksAreCheaperThanPlainOnes) {
 
 }  // namespace
 }  // namespace gos
-
-namespace gos {
-namespace {
-
-// The table for the docs: --gtest_also_run_disabled_tests --gtest_filter='*FlopTable*'.
-TEST(FlopsTest, DISABLED_FlopTable) {
-  for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
-    for (const ModelVariant variant : kAllModelVariants) {
-      const FlopReport report = CountFlops(variant, config);
-      std::printf("%-6s %-8s %9.3f GFLOPs (%d tokens/view)\n", config.name.c_str(),
-                  report.model.c_str(), report.total_gflops, report.tokens_per_view);
-    }
-    for (const ModelVariant variant : {ModelVariant::kSam, ModelVariant::kGos}) {
-      for (const ModuleFlops& module : CountFlops(variant, config).modules) {
-        std::printf("    %-6s %-5s %-28s %9.4f\n", config.name.c_str(), ModelVariantName(variant),
-                    module.module.c_str(), module.gflops);
-      }
-    }
-  }
-}
-
-}  // namespace
-}  // namespace gos

@@ -258,18 +258,5 @@ TEST(TextEncoderTest, TheGoalChangesTheOutput) {
   EXPECT_NE(policy.Infer({sample}).samples[0].rotation_logits, open);
 }
 
-// Timing, not a check: --gtest_also_run_disabled_tests --gtest_filter='*ForwardTimes*'.
-TEST(NetworkBench, DISABLED_ForwardTimes) {
-  for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
-    for (const ModelVariant variant : kAllModelVariants) {
-      const PolicyBenchResult result =
-          BenchPolicyForward(variant, config, config.name == "small" ? 20 : 5, 2);
-      std::printf("%-6s %-8s %8.2f ms (min %8.2f)  %8.3f GFLOPs\n", config.name.c_str(),
-                  result.model.c_str(), result.mean_ms, result.min_ms,
-                  CountFlops(variant, config).total_gflops);
-    }
-  }
-}
-
 }  // namespace
 }  // namespace gos
