@@ -4,24 +4,12 @@
 // (`gos bench --policy` gives the gos / sam pair of the small config as JSON.)
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <string>
 #include <thread>
 
+#include "engine/bench_support.h"
 #include "policy/flops.h"
 #include "policy/network.h"
-
-namespace {
-
-std::string CpuModel() {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  for (std::string line; std::getline(cpuinfo, line);) {
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  }
-  return "unknown";
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 2;
@@ -29,8 +17,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "policy_forward: THREADS must be a positive number\n");
     return 2;
   }
-  std::printf("machine: %s, %u hardware threads; %d LibTorch threads\n", CpuModel().c_str(),
-              std::thread::hardware_concurrency(), threads);
+  std::printf("machine: %s, %u hardware threads; %d LibTorch threads\n",
+              gos::CpuModelName().c_str(), std::thread::hardware_concurrency(), threads);
   std::printf("%-6s %-8s %12s %12s %10s\n", "config", "model", "median ms", "min ms", "GFLOPs");
   for (const gos::ModelConfig& config : {gos::SmallConfig(), gos::PaperConfig()}) {
     for (const gos::ModelVariant variant : gos::kAllModelVariants) {

@@ -15,6 +15,7 @@
 #include <ATen/Parallel.h>
 #include <Eigen/Geometry>
 
+#include "engine/bench_support.h"
 #include "engine/error.h"
 #include "policy/backproject.h"
 #include "policy/torch_network.h"
@@ -355,11 +356,8 @@ PolicyBenchResult BenchPolicyForward(ModelVariant variant, const ModelConfig& co
   double total_ms = 0;
   for (const double ms : times_ms) total_ms += ms;
   result.mean_ms = total_ms / repeats;
-  std::sort(times_ms.begin(), times_ms.end());
-  result.min_ms = times_ms.front();
-  // The median: on a shared machine the mean follows whoever else ran.
-  result.median_ms = repeats % 2 ? times_ms[repeats / 2]
-                                 : 0.5 * (times_ms[repeats / 2 - 1] + times_ms[repeats / 2]);
+  result.min_ms = *std::min_element(times_ms.begin(), times_ms.end());
+  result.median_ms = Median(times_ms);
   at::set_num_threads(threads_before);
   return result;
 }

@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "engine/bench_support.h"
 #include "engine/panda.h"
 #include "engine/renderer.h"
 #include "policy/flops.h"
@@ -19,24 +19,6 @@ namespace gos {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string CpuModel() {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(cpuinfo, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const size_t colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(colon + 2);
-    }
-  }
-  return "unknown";
-}
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -126,7 +108,7 @@ int RunBench(const BenchArgs& args) {
   }
   json["gl_renderer"] = renderer->gl_renderer();
   json["gl_version"] = renderer->gl_version();
-  json["cpu"] = CpuModel();
+  json["cpu"] = CpuModelName();
   json["cpu_threads"] = std::thread::hardware_concurrency();
   std::printf("%s\n", json.dump(2).c_str());
   return 0;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/image_io.h"
+#include "tests/studio/run_gos.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
 
@@ -16,12 +17,8 @@ namespace gos {
 namespace {
 
 using gos::testing::ExpectOneLineError;
+using gos::testing::RunGos;
 using gos::testing::RunResult;
-
-// Runs `gos ARGS` with an optional environment prefix.
-RunResult RunGos(const std::string& args, const std::string& env = "") {
-  return gos::testing::RunCommand(env + " " + GOS_BINARY + " " + args);
-}
 
 TEST(CliTest, UnknownVerbsAndFlagsAreOneLineErrors) {
   ExpectOneLineError(RunGos("fly"), "unknown command 'fly'");

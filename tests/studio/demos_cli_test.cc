@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/studio/run_gos.h"
 #include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
@@ -24,12 +25,8 @@ using gos::testing::CountLines;
 using gos::testing::ExpectOneLineError;
 using gos::testing::ExpectSameTree;
 using gos::testing::ReadFile;
+using gos::testing::RunGos;
 using gos::testing::RunResult;
-
-// Runs `gos ARGS` with an optional environment prefix.
-RunResult RunGos(const std::string& args, const std::string& env = "") {
-  return gos::testing::RunCommand(env + " " + GOS_BINARY + " " + args);
-}
 
 TEST(DemosCliTest, BadInputIsAOneLineError) {
   gos::testing::TempDir dir;

@@ -9,6 +9,7 @@
 #include "policy/checkpoint.h"
 #include "policy/model_config.h"
 #include "policy/network.h"
+#include "tests/studio/run_gos.h"
 #include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
@@ -18,11 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using gos::testing::ExpectOneLineError;
+using gos::testing::RunGos;
 using gos::testing::RunResult;
-
-RunResult RunGos(const std::string& args) {
-  return gos::testing::RunCommand(std::string(GOS_BINARY) + " " + args);
-}
 
 nlohmann::json ReadJson(const fs::path& path) {
   return nlohmann::json::parse(gos::testing::ReadFile(path));

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "policy/trace.h"
+#include "tests/studio/run_gos.h"
 #include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
@@ -14,11 +15,8 @@ namespace gos {
 namespace {
 
 using gos::testing::ExpectOneLineError;
+using gos::testing::RunGos;
 using gos::testing::RunResult;
-
-RunResult RunGos(const std::string& args) {
-  return gos::testing::RunCommand(std::string(GOS_BINARY) + " " + args);
-}
 
 TEST(PolicyCliTest, FlopsJsonHasEveryModuleAndTheTotal) {
   const RunResult result = RunGos("flops --model gos --config small --json");

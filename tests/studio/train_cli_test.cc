@@ -14,6 +14,7 @@
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
 #include "policy/training.h"
+#include "tests/studio/run_gos.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
 
@@ -22,11 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using gos::testing::ExpectOneLineError;
+using gos::testing::RunGos;
 using gos::testing::RunResult;
-
-RunResult RunGos(const std::string& args) {
-  return gos::testing::RunCommand(std::string(GOS_BINARY) + " " + args);
-}
 
 // The dataset and the config file, made on first use and removed at exit.
 const gos::testing::TempDir& Shared() {
