@@ -34,7 +34,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # The policy: LibTorch (CPU) and OpenCV. Found here, since imported targets are per folder and
 # everything that links gos_policy needs torch's.
 find_package(Torch REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc ximgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc ximgproc videoio)
 
 # Warnings for our own targets only.
 add_library(gos_warnings INTERFACE)

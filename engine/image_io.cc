@@ -142,7 +142,7 @@ bool DecodePng(const std::vector<uint8_t>& bytes, PngImage* image, std::vector<u
 
 }  // namespace
 
-void WritePng(const std::filesystem::path& path, const PngImage& image) {
+std::vector<uint8_t> EncodePngBytes(const PngImage& image, const std::string& name) {
   GOS_CHECK(image.width > 0 && image.height > 0);
   GOS_CHECK(image.channels >= 1 && image.channels <= 4);
   GOS_CHECK(image.bit_depth == 8 || image.bit_depth == 16);
@@ -162,8 +162,13 @@ void WritePng(const std::filesystem::path& path, const PngImage& image) {
   std::vector<uint8_t> bytes;
   ErrorState state{};
   if (!EncodePng(image, packed, &bytes, &state)) {
-    throw InputError(path.string() + ": cannot encode PNG (" + state.message + ")");
+    throw InputError(name + ": cannot encode PNG (" + state.message + ")");
   }
+  return bytes;
+}
+
+void WritePng(const std::filesystem::path& path, const PngImage& image) {
+  const std::vector<uint8_t> bytes = EncodePngBytes(image, path.string());
   WriteBytesAtomically(path, bytes.data(), bytes.size());
 }
 
@@ -194,20 +199,16 @@ void WritePng16Gray(const std::filesystem::path& path, int width, int height,
   WritePng(path, image);
 }
 
-PngImage ReadPng(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open file");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                             std::istreambuf_iterator<char>());
-  if (bytes.empty()) throw InputError(path.string() + ": file is empty");
+PngImage DecodePngBytes(const std::vector<uint8_t>& bytes, const std::string& name) {
+  if (bytes.empty()) throw InputError(name + ": file is empty");
   if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0) {
-    throw InputError(path.string() + ": not a PNG file");
+    throw InputError(name + ": not a PNG file");
   }
   PngImage image;
   std::vector<uint8_t> rows;
   ErrorState state{};
   if (!DecodePng(bytes, &image, &rows, &state)) {
-    throw InputError(path.string() + ": corrupt PNG (" + state.message + ")");
+    throw InputError(name + ": corrupt PNG (" + state.message + ")");
   }
   image.samples.resize(image.num_samples());
   if (image.bit_depth == 8) {
@@ -218,6 +219,66 @@ PngImage ReadPng(const std::filesystem::path& path) {
     }
   }
   return image;
+}
+
+PngImage ReadPng(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open file");
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+  return DecodePngBytes(bytes, path.string());
+}
+
+namespace {
+constexpr char kBase64Alphabet[] =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+}  // namespace
+
+std::string EncodeBase64(const std::vector<uint8_t>& bytes) {
+  std::string text;
+  text.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const uint32_t b0 = bytes[i];
+    const uint32_t b1 = i + 1 < bytes.size() ? bytes[i + 1] : 0;
+    const uint32_t b2 = i + 2 < bytes.size() ? bytes[i + 2] : 0;
+    const uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
+    text.push_back(kBase64Alphabet[(triple >> 18) & 63]);
+    text.push_back(kBase64Alphabet[(triple >> 12) & 63]);
+    text.push_back(i + 1 < bytes.size() ? kBase64Alphabet[(triple >> 6) & 63] : '=');
+    text.push_back(i + 2 < bytes.size() ? kBase64Alphabet[triple & 63] : '=');
+  }
+  return text;
+}
+
+std::vector<uint8_t> DecodeBase64(const std::string& text, const std::string& name) {
+  if (text.size() % 4 != 0) {
+    throw InputError(name + ": base64 text length " + std::to_string(text.size()) +
+                     " is not a multiple of 4");
+  }
+  std::vector<uint8_t> bytes;
+  bytes.reserve(text.size() / 4 * 3);
+  for (size_t i = 0; i < text.size(); i += 4) {
+    uint32_t triple = 0;
+    int padding = 0;
+    for (size_t k = 0; k < 4; ++k) {
+      const char c = text[i + k];
+      uint32_t value = 0;
+      if (c == '=' && i + 4 == text.size() && k >= 2) {
+        ++padding;
+      } else {
+        const char* found = padding == 0 ? std::strchr(kBase64Alphabet, c) : nullptr;
+        if (c == '\0' || found == nullptr) {
+          throw InputError(name + ": invalid base64 character at offset " + std::to_string(i + k));
+        }
+        value = static_cast<uint32_t>(found - kBase64Alphabet);
+      }
+      triple = (triple << 6) | value;
+    }
+    bytes.push_back(static_cast<uint8_t>(triple >> 16));
+    if (padding < 2) bytes.push_back(static_cast<uint8_t>((triple >> 8) & 0xff));
+    if (padding < 1) bytes.push_back(static_cast<uint8_t>(triple & 0xff));
+  }
+  return bytes;
 }
 
 void DepthToMillimetres(const std::vector<float>& depth_m, std::vector<uint16_t>* depth_mm) {

@@ -45,6 +45,15 @@ void WritePng(const std::filesystem::path& path, const PngImage& image);
 // non-PNG, truncated or corrupt file; never crashes on bad bytes.
 PngImage ReadPng(const std::filesystem::path& path);
 
+// The same in memory (traces embed their images): `name` goes into the error messages.
+std::vector<uint8_t> EncodePngBytes(const PngImage& image, const std::string& name);
+PngImage DecodePngBytes(const std::vector<uint8_t>& bytes, const std::string& name);
+
+// RFC 4648 base64 with padding. Decode throws InputError("<name>: ...") on a bad length, a
+// character outside the alphabet or misplaced padding.
+std::string EncodeBase64(const std::vector<uint8_t>& bytes);
+std::vector<uint8_t> DecodeBase64(const std::string& text, const std::string& name);
+
 // Depth in metres -> millimetres, rounded to nearest; 0 (no hit), negative or non-finite -> 0;
 // clamped to 65535. `depth_mm` is resized to depth_m.size().
 void DepthToMillimetres(const std::vector<float>& depth_m, std::vector<uint16_t>* depth_mm);

@@ -17,6 +17,7 @@
 
 #include "engine/bench_support.h"
 #include "engine/error.h"
+#include "engine/image_io.h"
 #include "policy/backproject.h"
 #include "policy/torch_network.h"
 #include "scenes/camera_rig.h"
@@ -224,8 +225,57 @@ PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
 
 // ---- Trace -----------------------------------------------------------------------------------
 
+namespace {
+
+std::string TraceCameraName(const PolicyView& view, size_t index) {
+  if (!view.camera.name.empty()) return view.camera.name;
+  return index < kCameraNames.size() ? std::string(kCameraNames[index])
+                                     : "view" + std::to_string(index);
+}
+
+// The view's segments (the first max_segments), their label map and the images.
+TraceView SegmentTraceView(const PolicyView& view, size_t index, int max_segments,
+                           const TraceFillOptions& options) {
+  TraceView trace_view;
+  trace_view.camera = TraceCameraName(view, index);
+  trace_view.width = view.frame.width;
+  trace_view.height = view.frame.height;
+  const size_t pixels = static_cast<size_t>(view.frame.width) * view.frame.height;
+  trace_view.labels.assign(pixels, -1);
+  const size_t count = std::min<size_t>(view.segments.size(), std::max(0, max_segments));
+  for (size_t s = 0; s < count; ++s) {
+    const Segment& segment = view.segments[s];
+    // Trace segment ids are their index (ValidateTrace), whatever the source numbered them.
+    trace_view.segments.push_back(
+        {static_cast<int>(s), segment.name, segment.area_px, segment.bbox_px});
+    if (segment.mask.size() != pixels) continue;
+    for (size_t i = 0; i < pixels; ++i) {
+      if (segment.mask[i] != 0 && trace_view.labels[i] == -1) {
+        trace_view.labels[i] = static_cast<int>(s);
+      }
+    }
+  }
+  if (options.images) {
+    trace_view.rgb_png = EncodePngBytes(MakeRgbPngImage(view.frame), trace_view.camera + " rgb");
+    trace_view.depth_png =
+        EncodePngBytes(MakeDepthPngImage(view.frame), trace_view.camera + " depth");
+  }
+  return trace_view;
+}
+
+}  // namespace
+
+std::vector<TraceView> TraceViewsOfSample(const PolicySample& sample, int max_segments,
+                                          const TraceFillOptions& options) {
+  std::vector<TraceView> views;
+  for (size_t v = 0; v < sample.views.size(); ++v) {
+    views.push_back(SegmentTraceView(sample.views[v], v, max_segments, options));
+  }
+  return views;
+}
+
 void FillTrace(const Policy& policy, const PolicySample& sample, const PolicySampleOutput& output,
-               Trace* trace) {
+               Trace* trace, const TraceFillOptions& options) {
   GOS_CHECK(trace != nullptr);
   const ModelConfig& config = policy.config();
   if (output.blocks.size() != sample.views.size()) {
@@ -240,31 +290,28 @@ void FillTrace(const Policy& policy, const PolicySample& sample, const PolicySam
   for (size_t v = 0; v < sample.views.size(); ++v) {
     const PolicyView& view = sample.views[v];
     TraceView trace_view;
-    trace_view.camera = !view.camera.name.empty() ? view.camera.name
-                        : v < kCameraNames.size() ? kCameraNames[v]
-                                                  : "view" + std::to_string(v);
-    trace_view.width = view.frame.width;
-    trace_view.height = view.frame.height;
     if (grid) {
+      trace_view = SegmentTraceView(view, v, /*max_segments=*/0, options);
       const int side = std::max(1, config.image_size_px / config.grid_patch_px);
+      const int width = view.frame.width;
       for (int row = 0; row < side; ++row) {
         for (int col = 0; col < side; ++col) {
           TraceSegment cell;
           cell.id = row * side + col;
           cell.name = "cell_" + std::to_string(row) + "_" + std::to_string(col);
-          cell.bbox_px = {col * view.frame.width / side, row * view.frame.height / side,
-                          (col + 1) * view.frame.width / side,
-                          (row + 1) * view.frame.height / side};
+          cell.bbox_px = {col * width / side, row * view.frame.height / side,
+                          (col + 1) * width / side, (row + 1) * view.frame.height / side};
           cell.area_px = (cell.bbox_px[2] - cell.bbox_px[0]) * (cell.bbox_px[3] - cell.bbox_px[1]);
+          for (int y = cell.bbox_px[1]; y < cell.bbox_px[3]; ++y) {
+            for (int x = cell.bbox_px[0]; x < cell.bbox_px[2]; ++x) {
+              trace_view.labels[static_cast<size_t>(y) * width + x] = cell.id;
+            }
+          }
           trace_view.segments.push_back(cell);
         }
       }
     } else {
-      const size_t count = std::min<size_t>(view.segments.size(), config.max_segments);
-      for (size_t s = 0; s < count; ++s) {
-        const Segment& segment = view.segments[s];
-        trace_view.segments.push_back({segment.id, segment.name, segment.area_px, segment.bbox_px});
-      }
+      trace_view = SegmentTraceView(view, v, config.max_segments, options);
     }
     trace_view.blocks = output.blocks[v];
     if (v < output.heatmaps.size()) {

@@ -148,11 +148,21 @@ class Policy {
   std::shared_ptr<GosNetImpl> net_;
 };
 
+struct TraceFillOptions {
+  bool images = true;  // embed each view's RGB and depth PNGs (TraceView::rgb_png, depth_png)
+};
+
 // Fills trace->model, config, schedule, language, views (camera names, image size, segments,
-// blocks, heatmaps, argmax) and action from one sample's forward pass (record_blocks must
-// have been set). task, variant, seed, step and segment_source are the caller's.
+// label maps, blocks, heatmaps, argmax, images) and action from one sample's forward pass
+// (record_blocks must have been set). task, variant, seed, step and segment_source are the
+// caller's.
 void FillTrace(const Policy& policy, const PolicySample& sample, const PolicySampleOutput& output,
-               Trace* trace);
+               Trace* trace, const TraceFillOptions& options = {});
+
+// The views of `sample` as a trace's views without a network: segments (the first
+// `max_segments`), label maps and images, no blocks or heatmap (model "expert" traces).
+std::vector<TraceView> TraceViewsOfSample(const PolicySample& sample, int max_segments,
+                                          const TraceFillOptions& options = {});
 
 // Once per process (the Policy constructor calls it): keeps glibc from returning and
 // re-mapping the activation blocks of every forward pass (page faults cost more than the

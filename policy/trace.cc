@@ -20,6 +20,7 @@
 
 #include "engine/error.h"
 #include "engine/file_io.h"
+#include "engine/image_io.h"
 #include "scenes/task.h"
 
 namespace gos {
@@ -82,6 +83,20 @@ Json BlockJson(const TraceBlock& block) {
   return json;
 }
 
+// [value, count, value, count, ...]: a label map has long runs of one segment.
+Json RunLengthJson(const std::vector<int>& values) {
+  Json runs = Json::array();
+  size_t i = 0;
+  while (i < values.size()) {
+    size_t end = i + 1;
+    while (end < values.size() && values[end] == values[i]) ++end;
+    runs.push_back(values[i]);
+    runs.push_back(end - i);
+    i = end;
+  }
+  return runs;
+}
+
 Json ViewJson(const TraceView& view) {
   Json json;
   json["camera"] = view.camera;
@@ -97,6 +112,9 @@ Json ViewJson(const TraceView& view) {
   for (const double value : view.heatmap) heatmap.push_back(RoundHeatmapValue(value));
   json["heatmap"] = std::move(heatmap);
   json["argmax_px"] = NumberArray(view.argmax_px);
+  json["labels"] = RunLengthJson(view.labels);
+  json["rgb_png_base64"] = EncodeBase64(view.rgb_png);
+  json["depth_png_base64"] = EncodeBase64(view.depth_png);
   return json;
 }
 
@@ -250,9 +268,39 @@ TraceBlock ParseBlock(const Node& node) {
   return block;
 }
 
+// Expands run-length pairs; at most `max_values` values (the view's pixel count) so that a
+// corrupt count cannot exhaust memory.
+std::vector<int> ParseRunLength(const Node& node, int64_t max_values) {
+  const std::vector<Node> items = node.Items();
+  if (items.size() % 2 != 0) node.Fail("run-length pairs: odd number of values");
+  std::vector<int> values;
+  for (size_t i = 0; i < items.size(); i += 2) {
+    const int value = items[i].Int();
+    const int count = items[i + 1].Int();
+    if (count <= 0) items[i + 1].Fail("run length must be positive, got " + std::to_string(count));
+    if (static_cast<int64_t>(values.size()) + count > max_values) {
+      items[i + 1].Fail("runs cover more than the image's " + std::to_string(max_values) +
+                        " pixels");
+    }
+    values.insert(values.end(), count, value);
+  }
+  return values;
+}
+
+std::vector<uint8_t> ParseBase64(const Node& node) {
+  const std::string text = node.String();
+  std::vector<uint8_t> bytes;
+  try {
+    bytes = DecodeBase64(text, "base64");
+  } catch (const InputError& error) {
+    node.Fail(error.what());
+  }
+  return bytes;
+}
+
 TraceView ParseView(const Node& node) {
-  node.ExpectFields(
-      {"camera", "width", "height", "segments", "blocks", "heatmap_size", "heatmap", "argmax_px"});
+  node.ExpectFields({"camera", "width", "height", "segments", "blocks", "heatmap_size", "heatmap",
+                     "argmax_px", "labels", "rgb_png_base64", "depth_png_base64"});
   TraceView view;
   view.camera = node.Field("camera").String();
   view.width = node.Field("width").Int();
@@ -264,6 +312,10 @@ TraceView ParseView(const Node& node) {
   view.heatmap = node.Field("heatmap").NumberList();
   const Eigen::Vector2d argmax_px = node.Field("argmax_px").FixedVector<2>();
   view.argmax_px = {argmax_px.x(), argmax_px.y()};
+  const int64_t pixels = static_cast<int64_t>(std::max(0, view.width)) * std::max(0, view.height);
+  view.labels = ParseRunLength(node.Field("labels"), pixels);
+  view.rgb_png = ParseBase64(node.Field("rgb_png_base64"));
+  view.depth_png = ParseBase64(node.Field("depth_png_base64"));
   return view;
 }
 
@@ -466,6 +518,51 @@ void ValidateBlock(const Checker& check, const TraceBlock& block, int num_segmen
   }
 }
 
+void ValidateLabels(const Checker& check, const TraceView& view, const std::string& path) {
+  if (view.labels.empty()) return;
+  const int64_t pixels = static_cast<int64_t>(view.width) * view.height;
+  check.Check(static_cast<int64_t>(view.labels.size()) == pixels, path + ".labels",
+              std::to_string(view.labels.size()) + " pixels, expected " +
+                  std::to_string(view.width) + "x" + std::to_string(view.height));
+  const int num_segments = static_cast<int>(view.segments.size());
+  std::vector<int> counts(num_segments, 0);
+  for (int y = 0; y < view.height; ++y) {
+    for (int x = 0; x < view.width; ++x) {
+      const int label = view.labels[static_cast<size_t>(y) * view.width + x];
+      if (label == -1) continue;
+      check.Check(label >= 0 && label < num_segments, path + ".labels",
+                  "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") has label " +
+                      std::to_string(label) + ", not -1 or a segment index < " +
+                      std::to_string(num_segments));
+      const std::array<int, 4>& box = view.segments[label].bbox_px;
+      check.Check(x >= box[0] && x < box[2] && y >= box[1] && y < box[3], path + ".labels",
+                  "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") of segment " +
+                      std::to_string(label) + " lies outside its bbox");
+      ++counts[label];
+    }
+  }
+  for (int i = 0; i < num_segments; ++i) {
+    check.Check(counts[i] <= view.segments[i].area_px, path + ".labels",
+                std::to_string(counts[i]) + " pixels labelled " + std::to_string(i) +
+                    ", more than its area " + std::to_string(view.segments[i].area_px));
+  }
+}
+
+void ValidateImage(const Checker& check, const std::vector<uint8_t>& png, const TraceView& view,
+                   int channels, int bit_depth, const std::string& path) {
+  if (png.empty()) return;
+  PngImage image;
+  check.Known([&] { image = DecodePngBytes(png, "PNG"); }, path);
+  check.Check(image.width == view.width && image.height == view.height &&
+                  image.channels == channels && image.bit_depth == bit_depth,
+              path,
+              std::to_string(image.width) + "x" + std::to_string(image.height) + ", " +
+                  std::to_string(image.channels) + " channel(s), " +
+                  std::to_string(image.bit_depth) + "-bit; expected " + std::to_string(view.width) +
+                  "x" + std::to_string(view.height) + ", " + std::to_string(channels) +
+                  " channel(s), " + std::to_string(bit_depth) + "-bit");
+}
+
 void ValidateView(const Checker& check, const TraceView& view,
                   const std::vector<BlockSpec>& schedule, const std::string& schedule_text,
                   const std::string& path) {
@@ -475,6 +572,9 @@ void ValidateView(const Checker& check, const TraceView& view,
                   " is not positive");
   ValidateSegments(check, view, path);
 
+  ValidateLabels(check, view, path);
+  ValidateImage(check, view.rgb_png, view, 3, 8, path + ".rgb_png_base64");
+  ValidateImage(check, view.depth_png, view, 1, 16, path + ".depth_png_base64");
   check.Check(view.blocks.size() == schedule.size(), path + ".blocks",
               std::to_string(view.blocks.size()) + " blocks, but the schedule '" + schedule_text +
                   "' has " + std::to_string(schedule.size()));
@@ -515,14 +615,16 @@ void ValidateView(const Checker& check, const TraceView& view,
                   std::to_string(view.width) + "x" + std::to_string(view.height) + " image");
 }
 
-void ValidateAction(const Checker& check, const TraceAction& action) {
+void ValidateAction(const Checker& check, const TraceAction& action, const std::string& prefix) {
   for (int i = 0; i < 3; ++i) {
-    check.Finite(action.target_W[i], "action.target_W");
-    check.Finite(action.euler_xyz_deg[i], "action.euler_xyz_deg");
+    check.Finite(action.target_W[i], prefix + "action.target_W");
+    check.Finite(action.euler_xyz_deg[i], prefix + "action.euler_xyz_deg");
   }
-  for (int i = 0; i < 4; ++i) check.Finite(action.quaternion_xyzw[i], "action.quaternion_xyzw");
+  for (int i = 0; i < 4; ++i) {
+    check.Finite(action.quaternion_xyzw[i], prefix + "action.quaternion_xyzw");
+  }
   const double norm = action.quaternion_xyzw.norm();
-  check.Check(std::abs(norm - 1) <= kQuaternionNormTolerance, "action.quaternion_xyzw",
+  check.Check(std::abs(norm - 1) <= kQuaternionNormTolerance, prefix + "action.quaternion_xyzw",
               "norm " + Checker::FormatNumber(norm) + " (expected 1)");
 }
 
@@ -538,9 +640,10 @@ double RoundHeatmapValue(double value) {
   return std::strtod(text, nullptr);
 }
 
-std::string TraceToJson(const Trace& trace) {
+namespace {
+
+Json StepJson(const Trace& trace) {
   Json json;
-  json["schema"] = trace.schema;
   json["model"] = trace.model;
   json["config"] = trace.config;
   json["schedule"] = trace.schedule;
@@ -559,13 +662,12 @@ std::string TraceToJson(const Trace& trace) {
   action["gripper_open"] = trace.action.gripper_open;
   action["ignore_collisions"] = trace.action.ignore_collisions;
   json["action"] = std::move(action);
-  return json.dump() + "\n";
+  return json;
 }
 
-Trace ParseTraceJson(const std::string& text, const std::string& source_name) {
-  Json json;
+Json ParseJsonText(const std::string& text, const std::string& source_name) {
   try {
-    json = Json::parse(text);
+    return Json::parse(text);
   } catch (const Json::parse_error& error) {
     // what(): "[json.exception.parse_error.101] parse error at line 1, column 2: ..."
     std::string detail = error.what();
@@ -573,6 +675,94 @@ Trace ParseTraceJson(const std::string& text, const std::string& source_name) {
     if (start != std::string::npos) detail = detail.substr(start);
     throw InputError(source_name + ": not valid JSON (" + detail + ")");
   }
+}
+
+Trace ParseStep(const Node& node) {
+  node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant", "language",
+                     "seed", "step", "views", "action"});
+  Trace trace;
+  trace.model = node.Field("model").String();
+  trace.config = node.Field("config").String();
+  trace.schedule = node.Field("schedule").String();
+  trace.segment_source = node.Field("segment_source").String();
+  trace.task = node.Field("task").String();
+  trace.variant = node.Field("variant").String();
+  trace.language = node.Field("language").String();
+  trace.seed = node.Field("seed").Uint64();
+  trace.step = node.Field("step").Int();
+  for (const Node& item : node.Field("views").Items()) trace.views.push_back(ParseView(item));
+  trace.action = ParseAction(node.Field("action"));
+  return trace;
+}
+
+// ValidateTrace's rules with every path prefixed by `prefix` ("steps[2]." or "").
+void ValidateStep(const Checker& check, const Trace& trace, const std::string& prefix) {
+  const bool expert = trace.model == kExpertTraceModel;
+  std::vector<BlockSpec> schedule;
+  if (expert) {
+    check.Check(trace.config.empty(), prefix + "config", "must be empty for model 'expert'");
+    check.Check(trace.schedule.empty(), prefix + "schedule", "must be empty for model 'expert'");
+  } else {
+    check.Known([&] { ParseModelVariant(trace.model); }, prefix + "model");
+    check.Known([&] { ParseModelConfig(trace.config); }, prefix + "config");
+    check.Known([&] { schedule = ParseBlockSchedule(trace.schedule); }, prefix + "schedule");
+  }
+  check.Check(
+      std::find(std::begin(kSegmentSources), std::end(kSegmentSources), trace.segment_source) !=
+          std::end(kSegmentSources),
+      prefix + "segment_source",
+      "unknown segment source '" + trace.segment_source + "' (known: parts, auto, vlm, grid)");
+  check.Check(!trace.task.empty(), prefix + "task", "empty");
+  check.Known([&] { ParseVariant(trace.variant); }, prefix + "variant");
+  check.Check(trace.step >= 0, prefix + "step", "negative: " + std::to_string(trace.step));
+  check.Check(!trace.views.empty(), prefix + "views", "no views");
+  std::set<std::string> cameras;
+  for (size_t v = 0; v < trace.views.size(); ++v) {
+    const std::string path = prefix + "views[" + std::to_string(v) + "]";
+    ValidateView(check, trace.views[v], schedule, trace.schedule, path);
+    check.Check(!expert || trace.views[v].heatmap_size == 0, path + ".heatmap_size",
+                "must be 0 for model 'expert'");
+    check.Check(cameras.insert(trace.views[v].camera).second, path + ".camera",
+                "camera '" + trace.views[v].camera + "' appears twice");
+  }
+  ValidateAction(check, trace.action, prefix);
+}
+
+}  // namespace
+
+std::string TraceToJson(const Trace& trace) { return StepJson(trace).dump() + "\n"; }
+
+Trace ParseTraceJson(const std::string& text, const std::string& source_name) {
+  const Json json = ParseJsonText(text, source_name);
+  const Node root(json, "", source_name);
+  Trace trace = ParseStep(root);
+  ValidateTrace(trace, source_name);
+  return trace;
+}
+
+void ValidateTrace(const Trace& trace, const std::string& source_name) {
+  ValidateStep(Checker(source_name), trace, "");
+}
+
+std::string EpisodeTraceToJson(const EpisodeTrace& trace) {
+  Json json;
+  json["schema"] = kTraceSchema;
+  json["steps"] = Json::array();
+  for (const Trace& step : trace.steps) json["steps"].push_back(StepJson(step));
+  if (trace.outcome) {
+    Json outcome;
+    outcome["success"] = trace.outcome->success;
+    outcome["reason"] = trace.outcome->reason;
+    outcome["steps"] = trace.outcome->steps;
+    json["outcome"] = std::move(outcome);
+  } else {
+    json["outcome"] = nullptr;
+  }
+  return json.dump() + "\n";
+}
+
+EpisodeTrace ParseEpisodeTraceJson(const std::string& text, const std::string& source_name) {
+  const Json json = ParseJsonText(text, source_name);
   const Node root(json, "", source_name);
   if (!json.is_object()) root.Fail("expected a JSON object");
   // The version first: a newer trace fails on its schema, not on a field it added.
@@ -582,68 +772,68 @@ Trace ParseTraceJson(const std::string& text, const std::string& source_name) {
     root.Fail("trace schema " + std::to_string(schema) + " is not supported (expected " +
               std::to_string(kTraceSchema) + ")");
   }
-  root.ExpectFields({"schema", "model", "config", "schedule", "segment_source", "task", "variant",
-                     "language", "seed", "step", "views", "action"});
-  Trace trace;
-  trace.schema = schema;
-  trace.model = root.Field("model").String();
-  trace.config = root.Field("config").String();
-  trace.schedule = root.Field("schedule").String();
-  trace.segment_source = root.Field("segment_source").String();
-  trace.task = root.Field("task").String();
-  trace.variant = root.Field("variant").String();
-  trace.language = root.Field("language").String();
-  trace.seed = root.Field("seed").Uint64();
-  trace.step = root.Field("step").Int();
-  for (const Node& item : root.Field("views").Items()) trace.views.push_back(ParseView(item));
-  trace.action = ParseAction(root.Field("action"));
-  ValidateTrace(trace, source_name);
+  root.ExpectFields({"schema", "steps", "outcome"});
+  EpisodeTrace trace;
+  for (const Node& item : root.Field("steps").Items()) trace.steps.push_back(ParseStep(item));
+  if (!json.at("outcome").is_null()) {
+    const Node outcome = root.Field("outcome");
+    outcome.ExpectFields({"success", "reason", "steps"});
+    trace.outcome = TraceOutcome{outcome.Field("success").Bool(), outcome.Field("reason").String(),
+                                 outcome.Field("steps").Int()};
+  }
+  ValidateEpisodeTrace(trace, source_name);
   return trace;
 }
 
-void ValidateTrace(const Trace& trace, const std::string& source_name) {
+void ValidateEpisodeTrace(const EpisodeTrace& trace, const std::string& source_name) {
   const Checker check(source_name);
-  check.Check(trace.schema == kTraceSchema, "schema",
-              "trace schema " + std::to_string(trace.schema) + " is not supported (expected " +
-                  std::to_string(kTraceSchema) + ")");
-  check.Known([&] { ParseModelVariant(trace.model); }, "model");
-  check.Known([&] { ParseModelConfig(trace.config); }, "config");
-  std::vector<BlockSpec> schedule;
-  check.Known([&] { schedule = ParseBlockSchedule(trace.schedule); }, "schedule");
-  check.Check(
-      std::find(std::begin(kSegmentSources), std::end(kSegmentSources), trace.segment_source) !=
-          std::end(kSegmentSources),
-      "segment_source",
-      "unknown segment source '" + trace.segment_source + "' (known: parts, auto, vlm, grid)");
-  check.Check(!trace.task.empty(), "task", "empty");
-  check.Known([&] { ParseVariant(trace.variant); }, "variant");
-  check.Check(trace.step >= 0, "step", "negative: " + std::to_string(trace.step));
-  check.Check(!trace.views.empty(), "views", "no views");
-  std::set<std::string> cameras;
-  for (size_t v = 0; v < trace.views.size(); ++v) {
-    const std::string path = "views[" + std::to_string(v) + "]";
-    ValidateView(check, trace.views[v], schedule, trace.schedule, path);
-    check.Check(cameras.insert(trace.views[v].camera).second, path + ".camera",
-                "camera '" + trace.views[v].camera + "' appears twice");
+  check.Check(!trace.steps.empty(), "steps", "no steps");
+  const Trace& first = trace.steps.front();
+  for (size_t i = 0; i < trace.steps.size(); ++i) {
+    const Trace& step = trace.steps[i];
+    const std::string prefix = "steps[" + std::to_string(i) + "].";
+    ValidateStep(check, step, prefix);
+    if (i == 0) continue;
+    check.Check(step.step > trace.steps[i - 1].step, prefix + "step",
+                std::to_string(step.step) + " does not follow step " +
+                    std::to_string(trace.steps[i - 1].step));
+    const auto same = [&](const std::string& value, const std::string& expected,
+                          const char* field) {
+      check.Check(value == expected, prefix + field,
+                  "'" + value + "' differs from steps[0]'s '" + expected + "'");
+    };
+    same(step.model, first.model, "model");
+    same(step.config, first.config, "config");
+    same(step.schedule, first.schedule, "schedule");
+    same(step.segment_source, first.segment_source, "segment_source");
+    same(step.task, first.task, "task");
+    same(step.variant, first.variant, "variant");
+    same(step.language, first.language, "language");
+    same(std::to_string(step.seed), std::to_string(first.seed), "seed");
   }
-  ValidateAction(check, trace.action);
+  if (trace.outcome) {
+    check.Check(trace.outcome->steps >= static_cast<int>(trace.steps.size()), "outcome.steps",
+                std::to_string(trace.outcome->steps) + " executed steps, fewer than the " +
+                    std::to_string(trace.steps.size()) + " traced");
+    check.Check(!trace.outcome->reason.empty(), "outcome.reason", "empty");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
 // 4. Files
 
-void WriteTrace(const std::filesystem::path& path, const Trace& trace) {
-  ValidateTrace(trace, path.string());
-  WriteTextFileAtomically(path, TraceToJson(trace));
+void WriteTrace(const std::filesystem::path& path, const EpisodeTrace& trace) {
+  ValidateEpisodeTrace(trace, path.string());
+  WriteTextFileAtomically(path, EpisodeTraceToJson(trace));
 }
 
-Trace ReadTrace(const std::filesystem::path& path) {
+EpisodeTrace ReadTrace(const std::filesystem::path& path) {
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw InputError(path.string() + ": cannot open");
   std::ostringstream text;
   text << stream.rdbuf();
   if (stream.bad()) throw InputError(path.string() + ": cannot read");
-  return ParseTraceJson(text.str(), path.string());
+  return ParseEpisodeTraceJson(text.str(), path.string());
 }
 
 }  // namespace gos

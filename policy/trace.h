@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,9 @@
 
 namespace gos {
 
-// Bumped on any incompatible change; readers refuse other versions.
-inline constexpr int kTraceSchema = 1;
+// Bumped on any incompatible change; readers refuse other versions. Schema 2: a file holds an
+// episode (steps plus outcome), views carry label maps and their images.
+inline constexpr int kTraceSchema = 2;
 
 struct TraceSegment {
   int id = 0;
@@ -68,6 +70,15 @@ struct TraceView {
   int heatmap_size = 0;
   std::vector<double> heatmap;
   std::array<double, 2> argmax_px{0, 0};
+  // The label map, [height * width] row-major: the index into `segments` of the segment each
+  // pixel belongs to, -1 for none (background, or a segment beyond max_segments). Overlays are
+  // drawn from it and the blocks alone. Empty: not recorded. JSON "labels": run-length pairs
+  // [value, count, value, count, ...] covering the pixels in order.
+  std::vector<int> labels;
+  // The view's images as PNG files, empty when not recorded: 8-bit RGB and 16-bit depth in
+  // millimetres (0 = no hit), both width x height. JSON: base64 strings.
+  std::vector<uint8_t> rgb_png;
+  std::vector<uint8_t> depth_png;
   bool operator==(const TraceView&) const = default;
 };
 
@@ -80,11 +91,15 @@ struct TraceAction {
   bool operator==(const TraceAction&) const = default;
 };
 
+// The model name of a scripted expert's steps.
+inline constexpr const char kExpertTraceModel[] = "expert";
+
+// One step: one forward pass. model "expert" (a scripted expert's step, `gos record --expert`)
+// has config "", schedule "" and views with segments but no blocks and no heatmap.
 struct Trace {
-  int schema = kTraceSchema;
-  std::string model;           // "gos", ...
-  std::string config;          // "small" | "paper"
-  std::string schedule;        // "B10,C8,B6,C5,A5,B4,A4"
+  std::string model;           // "gos", ... or "expert"
+  std::string config;          // "small" | "paper" ("" for expert)
+  std::string schedule;        // "B10,C8,B6,C5,A5,B4,A4" ("" for expert)
   std::string segment_source;  // "parts" | "auto" | "vlm" | "grid"
   std::string task, variant, language;
   uint64_t seed = 0;
@@ -94,6 +109,23 @@ struct Trace {
   bool operator==(const Trace&) const = default;
 };
 
+// How the episode ended (closed loop, `gos record`); EvalEpisodeResult's fields.
+struct TraceOutcome {
+  bool success = false;
+  std::string reason;
+  int steps = 0;  // keyframe steps executed
+  bool operator==(const TraceOutcome&) const = default;
+};
+
+// What a trace file holds: the steps of one episode in order (one for `gos infer`) and, for a
+// finished episode, its outcome. JSON {"schema": 2, "steps": [...], "outcome": {...} | null}.
+struct EpisodeTrace {
+  std::vector<Trace> steps;
+  std::optional<TraceOutcome> outcome;
+  bool operator==(const EpisodeTrace&) const = default;
+};
+
+// One step as a JSON object (no schema key: that is the file's, EpisodeTraceToJson).
 // Deterministic compact JSON: fixed key order, every key always present (groups and pruned
 // are [] where a block has none), one line plus a newline. Doubles are written so that they
 // read back bit-identical, except the heatmap values, which are rounded to 6 significant
@@ -105,9 +137,13 @@ double RoundHeatmapValue(double value);
 
 // Throws InputError("<source_name>: <path>: <problem>"), one line, where <path> is the JSON
 // path of the offending value ("views[2].blocks[1].tokens[0].members"), on malformed JSON, a
-// missing, unknown or mistyped field, a schema other than kTraceSchema ("<source_name>: trace
-// schema 2 is not supported (expected 1)"), or content that breaks ValidateTrace's rules.
+// missing, unknown or mistyped field, or content that breaks ValidateTrace's rules.
 Trace ParseTraceJson(const std::string& text, const std::string& source_name);
+
+// The file format. Parsing also refuses a schema other than kTraceSchema ("<source_name>:
+// trace schema 1 is not supported (expected 2)"); the paths are "steps[3].views[2]...".
+std::string EpisodeTraceToJson(const EpisodeTrace& trace);
+EpisodeTrace ParseEpisodeTraceJson(const std::string& text, const std::string& source_name);
 
 // The consistency rules, for a trace read or about to be written (InputError as above):
 // - model, config, schedule, segment_source (parts|auto|vlm|grid) and variant are known
@@ -124,12 +160,21 @@ Trace ParseTraceJson(const std::string& text, const std::string& source_name);
 //   blocks no groups;
 // - goal attentions and scores are in [0, 1]; a heatmap has heatmap_size^2 values >= 0
 //   summing to 1 within 1e-3 (or none, heatmap_size 0); argmax_px lies in the image;
+// - labels are empty or width * height values in [-1, segments); the pixels labelled i lie in
+//   segment i's bbox and number at most its area; images are empty or PNGs of the view's size
+//   (RGB 8-bit; depth 16-bit gray);
 // - all numbers finite; the quaternion has norm 1 within 1e-3.
+// model "expert": config and schedule "", no blocks, no heatmap.
 void ValidateTrace(const Trace& trace, const std::string& source_name);
+
+// Every step valid; at least one step; step numbers strictly increasing; every step has the
+// same model, config, schedule, segment_source, task, variant, seed and language; an outcome
+// has steps >= the number of traced steps and a non-empty reason.
+void ValidateEpisodeTrace(const EpisodeTrace& trace, const std::string& source_name);
 
 // Validates (InputError naming the file), then writes atomically (temporary file, then
 // rename). Read throws InputError naming the file.
-void WriteTrace(const std::filesystem::path& path, const Trace& trace);
-Trace ReadTrace(const std::filesystem::path& path);
+void WriteTrace(const std::filesystem::path& path, const EpisodeTrace& trace);
+EpisodeTrace ReadTrace(const std::filesystem::path& path);
 
 }  // namespace gos

@@ -16,6 +16,10 @@ packages=(
   libtorch-dev libopenblas0-pthread libopencv-dev libopencv-contrib-dev
   # data-parallel training: the Gloo headers behind LibTorch's ProcessGroupGloo
   libgloo-dev
+  # the studio: Dear ImGui (OpenGL3 + GLFW backends), GLFW for the window, Chromium and a
+  # fixed font for the HTML snapshot test (OpenCV's VideoWriter encodes H.264 through
+  # libavcodec59's libx264, which libopencv-dev already pulls in)
+  libimgui-dev libglfw3-dev chromium fonts-dejavu-core
 )
 
 missing=()

@@ -238,15 +238,81 @@ int Main(int argc, char** argv) {
   eval_merge_command->add_option("--out", eval_merge.out, "merged results JSON to write")
       ->required();
 
+  RecordArgs record;
+  CLI::App* record_command = app.add_subcommand(
+      "record",
+      "roll out a policy (or the scripted expert) in a task scene and write debug frames, an "
+      "H.264 video, the episode's trace and an HTML snapshot");
+  CLI::Option* record_checkpoint =
+      record_command->add_option("--checkpoint", record.checkpoint, "the policy (gos train)");
+  record_command
+      ->add_flag("--expert", record.expert, "roll out the scripted expert instead of a policy")
+      ->excludes(record_checkpoint);
+  record_command->add_option("--task", record.task, "task name")->required();
+  record_command->add_option("--variant", record.variant, "canonical or challenging")
+      ->capture_default_str();
+  record_command->add_option("--seed", record.seed, "scene seed")->capture_default_str();
+  record_command->add_option("--out", record.out, "output folder")->required();
+  record_command->add_flag("--frames-only", record.frames_only,
+                           "write the frames and the trace only (no video, no HTML)");
+  record_command
+      ->add_option("--size", record.size_px,
+                   "camera width and height, px (default: the checkpoint's image size; 96 with "
+                   "--expert)")
+      ->check(CLI::Range(8, 4096));
+  record_command->add_option("--max-steps", record.max_steps, "keyframe steps at most")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  record_command
+      ->add_option("--block", record.block,
+                   "block whose token groups the frames show (0 = before the first block; "
+                   "default: the last)")
+      ->check(CLI::Range(0, 1000));
+  record_command->add_option("--fps", record.fps, "video frames per second (one frame per step)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 60));
+  record_command->add_option("--segments", record.segments, "segment source: parts or auto")
+      ->capture_default_str();
+
+  SnapshotArgs snapshot;
+  CLI::App* snapshot_command = app.add_subcommand(
+      "snapshot",
+      "write a self-contained HTML page that steps through a trace's blocks view by view");
+  snapshot_command->add_option("--trace", snapshot.trace, "trace JSON (gos infer, gos record)")
+      ->required();
+  snapshot_command->add_option("--out", snapshot.out, "HTML file to write")->required();
+
+  StudioArgs studio;
+  CLI::App* studio_command = app.add_subcommand(
+      "studio",
+      "the interactive token studio (Dear ImGui): a window when a display exists, or --headless "
+      "driven by a script");
+  studio_command->add_option("--trace", studio.trace, "trace JSON to open");
+  CLI::Option* studio_headless = studio_command->add_flag(
+      "--headless", studio.headless, "draw offscreen (EGL) and run --script; captures go to --out");
+  studio_command
+      ->add_option("--script", studio.script,
+                   "one command per line: load TRACE, step N, block K, view NAME, overlay "
+                   "groups|heatmap|rgb|depth, capture NAME")
+      ->needs(studio_headless);
+  studio_command->add_option("--out", studio.out, "folder for captures")->needs(studio_headless);
+  studio_command->add_option("--width", studio.width, "framebuffer width, px")
+      ->capture_default_str()
+      ->check(CLI::Range(320, 8192));
+  studio_command->add_option("--height", studio.height, "framebuffer height, px")
+      ->capture_default_str()
+      ->check(CLI::Range(240, 8192));
+
   // A clearer message than CLI11's for a verb we do not have.
   if (argc >= 2 && argv[1][0] != '-') {
-    const std::set<std::string> verbs = {"render", "robot", "bench", "demos", "replay",
-                                         "infer",  "flops", "train", "eval",  "eval-merge"};
+    const std::set<std::string> verbs = {"render", "robot",    "bench", "demos", "replay",
+                                         "infer",  "flops",    "train", "eval",  "eval-merge",
+                                         "record", "snapshot", "studio"};
     if (!verbs.count(argv[1])) {
       std::fprintf(
           stderr,
           "gos: unknown command '%s' (commands: render, robot, bench, demos, replay, infer, "
-          "flops, train, eval, eval-merge; see gos --help)\n",
+          "flops, train, eval, eval-merge, record, snapshot, studio; see gos --help)\n",
           argv[1]);
       return kExitBadInput;
     }
@@ -280,6 +346,9 @@ int Main(int argc, char** argv) {
     if (bench_command->parsed()) return RunBench(bench);
     if (infer_command->parsed()) return RunInfer(infer);
     if (flops_command->parsed()) return RunFlops(flops);
+    if (record_command->parsed()) return RunRecord(record);
+    if (snapshot_command->parsed()) return RunSnapshot(snapshot);
+    if (studio_command->parsed()) return RunStudio(studio);
     if (train_command->parsed()) {
       for (const CLI::Option* option : train_command->get_options()) {
         if (option->count() > 0) train.given.insert(option->get_name());

@@ -124,4 +124,35 @@ struct EvalMergeArgs {
 };
 int RunEvalMerge(const EvalMergeArgs& args);
 
+struct RecordArgs {
+  std::filesystem::path checkpoint;  // the policy; or --expert
+  bool expert = false;               // roll out the scripted expert instead
+  std::string task;
+  std::string variant = "canonical";
+  uint64_t seed = 0;
+  std::filesystem::path out;  // DIR/frames/*.png, episode.mp4, trace.json, snapshot.html
+  bool frames_only = false;   // skip the video and the HTML
+  int size_px = 0;            // camera size; 0: the checkpoint's image size (96 for expert)
+  int max_steps = 25;
+  int block = -1;  // block whose groups the frames show; -1: the last
+  int fps = 2;     // video frames per second (one frame per step)
+  std::string segments = "parts";
+};
+int RunRecord(const RecordArgs& args);
+
+struct SnapshotArgs {
+  std::filesystem::path trace;  // a trace file (gos infer --trace, gos record)
+  std::filesystem::path out;    // the HTML file
+};
+int RunSnapshot(const SnapshotArgs& args);
+
+struct StudioArgs {
+  std::filesystem::path trace;  // load this trace at start
+  bool headless = false;        // draw offscreen (EGL); needs --script and --out
+  std::filesystem::path script;
+  std::filesystem::path out;
+  int width = 1280, height = 800;  // the UI's framebuffer, px
+};
+int RunStudio(const StudioArgs& args);
+
 }  // namespace gos

@@ -56,7 +56,7 @@ int RunInfer(const InferArgs& args) {
   trace.seed = args.seed;
   trace.step = 0;
   trace.segment_source = source;
-  WriteTrace(args.trace, trace);
+  WriteTrace(args.trace, EpisodeTrace{{trace}, std::nullopt});
 
   // A one-line summary per view: tokens after each block.
   std::printf("gos infer: %s (%s, %s) on %s %s seed %llu (\"%s\") -> %s\n", trace.model.c_str(),

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/error.h"
+#include "engine/image_io.h"
 #include "tests/support/files.h"
 #include "tests/support/temp_dir.h"
 
@@ -69,6 +70,25 @@ Trace MakeTrace() {
       {BlockKind::kPlain, {{{0}, 0.55}, {{1}, 0.45}}, {}, {}},
   };
 
+  // The wrist's label map: each segment's pixels a block inside its bbox, within its area.
+  wrist.labels.assign(96 * 64, -1);
+  const auto label_rect = [&](int label, int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) wrist.labels[y * 96 + x] = label;
+  };
+  label_rect(0, 0, 0, 30, 30);   // 900 px
+  label_rect(1, 0, 30, 25, 62);  // 800 px
+  label_rect(2, 90, 0, 95, 2);   // 10 px
+  PngImage rgb{96, 64, 3, 8, {}};
+  PngImage depth{96, 64, 1, 16, {}};
+  for (int i = 0; i < 96 * 64; ++i) {
+    rgb.samples.insert(rgb.samples.end(),
+                       {static_cast<uint16_t>(i % 96), static_cast<uint16_t>(i / 96), 200});
+    depth.samples.push_back(static_cast<uint16_t>(500 + i % 700));
+  }
+  wrist.rgb_png = EncodePngBytes(rgb, "test rgb");
+  wrist.depth_png = EncodePngBytes(depth, "test depth");
+
   trace.views = {front, wrist};
   trace.action.target_W = Eigen::Vector3d(0.31, -0.125, 0.9876543210123);
   trace.action.euler_xyz_deg = Eigen::Vector3d(180, 2.5, 92.5);
@@ -97,9 +117,18 @@ TEST(TraceTest, RoundTripsThroughJsonAndFiles) {
   EXPECT_EQ(ParseTraceJson(TraceToJson(trace), "trace.json"), trace);
   testing::TempDir dir;
   const auto path = dir.path() / "trace.json";
-  WriteTrace(path, trace);
-  const Trace read = ReadTrace(path);
+  Trace second = trace;
+  second.step = 4;
+  const EpisodeTrace episode{{trace, second}, TraceOutcome{true, "door opened", 5}};
+  WriteTrace(path, episode);
+  const EpisodeTrace read_episode = ReadTrace(path);
+  EXPECT_EQ(read_episode, episode);
+  const Trace& read = read_episode.steps[0];
   EXPECT_EQ(read, trace);
+  // The label map and the images come back exactly.
+  EXPECT_EQ(read.views[1].labels, trace.views[1].labels);
+  EXPECT_EQ(DecodePngBytes(read.views[1].rgb_png, "rgb").samples,
+            DecodePngBytes(trace.views[1].rgb_png, "rgb").samples);
   // Doubles other than the heatmap read back bit-identical (1/3, 0.9876543210123).
   EXPECT_EQ(read.views[0].blocks[0].tokens[1].goal_attention, 1.0 / 3);
   EXPECT_EQ(read.action.target_W.z(), 0.9876543210123);
@@ -129,13 +158,15 @@ TEST(TraceTest, SameTraceGivesTheSameBytesInAFixedKeyOrder) {
   const std::string json = TraceToJson(MakeTrace());
   EXPECT_EQ(TraceToJson(MakeTrace()), json);
   testing::TempDir dir;
-  WriteTrace(dir.path() / "a.json", MakeTrace());
-  WriteTrace(dir.path() / "b.json", MakeTrace());
-  EXPECT_EQ(testing::ReadFile(dir.path() / "a.json"), json);
-  EXPECT_EQ(testing::ReadFile(dir.path() / "b.json"), json);
+  WriteTrace(dir.path() / "a.json", EpisodeTrace{{MakeTrace()}, std::nullopt});
+  WriteTrace(dir.path() / "b.json", EpisodeTrace{{MakeTrace()}, std::nullopt});
+  const std::string file =
+      R"({"schema":2,"steps":[)" + json.substr(0, json.size() - 1) + R"(],"outcome":null})" + "\n";
+  EXPECT_EQ(testing::ReadFile(dir.path() / "a.json"), file);
+  EXPECT_EQ(testing::ReadFile(dir.path() / "b.json"), file);
   // One line; keys in the order of the structs, every key present.
   EXPECT_EQ(json.find('\n'), json.size() - 1);
-  EXPECT_EQ(json.rfind(R"({"schema":1,"model":"gos","config":"small","schedule":"B3,C2,A",)"
+  EXPECT_EQ(json.rfind(R"({"model":"gos","config":"small","schedule":"B3,C2,A",)"
                        R"("segment_source":"parts","task":"open_oven","variant":"canonical",)"
                        R"("language":"open the oven door","seed":12345678901234,"step":3,)"
                        R"("views":[{"camera":"front","width":96,"height":64,"segments":[)"
@@ -152,27 +183,140 @@ TEST(TraceTest, SameTraceGivesTheSameBytesInAFixedKeyOrder) {
             std::string::npos);
 }
 
+// MakeTrace() as a one-step episode file changed by `edit`: expects exactly `message`.
+void ExpectEpisodeRefused(const std::function<void(Json&)>& edit, const std::string& message) {
+  Json json = Json::parse(EpisodeTraceToJson(EpisodeTrace{{MakeTrace()}, std::nullopt}));
+  edit(json);
+  try {
+    ParseEpisodeTraceJson(json.dump(), "trace.json");
+    ADD_FAILURE() << "accepted; expected: " << message;
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.what(), message);
+  }
+}
+
 TEST(TraceTest, RefusesOtherSchemaVersions) {
-  ExpectRefused([](Json& json) { json["schema"] = 2; },
-                "trace.json: trace schema 2 is not supported (expected 1)");
+  ExpectEpisodeRefused([](Json& json) { json["schema"] = 1; },
+                       "trace.json: trace schema 1 is not supported (expected 2)");
   // The version is checked before anything else: a future trace with new fields still
   // fails on its schema.
+  ExpectEpisodeRefused(
+      [](Json& json) {
+        json["schema"] = 3;
+        json["new_field"] = true;
+        json.erase("steps");
+      },
+      "trace.json: trace schema 3 is not supported (expected 2)");
+  ExpectEpisodeRefused([](Json& json) { json.erase("schema"); },
+                       "trace.json: missing field 'schema'");
+  ExpectEpisodeRefused([](Json& json) { json["schema"] = "2"; },
+                       "trace.json: schema: expected an integer, got string");
+  // A schema-1 file (one step at the top level) fails on its version.
+  Json old = Json::parse(TraceToJson(MakeTrace()));
+  old["schema"] = 1;
+  try {
+    ParseEpisodeTraceJson(old.dump(), "old.json");
+    ADD_FAILURE() << "accepted a schema-1 trace";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "old.json: trace schema 1 is not supported (expected 2)");
+  }
+}
+
+TEST(TraceTest, RefusesInconsistentEpisodes) {
+  ExpectEpisodeRefused([](Json& json) { json["steps"] = Json::array(); },
+                       "trace.json: steps: no steps");
+  ExpectEpisodeRefused(
+      [](Json& json) {
+        json["steps"].push_back(json["steps"][0]);  // step 3 twice
+      },
+      "trace.json: steps[1].step: 3 does not follow step 3");
+  ExpectEpisodeRefused(
+      [](Json& json) {
+        json["steps"].push_back(json["steps"][0]);
+        json["steps"][1]["step"] = 4;
+        json["steps"][1]["task"] = "open_grill";
+      },
+      "trace.json: steps[1].task: 'open_grill' differs from steps[0]'s 'open_oven'");
+  ExpectEpisodeRefused(
+      [](Json& json) {
+        json["outcome"] = Json{{"success", true}, {"reason", "ok"}, {"steps", 0}};
+      },
+      "trace.json: outcome.steps: 0 executed steps, fewer than the 1 traced");
+  ExpectEpisodeRefused(
+      [](Json& json) {
+        json["outcome"] = Json{{"success", true}, {"reason", "ok"}};
+      },
+      "trace.json: outcome: missing field 'steps'");
+  // Paths inside a step name the step.
+  ExpectEpisodeRefused([](Json& json) { json["steps"][0]["views"][0]["heatmap"][5] = 0.25; },
+                       "trace.json: steps[0].views[0].heatmap: sums to 0.75 (expected 1)");
+}
+
+TEST(TraceTest, RefusesBadLabelMapsAndImages) {
   ExpectRefused(
       [](Json& json) {
-        json["schema"] = 2;
-        json["new_field"] = true;
-        json.erase("views");
+        json["views"][1]["labels"] = {0, 3};
       },
-      "trace.json: trace schema 2 is not supported (expected 1)");
-  ExpectRefused([](Json& json) { json.erase("schema"); }, "trace.json: missing field 'schema'");
-  ExpectRefused([](Json& json) { json["schema"] = "1"; },
-                "trace.json: schema: expected an integer, got string");
+      "trace.json: views[1].labels: 3 pixels, expected 96x64");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][1]["labels"] = {0, 3, 1};
+      },
+      "trace.json: views[1].labels: run-length pairs: odd number of values");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][1]["labels"] = {-1, 7000};
+      },
+      "trace.json: views[1].labels[1]: runs cover more than the image's 6144 pixels");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][1]["labels"] = {-1, 0};
+      },
+      "trace.json: views[1].labels[1]: run length must be positive, got 0");
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][1]["labels"] = {5, 6144};
+      },
+      "trace.json: views[1].labels: pixel (0, 0) has label 5, not -1 or a segment "
+      "index < 3");
+  // Segment 2's bbox is [90, 0, 95, 2]: pixel (0, 0) is outside it.
+  ExpectRefused(
+      [](Json& json) {
+        json["views"][1]["labels"] = {2, 1, -1, 6143};
+      },
+      "trace.json: views[1].labels: pixel (0, 0) of segment 2 lies outside its bbox");
+  ExpectRefused([](Json& json) { json["views"][1]["rgb_png_base64"] = "not base64!"; },
+                "trace.json: views[1].rgb_png_base64: base64: base64 text length 11 is not a "
+                "multiple of 4");
+  ExpectRefused([](Json& json) { json["views"][1]["rgb_png_base64"] = "AAAA"; },
+                "trace.json: views[1].rgb_png_base64: PNG: not a PNG file");
+  // The depth image where the RGB belongs: wrong channels and bit depth.
+  ExpectRefused(
+      [](Json& json) { json["views"][1]["rgb_png_base64"] = json["views"][1]["depth_png_base64"]; },
+      "trace.json: views[1].rgb_png_base64: 96x64, 1 channel(s), 16-bit; expected 96x64, 3 "
+      "channel(s), 8-bit");
+}
+
+TEST(TraceTest, AnExpertStepHasSegmentsButNoBlocks) {
+  Trace trace = MakeTrace();
+  trace.model = kExpertTraceModel;
+  trace.config = "";
+  trace.schedule = "";
+  for (TraceView& view : trace.views) {
+    view.blocks.clear();
+    view.heatmap_size = 0;
+    view.heatmap.clear();
+  }
+  EXPECT_NO_THROW(ValidateTrace(trace, "expert"));
+  EXPECT_EQ(ParseTraceJson(TraceToJson(trace), "expert.json"), trace);
+  trace.views[0].blocks = MakeTrace().views[0].blocks;
+  EXPECT_THROW(ValidateTrace(trace, "expert"), InputError);
 }
 
 TEST(TraceTest, RefusesMalformedJson) {
   const std::string json = TraceToJson(MakeTrace());
   for (const std::string& text :
-       {json.substr(0, json.size() / 2), std::string("{\"schema\":1,}"), std::string("")}) {
+       {json.substr(0, json.size() / 2), std::string("{\"model\":1,}"), std::string("")}) {
     try {
       ParseTraceJson(text, "trace.json");
       ADD_FAILURE() << "accepted " << text.substr(0, 40);
@@ -187,7 +331,7 @@ TEST(TraceTest, RefusesMalformedJson) {
     ParseTraceJson("[1, 2]", "trace.json");
     ADD_FAILURE() << "accepted an array";
   } catch (const InputError& error) {
-    EXPECT_STREQ(error.what(), "trace.json: expected a JSON object");
+    EXPECT_STREQ(error.what(), "trace.json: expected an object, got array");
   }
 }
 
@@ -329,16 +473,17 @@ TEST(TraceTest, WriteRefusesAnInconsistentTraceAndLeavesNoFile) {
   testing::TempDir dir;
   const auto path = dir.path() / "trace.json";
   try {
-    WriteTrace(path, trace);
+    WriteTrace(path, EpisodeTrace{{trace}, std::nullopt});
     ADD_FAILURE() << "wrote an inconsistent trace";
   } catch (const InputError& error) {
-    EXPECT_EQ(error.what(),
-              path.string() + ": views[0].blocks[0].groups[0].weights: sum to 1.25 (expected 1)");
+    EXPECT_EQ(error.what(), path.string() +
+                                ": steps[0].views[0].blocks[0].groups[0].weights: sum to 1.25 "
+                                "(expected 1)");
   }
   EXPECT_FALSE(std::filesystem::exists(path));
   trace = MakeTrace();
   trace.action.target_W.x() = std::nan("");
-  EXPECT_THROW(WriteTrace(path, trace), InputError);
+  EXPECT_THROW(WriteTrace(path, EpisodeTrace{{trace}, std::nullopt}), InputError);
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 
@@ -351,12 +496,12 @@ TEST(TraceTest, ReadNamesTheFile) {
   } catch (const InputError& error) {
     EXPECT_EQ(error.what(), missing.string() + ": cannot open");
   }
-  const auto path = dir.Write("bad.json", "{\"schema\": 2}");
+  const auto path = dir.Write("bad.json", "{\"schema\": 1}");
   try {
     ReadTrace(path);
-    ADD_FAILURE() << "read schema 2";
+    ADD_FAILURE() << "read schema 1";
   } catch (const InputError& error) {
-    EXPECT_EQ(error.what(), path.string() + ": trace schema 2 is not supported (expected 1)");
+    EXPECT_EQ(error.what(), path.string() + ": trace schema 1 is not supported (expected 2)");
   }
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/image_io.h"
 #include "policy/trace.h"
 #include "tests/studio/run_gos.h"
 #include "tests/support/files.h"
@@ -43,7 +44,10 @@ TEST(PolicyCliTest, InferWritesATraceThatFollowsTheSchedule) {
       "--config small --trace " +
       trace_path.string());
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
-  const Trace trace = ReadTrace(trace_path);
+  const EpisodeTrace episode = ReadTrace(trace_path);
+  ASSERT_EQ(episode.steps.size(), 1u);
+  EXPECT_FALSE(episode.outcome.has_value());
+  const Trace& trace = episode.steps[0];
   EXPECT_EQ(trace.model, "gos");
   EXPECT_EQ(trace.task, "open_oven");
   EXPECT_EQ(trace.segment_source, "parts");
@@ -61,6 +65,19 @@ TEST(PolicyCliTest, InferWritesATraceThatFollowsTheSchedule) {
       EXPECT_EQ(static_cast<int>(view.blocks[b].tokens.size()), count)
           << view.camera << " block " << b;
     }
+    // Schema 2: the label map holds every segment, the images are the view's.
+    ASSERT_EQ(view.labels.size(), static_cast<size_t>(view.width * view.height)) << view.camera;
+    std::vector<int> labelled(segments, 0);
+    for (const int label : view.labels) {
+      if (label >= 0) ++labelled[label];
+    }
+    for (int s = 0; s < segments; ++s) {
+      EXPECT_EQ(labelled[s], view.segments[s].area_px) << view.camera << " segment " << s;
+    }
+    const PngImage rgb = DecodePngBytes(view.rgb_png, view.camera);
+    EXPECT_EQ(rgb.width, view.width);
+    EXPECT_EQ(rgb.channels, 3);
+    EXPECT_EQ(DecodePngBytes(view.depth_png, view.camera).bit_depth, 16);
   }
   // The oven's handle is a named segment of the overhead view (the door faces the robot; the
   // front camera looks at the oven's back).
