@@ -1,0 +1,127 @@
+// `gos record` run as a user would: frames, an H.264 video, the episode's trace and the HTML
+// snapshot; --frames-only; one-line errors for bad input.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/image_io.h"
+#include "policy/checkpoint.h"
+#include "policy/model_config.h"
+#include "policy/network.h"
+#include "policy/trace.h"
+#include "tests/studio/run_gos.h"
+#include "tests/support/files.h"
+#include "tests/support/subprocess.h"
+#include "tests/support/temp_dir.h"
+
+namespace gos {
+namespace {
+
+namespace fs = std::filesystem;
+using gos::testing::ExpectOneLineError;
+using gos::testing::RunGos;
+using gos::testing::RunResult;
+
+int CountPngs(const fs::path& dir) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) count += entry.path().extension() == ".png";
+  return count;
+}
+
+TEST(RecordCliTest, ExpertEpisodeWritesFramesVideoTraceAndSnapshot) {
+  gos::testing::TempDir dir;
+  const fs::path out = dir.path() / "rec";
+  const RunResult result =
+      RunGos("record --expert --task open_oven --variant canonical --seed 0 --max-steps 3 --out " +
+             out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  EXPECT_NE(result.stderr_text.find("gos record: step 3:"), std::string::npos)
+      << result.stderr_text;
+
+  // The trace: 3 expert steps with label maps and images, and the outcome (3 steps are too few
+  // to open the door).
+  const EpisodeTrace trace = ReadTrace(out / "trace.json");
+  ASSERT_EQ(trace.steps.size(), 3u);
+  ASSERT_TRUE(trace.outcome.has_value());
+  EXPECT_FALSE(trace.outcome->success);
+  EXPECT_EQ(trace.outcome->steps, 3);
+  EXPECT_NE(trace.outcome->reason.find("no success after 3 steps"), std::string::npos)
+      << trace.outcome->reason;
+  for (const Trace& step : trace.steps) {
+    EXPECT_EQ(step.model, kExpertTraceModel);
+    ASSERT_EQ(step.views.size(), 6u);
+    for (const TraceView& view : step.views) {
+      EXPECT_TRUE(view.blocks.empty());
+      EXPECT_EQ(view.labels.size(), static_cast<size_t>(view.width * view.height));
+      EXPECT_FALSE(view.rgb_png.empty());
+    }
+  }
+  // One frame per step, the same even size.
+  ASSERT_EQ(CountPngs(out / "frames"), 3);
+  const PngImage first = ReadPng(out / "frames" / "step_000.png");
+  const PngImage last = ReadPng(out / "frames" / "step_002.png");
+  EXPECT_EQ(first.width % 2, 0);
+  EXPECT_EQ(first.height % 2, 0);
+  EXPECT_EQ(last.width, first.width);
+  EXPECT_EQ(last.height, first.height);
+  EXPECT_NE(first.samples, last.samples) << "the arm moved between step 0 and step 2";
+
+  // An MP4 (ftyp box first) holding an H.264 track (the avc1 sample entry).
+  const std::string video = gos::testing::ReadFile(out / "episode.mp4");
+  ASSERT_GT(video.size(), 1000u);
+  EXPECT_EQ(video.substr(4, 4), "ftyp");
+  EXPECT_NE(video.find("avc1"), std::string::npos);
+  const std::string html = gos::testing::ReadFile(out / "snapshot.html");
+  EXPECT_NE(html.find("<html"), std::string::npos);
+  // No temporary file is left behind.
+  for (const auto& entry : fs::directory_iterator(out)) {
+    EXPECT_EQ(entry.path().filename().string().find("partial"), std::string::npos) << entry.path();
+  }
+}
+
+TEST(RecordCliTest, PolicyEpisodeTracesItsBlocksAndFramesOnlySkipsVideoAndHtml) {
+  gos::testing::TempDir dir;
+  const fs::path checkpoint = dir.path() / "untrained.ckpt";
+  SaveCheckpoint(checkpoint, Policy(ModelVariant::kGos, SmallConfig(), 0));
+  const fs::path out = dir.path() / "rec";
+  const RunResult result =
+      RunGos("record --checkpoint " + checkpoint.string() +
+             " --task open_oven --variant challenging --seed 0 --max-steps 2 --frames-only "
+             "--out " +
+             out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const EpisodeTrace trace = ReadTrace(out / "trace.json");
+  ASSERT_GE(trace.steps.size(), 1u);
+  ASSERT_TRUE(trace.outcome.has_value());
+  const Trace& step = trace.steps[0];
+  EXPECT_EQ(step.model, "gos");
+  EXPECT_EQ(step.variant, "challenging");
+  for (const TraceView& view : step.views) {
+    EXPECT_EQ(view.blocks.size(), 7u) << view.camera;
+  }
+  EXPECT_EQ(CountPngs(out / "frames"), static_cast<int>(trace.steps.size()));
+  EXPECT_FALSE(fs::exists(out / "episode.mp4"));
+  EXPECT_FALSE(fs::exists(out / "snapshot.html"));
+}
+
+TEST(RecordCliTest, BadInputIsOneLineAndNonZero) {
+  gos::testing::TempDir dir;
+  const std::string out = " --out " + (dir.path() / "rec").string();
+  ExpectOneLineError(RunGos("record --task open_oven" + out),
+                     "give exactly one of --checkpoint and --expert");
+  ExpectOneLineError(RunGos("record --expert --task open_fridge" + out), "open_fridge");
+  ExpectOneLineError(RunGos("record --expert --task open_oven --variant hard" + out), "hard");
+  const fs::path not_checkpoint = dir.Write("bogus.ckpt", "not a checkpoint");
+  ExpectOneLineError(
+      RunGos("record --checkpoint " + not_checkpoint.string() + " --task open_oven" + out),
+      not_checkpoint.string());
+  const fs::path file = dir.Write("a_file", "x");
+  ExpectOneLineError(RunGos("record --expert --task open_oven --out " + file.string()),
+                     "is not a folder");
+  ExpectOneLineError(RunGos("record --expert --task open_oven --out /proc/gos_record"), "--out");
+  EXPECT_FALSE(fs::exists(dir.path() / "rec" / "trace.json"));
+}
+
+}  // namespace
+}  // namespace gos
