@@ -315,7 +315,8 @@ Json AggregatesJson(const std::vector<EvalEpisodeResult>& sorted) {
   aggregates["mean_task_success_rate"] = groups.empty() ? 0.0 : rate_sum / groups.size();
   aggregates["tasks"] = TasksJson(sorted);
   Json variants = Json::object();
-  for (const Variant variant : {Variant::kCanonical, Variant::kChallenging}) {
+  for (const Variant variant :
+       {Variant::kCanonical, Variant::kChallenging, Variant::kChallengingTrain}) {
     std::vector<EvalEpisodeResult> of_variant;
     for (const EvalEpisodeResult& episode : sorted) {
       if (episode.variant == variant) of_variant.push_back(episode);

@@ -8,13 +8,24 @@
 namespace gos {
 
 const char* VariantName(Variant variant) {
-  return variant == Variant::kCanonical ? "canonical" : "challenging";
+  switch (variant) {
+    case Variant::kCanonical:
+      return "canonical";
+    case Variant::kChallenging:
+      return "challenging";
+    case Variant::kChallengingTrain:
+      return "challenging_train";
+  }
+  return "?";
 }
 
 Variant ParseVariant(const std::string& name) {
-  if (name == "canonical") return Variant::kCanonical;
-  if (name == "challenging") return Variant::kChallenging;
-  throw InputError("unknown variant '" + name + "' (known: canonical, challenging)");
+  for (const Variant variant :
+       {Variant::kCanonical, Variant::kChallenging, Variant::kChallengingTrain}) {
+    if (name == VariantName(variant)) return variant;
+  }
+  throw InputError("unknown variant '" + name +
+                   "' (known: canonical, challenging, challenging_train)");
 }
 
 bool WorldBox::Contains(const Eigen::Vector3d& p_W) const {

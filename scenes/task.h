@@ -20,9 +20,13 @@
 
 namespace gos {
 
-enum class Variant { kCanonical, kChallenging };
+// canonical: 0-2 seen distractors. challenging: 1-2 constraint objects and 3-4 unseen
+// distractors (the test scenes). challenging_train: constraint objects as in challenging but
+// 3-4 *seen* distractors, so that training demos teach detours without showing the test
+// scenes' unseen objects (its seeds draw other scenes than challenging's).
+enum class Variant { kCanonical, kChallenging, kChallengingTrain };
 const char* VariantName(Variant variant);
-// Throws InputError("unknown variant '...' (known: canonical, challenging)").
+// Throws InputError("unknown variant '...' (known: canonical, challenging, challenging_train)").
 Variant ParseVariant(const std::string& name);
 
 struct SuccessCheck {

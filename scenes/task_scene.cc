@@ -75,11 +75,12 @@ TaskScene MakeTaskScene(const std::string& task_name, Variant variant, uint64_t 
 
   const ApproachGeometry approach = result.task->Approach(scene, episode);
   std::vector<WorldBox> keep_free = approach.keep_free;
-  if (variant == Variant::kChallenging) {
+  if (variant == Variant::kChallenging || variant == Variant::kChallengingTrain) {
     const int constraints = std::uniform_int_distribution<int>(1, 2)(rng);
     AddConstraintObjects(scene, rng, approach, constraints, &episode);
     const int distractors = std::uniform_int_distribution<int>(3, 4)(rng);
-    AddDistractors(scene, rng, /*unseen=*/true, distractors, keep_free, &episode);
+    AddDistractors(scene, rng, /*unseen=*/variant == Variant::kChallenging, distractors, keep_free,
+                   &episode);
   } else {
     const int distractors = std::uniform_int_distribution<int>(0, 2)(rng);
     AddDistractors(scene, rng, /*unseen=*/false, distractors, keep_free, &episode);

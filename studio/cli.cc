@@ -41,7 +41,9 @@ int Main(int argc, char** argv) {
   CLI::Option* render_task =
       render_command->add_option("--task", render.task, "render a task's scene instead of --scene");
   render_scene->excludes(render_task);
-  render_command->add_option("--variant", render.variant, "canonical or challenging (with --task)")
+  render_command
+      ->add_option("--variant", render.variant,
+                   "canonical, challenging or challenging_train (with --task)")
       ->capture_default_str()
       ->needs(render_task);
   render_command->add_option("--seed", render.seed, "randomisation seed")->capture_default_str();
@@ -81,7 +83,8 @@ int Main(int argc, char** argv) {
   CLI::App* infer_command = app.add_subcommand(
       "infer", "one policy forward pass on a task scene's first observation, written as a trace");
   infer_command->add_option("--task", infer.task, "task name")->required();
-  infer_command->add_option("--variant", infer.variant, "canonical or challenging")
+  infer_command
+      ->add_option("--variant", infer.variant, "canonical, challenging or challenging_train")
       ->capture_default_str();
   infer_command->add_option("--seed", infer.seed, "scene seed")->capture_default_str();
   CLI::Option* infer_checkpoint =
@@ -120,7 +123,8 @@ int Main(int argc, char** argv) {
   CLI::App* demos_command = app.add_subcommand(
       "demos", "record scripted expert demonstrations (keyframes + observations) into a dataset");
   demos_command->add_option("--task", demos.task, "task name, or all")->required();
-  demos_command->add_option("--variant", demos.variant, "canonical or challenging")
+  demos_command
+      ->add_option("--variant", demos.variant, "canonical, challenging or challenging_train")
       ->capture_default_str();
   demos_command->add_option("--episodes", demos.episodes, "episodes per task")
       ->required()
@@ -209,7 +213,7 @@ int Main(int argc, char** argv) {
                  "instead of a policy: the scripted expert's plan through the same loop")
       ->excludes(eval_checkpoint);
   eval_command->add_option("--task", eval.task, "task name, or all")->required();
-  eval_command->add_option("--variant", eval.variant, "canonical or challenging")
+  eval_command->add_option("--variant", eval.variant, "canonical, challenging or challenging_train")
       ->capture_default_str();
   eval_command->add_option("--episodes", eval.episodes, "episodes per task")
       ->required()
@@ -249,7 +253,8 @@ int Main(int argc, char** argv) {
       ->add_flag("--expert", record.expert, "roll out the scripted expert instead of a policy")
       ->excludes(record_checkpoint);
   record_command->add_option("--task", record.task, "task name")->required();
-  record_command->add_option("--variant", record.variant, "canonical or challenging")
+  record_command
+      ->add_option("--variant", record.variant, "canonical, challenging or challenging_train")
       ->capture_default_str();
   record_command->add_option("--seed", record.seed, "scene seed")->capture_default_str();
   record_command->add_option("--out", record.out, "output folder")->required();

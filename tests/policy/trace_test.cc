@@ -369,7 +369,8 @@ TEST(TraceTest, RefusesUnknownNames) {
                 "trace.json: segment_source: unknown segment source 'sam' (known: parts, auto, "
                 "vlm, grid)");
   ExpectRefused([](Json& json) { json["variant"] = "hard"; },
-                "trace.json: variant: unknown variant 'hard' (known: canonical, challenging)");
+                "trace.json: variant: unknown variant 'hard' (known: canonical, challenging, "
+                "challenging_train)");
   ExpectRefused([](Json& json) { json["views"][1]["camera"] = "front"; },
                 "trace.json: views[1].camera: camera 'front' appears twice");
 }

@@ -487,5 +487,34 @@ TEST(VariantsTest, PlacedObjectsAreVisible) {
   }
 }
 
+// challenging_train: constraint objects as in challenging, but 3-4 distractors of the seen
+// set (training demos must not show the test scenes' unseen objects).
+TEST(VariantsTest, ChallengingTrainHasSeenDistractorsAndConstraintObjects) {
+  int with_constraints = 0;
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    SCOPED_TRACE(seed);
+    SceneOptions options;
+    options.camera_size_px = 16;
+    const TaskScene train =
+        MakeTaskScene("get_ice_from_fridge", Variant::kChallengingTrain, seed, options);
+    const std::vector<BodyId>& distractors = train.episode.distractor_bodies;
+    EXPECT_GE(distractors.size(), 3u);
+    EXPECT_LE(distractors.size(), 4u);
+    for (const BodyId body : distractors) {
+      const SceneObject& object = ObjectOf(*train.scene, body);
+      const auto kind =
+          std::find_if(DistractorKinds().begin(), DistractorKinds().end(),
+                       [&](const ObjectKind& k) { return object.name.rfind(k.name, 0) == 0; });
+      ASSERT_NE(kind, DistractorKinds().end()) << object.name;
+      EXPECT_TRUE(kind->seen) << object.name;
+    }
+    with_constraints += !train.episode.constraint_bodies.empty();
+  }
+  EXPECT_GE(with_constraints, 1) << "the fridge places constraint objects in about a third of "
+                                    "seeds; none in 10";
+  EXPECT_EQ(ParseVariant("challenging_train"), Variant::kChallengingTrain);
+  EXPECT_STREQ(VariantName(Variant::kChallengingTrain), "challenging_train");
+}
+
 }  // namespace
 }  // namespace gos
