@@ -1,0 +1,639 @@
+// Overlays and debug frames (studio/overlay.h). Sections:
+//   1. Token groups     - GroupsAfterBlock: the view's blocks replayed up to block k
+//   2. Palette          - TokenColour (studio/snapshot_viewer.js holds a copy of the table)
+//   3. One view         - the images decoded, scaled and overlaid (DrawView)
+//   4. The debug frame  - the grid of views, the legends, the caption (ComposeDebugFrame)
+#include "studio/overlay.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "engine/error.h"
+#include "engine/image_io.h"
+#include "studio/frame_text.h"
+
+namespace gos {
+
+namespace {
+
+using Colour = std::array<uint8_t, 3>;
+
+std::string ViewLabel(const TraceView& view) { return "trace view '" + view.camera + "'"; }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// 1. Token groups
+
+SegmentGroups GroupsAfterBlock(const TraceView& view, int block) {
+  const int num_blocks = static_cast<int>(view.blocks.size());
+  if (block < 0 || block > num_blocks) {
+    throw InputError("trace: view '" + view.camera + "': block " + std::to_string(block) +
+                     " is out of range (0.." + std::to_string(num_blocks) + ")");
+  }
+  const int num_segments = static_cast<int>(view.segments.size());
+  const auto check_member = [&](int member, int block_number) {
+    if (member < 0 || member >= num_segments) {
+      throw InputError("trace: view '" + view.camera + "': block " + std::to_string(block_number) +
+                       " names segment " + std::to_string(member) + " of " +
+                       std::to_string(num_segments));
+    }
+  };
+  SegmentGroups groups;
+  groups.block = block;
+  groups.token_of_segment.assign(num_segments, -1);
+  groups.pruned_in_block.assign(num_segments, 0);
+  for (int b = 1; b <= block; ++b) {
+    for (const TracePrunedToken& pruned : view.blocks[b - 1].pruned) {
+      for (const int member : pruned.members) {
+        check_member(member, b);
+        groups.pruned_in_block[member] = b;
+      }
+    }
+  }
+  if (block == 0) {  // before the first block every segment is its own token
+    std::iota(groups.token_of_segment.begin(), groups.token_of_segment.end(), 0);
+    groups.token_attention.assign(num_segments, 0.0);
+    return groups;
+  }
+  const std::vector<TraceToken>& tokens = view.blocks[block - 1].tokens;
+  for (int token = 0; token < static_cast<int>(tokens.size()); ++token) {
+    for (const int member : tokens[token].members) {
+      check_member(member, block);
+      groups.token_of_segment[member] = token;
+    }
+    groups.token_attention.push_back(tokens[token].goal_attention);
+  }
+  return groups;
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Palette
+//
+// Tokens 0..19 take this table (sRGB), Sasha Trubetskoy's "20 distinct colours" with its grey
+// replaced by dark green, since grey means pruned here:
+//    0 (230, 25, 75) red        1 (60, 180, 75) green      2 (255, 225, 25) yellow
+//    3 (67, 99, 216) blue       4 (245, 130, 49) orange    5 (145, 30, 180) purple
+//    6 (66, 212, 244) cyan      7 (240, 50, 230) magenta   8 (191, 239, 69) lime
+//    9 (250, 190, 212) pink    10 (70, 153, 144) teal     11 (220, 190, 255) lavender
+//   12 (154, 99, 36) brown     13 (255, 250, 200) beige   14 (128, 0, 0) maroon
+//   15 (170, 255, 195) mint    16 (128, 128, 0) olive     17 (255, 216, 177) apricot
+//   18 (0, 0, 117) navy        19 (0, 100, 0) dark green
+// Token n >= 20 walks the hue circle by the golden ratio, in doubles, as JavaScript computes it:
+//   h = (0.1 + (n - 20) * 0.6180339887498949) % 1.0,  s = 0.65,  v = 0.95
+//   i = floor(h * 6), f = h * 6 - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 -
+//   f)) (r, g, b) = [(v,t,p), (q,v,p), (p,v,t), (p,q,v), (t,p,v), (v,p,q)][i % 6] each channel
+//   floor(x * 255 + 0.5).
+// A negative token (pruned) is (128, 128, 128).
+namespace {
+
+constexpr std::array<Colour, 20> kTokenPalette = {{
+    {230, 25, 75},   {60, 180, 75},   {255, 225, 25},  {67, 99, 216},   {245, 130, 49},
+    {145, 30, 180},  {66, 212, 244},  {240, 50, 230},  {191, 239, 69},  {250, 190, 212},
+    {70, 153, 144},  {220, 190, 255}, {154, 99, 36},   {255, 250, 200}, {128, 0, 0},
+    {170, 255, 195}, {128, 128, 0},   {255, 216, 177}, {0, 0, 117},     {0, 100, 0},
+}};
+
+uint8_t UnitToByte(double x) { return static_cast<uint8_t>(std::floor(x * 255 + 0.5)); }
+
+}  // namespace
+
+std::array<uint8_t, 3> TokenColour(int token) {
+  if (token < 0) return {128, 128, 128};
+  if (token < static_cast<int>(kTokenPalette.size())) return kTokenPalette[token];
+  const double h = std::fmod(0.1 + (token - 20) * 0.6180339887498949, 1.0);
+  const double s = 0.65, v = 0.95;
+  const double i = std::floor(h * 6);
+  const double f = h * 6 - i;
+  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
+  const double* chosen = rgb[static_cast<int>(i) % 6];
+  return {UnitToByte(chosen[0]), UnitToByte(chosen[1]), UnitToByte(chosen[2])};
+}
+
+const char* OverlayKindName(OverlayKind kind) {
+  switch (kind) {
+    case OverlayKind::kGroups:
+      return "groups";
+    case OverlayKind::kHeatmap:
+      return "heatmap";
+    case OverlayKind::kRgb:
+      return "rgb";
+    case OverlayKind::kDepth:
+      return "depth";
+  }
+  return "?";
+}
+
+OverlayKind ParseOverlayKind(const std::string& name) {
+  for (const OverlayKind kind :
+       {OverlayKind::kGroups, OverlayKind::kHeatmap, OverlayKind::kRgb, OverlayKind::kDepth}) {
+    if (name == OverlayKindName(kind)) return kind;
+  }
+  throw InputError("overlay: unknown kind '" + name + "' (known: groups, heatmap, rgb, depth)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. One view
+
+namespace {
+
+constexpr int kBlendTokenPercent = 55;  // token colour over the image
+constexpr int kHatchPeriodPx = 5;       // output pixels between the hatch lines of a pruned segment
+constexpr Colour kMarkerColour = {0, 255, 255};  // cyan: not on the heatmap ramp
+constexpr Colour kMarkerOutline = {0, 0, 0};
+
+// The view's RGB image, [height * width * 3], or empty when the trace has none.
+std::vector<uint8_t> DecodeViewRgb(const TraceView& view) {
+  if (view.rgb_png.empty()) return {};
+  const PngImage png = DecodePngBytes(view.rgb_png, ViewLabel(view) + " rgb_png");
+  if (png.width != view.width || png.height != view.height) {
+    throw InputError(ViewLabel(view) + ": rgb_png is " + std::to_string(png.width) + "x" +
+                     std::to_string(png.height) + ", the view " + std::to_string(view.width) + "x" +
+                     std::to_string(view.height));
+  }
+  const int shift = png.bit_depth == 16 ? 8 : 0;
+  const size_t pixels = static_cast<size_t>(png.width) * png.height;
+  std::vector<uint8_t> rgb(pixels * 3);
+  for (size_t p = 0; p < pixels; ++p) {
+    for (int c = 0; c < 3; ++c) {
+      const int source = png.channels >= 3 ? c : 0;  // gray is replicated
+      rgb[p * 3 + c] = static_cast<uint8_t>(png.samples[p * png.channels + source] >> shift);
+    }
+  }
+  return rgb;
+}
+
+// The view's depth in millimetres (0 = no hit), [height * width], or empty when it has none.
+std::vector<uint16_t> DecodeViewDepth(const TraceView& view) {
+  if (view.depth_png.empty()) return {};
+  const PngImage png = DecodePngBytes(view.depth_png, ViewLabel(view) + " depth_png");
+  if (png.width != view.width || png.height != view.height || png.channels != 1) {
+    throw InputError(ViewLabel(view) + ": depth_png is not a " + std::to_string(view.width) + "x" +
+                     std::to_string(view.height) + " gray image");
+  }
+  return png.samples;
+}
+
+void CheckLabels(const TraceView& view) {
+  if (view.labels.empty()) return;
+  if (view.labels.size() != static_cast<size_t>(view.width) * view.height) {
+    throw InputError(ViewLabel(view) + ": labels hold " + std::to_string(view.labels.size()) +
+                     " values, not width * height");
+  }
+  const int num_segments = static_cast<int>(view.segments.size());
+  for (const int label : view.labels) {
+    if (label < -1 || label >= num_segments) {
+      throw InputError(ViewLabel(view) + ": label " + std::to_string(label) + " is not a segment");
+    }
+  }
+}
+
+uint8_t Mix(int over, int under, int over_percent) {
+  return static_cast<uint8_t>((over * over_percent + under * (100 - over_percent) + 50) / 100);
+}
+
+// The image under every overlay, at the view's size: RGB, or black without one.
+std::vector<uint8_t> BaseImage(const TraceView& view) {
+  std::vector<uint8_t> rgb = DecodeViewRgb(view);
+  if (rgb.empty()) rgb.assign(static_cast<size_t>(view.width) * view.height * 3, 0);
+  return rgb;
+}
+
+RgbImage Upscaled(const std::vector<uint8_t>& rgb, int width, int height, int scale) {
+  RgbImage out{width * scale, height * scale, {}};
+  out.rgb.resize(static_cast<size_t>(out.width) * out.height * 3);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      const uint8_t* source = &rgb[(static_cast<size_t>(y / scale) * width + x / scale) * 3];
+      std::copy(source, source + 3, &out.rgb[(static_cast<size_t>(y) * out.width + x) * 3]);
+    }
+  }
+  return out;
+}
+
+// Near bright, far dark (255 .. 55 over the image's range of hits), no hit black.
+std::vector<uint8_t> DepthAsGrey(const TraceView& view) {
+  const std::vector<uint16_t> depth_mm = DecodeViewDepth(view);
+  std::vector<uint8_t> rgb(static_cast<size_t>(view.width) * view.height * 3, 0);
+  if (depth_mm.empty()) return rgb;
+  int nearest = 65536, farthest = 0;
+  for (const uint16_t d : depth_mm) {
+    if (d != 0) nearest = std::min<int>(nearest, d), farthest = std::max<int>(farthest, d);
+  }
+  for (size_t p = 0; p < depth_mm.size(); ++p) {
+    if (depth_mm[p] == 0) continue;
+    const int grey =
+        farthest > nearest ? 255 - (depth_mm[p] - nearest) * 200 / (farthest - nearest) : 255;
+    std::fill_n(&rgb[p * 3], 3, static_cast<uint8_t>(grey));
+  }
+  return rgb;
+}
+
+RgbImage DrawGroups(const TraceView& view, int block, int scale) {
+  const std::vector<uint8_t> base = BaseImage(view);
+  RgbImage out = Upscaled(base, view.width, view.height, scale);
+  if (view.labels.empty()) return out;
+  const SegmentGroups groups = GroupsAfterBlock(view, block);
+  const auto label_at = [&](int x, int y) {  // output pixel -> segment index or -1
+    return view.labels[static_cast<size_t>(y / scale) * view.width + x / scale];
+  };
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      const int label = label_at(x, y);
+      uint8_t* pixel = &out.rgb[(static_cast<size_t>(y) * out.width + x) * 3];
+      if (label >= 0 && groups.token_of_segment[label] >= 0) {
+        const Colour colour = TokenColour(groups.token_of_segment[label]);
+        for (int c = 0; c < 3; ++c) pixel[c] = Mix(colour[c], pixel[c], kBlendTokenPercent);
+      } else if (label >= 0 && groups.pruned_in_block[label] > 0) {
+        // Greyed (luma, lifted towards mid grey) and hatched with darker diagonals.
+        const int luma = (pixel[0] * 299 + pixel[1] * 587 + pixel[2] * 114 + 500) / 1000;
+        int grey = (luma + 128) / 2;
+        if ((x + y) % kHatchPeriodPx == 0) grey /= 2;
+        std::fill_n(pixel, 3, static_cast<uint8_t>(grey));
+      }
+      // A 1-px border on the last pixel of a segment before the label changes (right, down).
+      const bool border = (x + 1 < out.width && label_at(x + 1, y) != label) ||
+                          (y + 1 < out.height && label_at(x, y + 1) != label);
+      if (border) {
+        for (int c = 0; c < 3; ++c) pixel[c] = static_cast<uint8_t>(pixel[c] * 3 / 10);
+      }
+    }
+  }
+  return out;
+}
+
+// The heat ramp, t in [0, 1]: black - purple - red - orange - pale yellow (inferno-like).
+Colour HeatColour(double t) {
+  constexpr Colour kStops[] = {
+      {0, 0, 4}, {87, 16, 110}, {188, 55, 84}, {249, 142, 9}, {252, 255, 164}};
+  const double position = std::clamp(t, 0.0, 1.0) * 4;
+  const int low = std::min(static_cast<int>(position), 3);
+  const double f = position - low;
+  Colour colour;
+  for (int c = 0; c < 3; ++c) {
+    colour[c] = static_cast<uint8_t>(
+        std::lround(kStops[low][c] + f * (kStops[low + 1][c] - kStops[low][c])));
+  }
+  return colour;
+}
+
+// The ramp in 256 steps, with its opacity over the image (0.15 .. 0.8, out of 256).
+struct HeatLevel {
+  Colour colour;
+  int alpha_256;
+};
+const std::array<HeatLevel, 256>& HeatLevels() {
+  static const std::array<HeatLevel, 256> levels = [] {
+    std::array<HeatLevel, 256> table;
+    for (int i = 0; i < 256; ++i) {
+      const double t = i / 255.0;
+      table[i] = {HeatColour(t), static_cast<int>(std::lround(256 * (0.15 + 0.65 * t)))};
+    }
+    return table;
+  }();
+  return levels;
+}
+
+void SetPixel(RgbImage* image, int x, int y, const Colour& colour) {
+  if (x < 0 || y < 0 || x >= image->width || y >= image->height) return;
+  std::copy(colour.begin(), colour.end(),
+            &image->rgb[(static_cast<size_t>(y) * image->width + x) * 3]);
+}
+
+// A cross (outlined in black) inside a ring, centred on output pixel (cx, cy).
+void DrawTargetMarker(RgbImage* image, int cx, int cy, int arm_px) {
+  const int ring_px = arm_px + 3;
+  for (int dy = -ring_px - 1; dy <= ring_px + 1; ++dy) {
+    for (int dx = -ring_px - 1; dx <= ring_px + 1; ++dx) {
+      const int ax = std::abs(dx), ay = std::abs(dy);
+      const bool arm = (dx == 0 && ay <= arm_px) || (dy == 0 && ax <= arm_px);
+      const bool outline = (ax <= 1 && ay <= arm_px + 1) || (ay <= 1 && ax <= arm_px + 1);
+      // On the ring when |(dx, dy)| is within half a pixel of ring_px (squared, times 4).
+      const int d2_times_4 = 4 * (dx * dx + dy * dy);
+      const bool ring = d2_times_4 >= (2 * ring_px - 1) * (2 * ring_px - 1) &&
+                        d2_times_4 <= (2 * ring_px + 1) * (2 * ring_px + 1);
+      if (arm || ring) {
+        SetPixel(image, cx + dx, cy + dy, kMarkerColour);
+      } else if (outline) {
+        SetPixel(image, cx + dx, cy + dy, kMarkerOutline);
+      }
+    }
+  }
+}
+
+RgbImage DrawHeatmap(const TraceView& view, int scale) {
+  RgbImage out = Upscaled(BaseImage(view), view.width, view.height, scale);
+  const int size = view.heatmap_size;
+  if (size <= 0 || view.heatmap.size() != static_cast<size_t>(size) * size) return out;
+  // t = (value - min) / max: the peak is 1 when the map is peaked, a flat map (an untrained
+  // network's) stays near 0 instead of its noise being stretched over the whole ramp.
+  const auto [lowest, peak] = std::minmax_element(view.heatmap.begin(), view.heatmap.end());
+  const double floor_value = *lowest, peak_value = *peak;
+  if (peak_value > 0) {
+    // Bilinear between heatmap cell centres; per output column/row: the two cells and weight.
+    struct Tap {
+      int low, high;
+      double f;
+    };
+    const auto taps = [size](int output_px) {
+      std::vector<Tap> result(output_px);
+      for (int i = 0; i < output_px; ++i) {
+        const double position =
+            std::clamp((i + 0.5) * size / output_px - 0.5, 0.0, static_cast<double>(size - 1));
+        const int low = static_cast<int>(position);
+        result[i] = {low, std::min(low + 1, size - 1), position - low};
+      }
+      return result;
+    };
+    const std::vector<Tap> columns = taps(out.width), rows = taps(out.height);
+    const std::array<HeatLevel, 256>& levels = HeatLevels();
+    for (int y = 0; y < out.height; ++y) {
+      const Tap& row = rows[y];
+      const double* top = &view.heatmap[static_cast<size_t>(row.low) * size];
+      const double* bottom = &view.heatmap[static_cast<size_t>(row.high) * size];
+      for (int x = 0; x < out.width; ++x) {
+        const Tap& column = columns[x];
+        const double upper = top[column.low] + column.f * (top[column.high] - top[column.low]);
+        const double lower =
+            bottom[column.low] + column.f * (bottom[column.high] - bottom[column.low]);
+        const double t = (upper + row.f * (lower - upper) - floor_value) / peak_value;
+        const HeatLevel& heat = levels[std::clamp(static_cast<int>(t * 255 + 0.5), 0, 255)];
+        uint8_t* pixel = &out.rgb[(static_cast<size_t>(y) * out.width + x) * 3];
+        for (int c = 0; c < 3; ++c) {
+          pixel[c] = static_cast<uint8_t>(
+              (heat.colour[c] * heat.alpha_256 + pixel[c] * (256 - heat.alpha_256) + 128) >> 8);
+        }
+      }
+    }
+  }
+  const int cx =
+      std::clamp(static_cast<int>(std::floor(view.argmax_px[0] * scale)), 0, out.width - 1);
+  const int cy =
+      std::clamp(static_cast<int>(std::floor(view.argmax_px[1] * scale)), 0, out.height - 1);
+  DrawTargetMarker(&out, cx, cy, 2 + 2 * scale);
+  return out;
+}
+
+}  // namespace
+
+RgbImage DrawView(const TraceView& view, OverlayKind kind, int block, int scale) {
+  GOS_CHECK(scale >= 1);
+  if (view.width <= 0 || view.height <= 0) {
+    throw InputError(ViewLabel(view) + ": has no size");
+  }
+  CheckLabels(view);
+  switch (kind) {
+    case OverlayKind::kRgb:
+      return Upscaled(BaseImage(view), view.width, view.height, scale);
+    case OverlayKind::kDepth:
+      return Upscaled(DepthAsGrey(view), view.width, view.height, scale);
+    case OverlayKind::kGroups:
+      return DrawGroups(view, block, scale);
+    case OverlayKind::kHeatmap:
+      return DrawHeatmap(view, scale);
+  }
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. The debug frame
+//
+// Layout (pixels; P = the panel side: the largest view side times the integer scale that
+// brings it nearest 192 from below; 192 for 96 px views at scale 2 and 192 px views at 1):
+//
+//   caption bar (24 high): step N   task   "language goal"               status (green / red)
+//   then, from y = 32, two cells per row (12 apart), rows 8 apart, margins 8:
+//     title row (14):  camera  block k/n kind | heatmap, predicted target | goal attention: ...
+//     panels (P high): groups overlay (P x P) | heatmap overlay (P x P)   | legend (232 x P)
+//                      4 px between the two overlays, 8 before the legend; a view without a
+//                      heatmap (the wrist) shows its depth in the middle panel.
+//   legend rows (11 high): swatch 9x8, "token names" (alive) or "[bN] names" (pruned in block
+//   N, grey and hatched), a 38 px bar (relative to the view's largest value), the value.
+// Six 96 px views give a 1284 x 674 frame.
+namespace {
+
+constexpr int kTargetPanelPx = 192;  // views are scaled up (integer) to about this
+constexpr int kMarginPx = 8;
+constexpr int kCaptionHeightPx = 24;
+constexpr int kTitleHeightPx = 14;
+constexpr int kPanelGapPx = 4;   // between a view's groups and heatmap panels
+constexpr int kLegendGapPx = 8;  // before the legend
+constexpr int kLegendWidthPx = 232;
+constexpr int kCellGapXPx = 12, kCellGapYPx = 8;  // between views' cells
+constexpr int kCellsPerRow = 2;
+constexpr int kLegendRowPx = 11;
+constexpr int kBarWidthPx = 38;
+
+constexpr Colour kBackground = {18, 18, 18};
+constexpr Colour kCaptionBackground = {44, 44, 44};
+constexpr Colour kText = {225, 225, 225};
+constexpr Colour kDimText = {150, 150, 150};
+constexpr Colour kPrunedText = {135, 135, 135};
+constexpr Colour kBarBackground = {60, 60, 60};
+constexpr Colour kPrunedBar = {110, 110, 110};
+constexpr Colour kSuccess = {90, 220, 90};
+constexpr Colour kFailure = {240, 80, 80};
+
+void FillRect(RgbImage* image, int x0, int y0, int width, int height, const Colour& colour) {
+  for (int y = std::max(y0, 0); y < std::min(y0 + height, image->height); ++y) {
+    for (int x = std::max(x0, 0); x < std::min(x0 + width, image->width); ++x) {
+      SetPixel(image, x, y, colour);
+    }
+  }
+}
+
+void Blit(RgbImage* frame, const RgbImage& image, int x0, int y0) {
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t* source = &image.rgb[(static_cast<size_t>(y) * image.width + x) * 3];
+      SetPixel(frame, x0 + x, y0 + y, {source[0], source[1], source[2]});
+    }
+  }
+}
+
+// The member segments' names, shortened: duplicates once, consecutive parts of one object
+// joined ("oven/door+handle table/top"), unnamed segments as "#id".
+std::string MemberNames(const TraceView& view, const std::vector<int>& members) {
+  std::vector<std::string> names;
+  for (const int member : members) {
+    const std::string& name = view.segments[member].name;
+    const std::string shown = name.empty() ? std::string("#").append(std::to_string(member)) : name;
+    if (std::find(names.begin(), names.end(), shown) == names.end()) names.push_back(shown);
+  }
+  std::string text, previous_object;
+  for (const std::string& name : names) {
+    const size_t slash = name.find('/');
+    const std::string object = slash == std::string::npos ? "" : name.substr(0, slash);
+    if (!text.empty() && !object.empty() && object == previous_object) {
+      text.append("+").append(name, slash + 1);
+    } else {
+      text.append(text.empty() ? "" : " ").append(name);
+    }
+    previous_object = object;
+  }
+  return text;
+}
+
+struct LegendEntry {
+  Colour swatch;
+  bool pruned = false;
+  std::string text;
+  double value = 0;  // goal attention (alive) or prune score
+};
+
+std::vector<LegendEntry> LegendEntries(const TraceView& view, const SegmentGroups& groups) {
+  std::vector<LegendEntry> entries;
+  const int num_alive = static_cast<int>(groups.token_attention.size());
+  for (int token = 0; token < num_alive; ++token) {
+    const std::vector<int> members = groups.block == 0
+                                         ? std::vector<int>{token}
+                                         : view.blocks[groups.block - 1].tokens[token].members;
+    entries.push_back({TokenColour(token), false,
+                       std::to_string(token) + " " + MemberNames(view, members),
+                       groups.token_attention[token]});
+  }
+  for (int b = 1; b <= groups.block; ++b) {
+    for (const TracePrunedToken& pruned : view.blocks[b - 1].pruned) {
+      entries.push_back({TokenColour(-1), true,
+                         "[b" + std::to_string(b) + "] " + MemberNames(view, pruned.members),
+                         pruned.score});
+    }
+  }
+  return entries;
+}
+
+// The legend in a width x height box at (x0, y0): one row per entry, "+N more" when they do
+// not all fit.
+void DrawLegend(RgbImage* frame, const std::vector<LegendEntry>& entries, int x0, int y0,
+                int height) {
+  const int rows = std::max(height / kLegendRowPx, 1);
+  const int shown =
+      static_cast<int>(entries.size()) <= rows ? static_cast<int>(entries.size()) : rows - 1;
+  double max_value = 0;
+  for (int i = 0; i < shown; ++i) max_value = std::max(max_value, entries[i].value);
+  const int bar_x = x0 + kLegendWidthPx - 66;
+  const int value_x = x0 + kLegendWidthPx - 25;
+  for (int i = 0; i < shown; ++i) {
+    const LegendEntry& entry = entries[i];
+    const int top = y0 + i * kLegendRowPx;
+    FillRect(frame, x0, top + 1, 9, 8, entry.swatch);
+    if (entry.pruned) {  // hatched like the pruned segments
+      for (int dy = 0; dy < 8; ++dy) {
+        for (int dx = 0; dx < 9; ++dx) {
+          if ((dx + dy) % 3 == 0) SetPixel(frame, x0 + dx, top + 1 + dy, {64, 64, 64});
+        }
+      }
+    }
+    const Colour& text_colour = entry.pruned ? kPrunedText : kText;
+    DrawText(frame, x0 + 13, top + 8, FitText(entry.text, bar_x - 4 - (x0 + 13), TextSize::kSmall),
+             text_colour, TextSize::kSmall);
+    FillRect(frame, bar_x, top + 2, kBarWidthPx, 6, kBarBackground);
+    const int bar_px =
+        max_value > 0 ? static_cast<int>(std::lround(kBarWidthPx * entry.value / max_value)) : 0;
+    FillRect(frame, bar_x, top + 2, std::clamp(bar_px, 0, kBarWidthPx), 6,
+             entry.pruned ? kPrunedBar : entry.swatch);
+    char value[16];
+    std::snprintf(value, sizeof(value), "%.2f", std::clamp(entry.value, 0.0, 9.99));
+    DrawText(frame, value_x, top + 8, value, text_colour, TextSize::kSmall);
+  }
+  if (shown < static_cast<int>(entries.size())) {
+    DrawText(frame, x0 + 13, y0 + shown * kLegendRowPx + 8,
+             std::string("+").append(std::to_string(entries.size() - shown)).append(" more"),
+             kDimText, TextSize::kSmall);
+  }
+}
+
+Colour StatusColour(const std::string& status) {
+  if (status.rfind("success", 0) == 0) return kSuccess;
+  if (status.rfind("fail", 0) == 0) return kFailure;
+  return kText;
+}
+
+void DrawCaption(RgbImage* frame, const FrameCaption& caption) {
+  FillRect(frame, 0, 0, frame->width, kCaptionHeightPx, kCaptionBackground);
+  const int baseline = 17;
+  const std::string status = FitText(caption.status, frame->width / 3, TextSize::kLarge);
+  const int status_width = TextWidthPx(status, TextSize::kLarge);
+  DrawText(frame, frame->width - kMarginPx - status_width, baseline, status,
+           StatusColour(caption.status), TextSize::kLarge);
+  const std::string left = "step " + std::to_string(caption.step) + "   " + caption.task + "   \"" +
+                           caption.language + "\"";
+  DrawText(frame, kMarginPx, baseline,
+           FitText(left, frame->width - 3 * kMarginPx - status_width, TextSize::kLarge), kText,
+           TextSize::kLarge);
+}
+
+}  // namespace
+
+RgbImage ComposeDebugFrame(const Trace& step, int block, const FrameCaption& caption) {
+  int view_side_px = 1;
+  for (const TraceView& view : step.views) {
+    view_side_px = std::max({view_side_px, view.width, view.height});
+  }
+  const int scale = std::max(1, kTargetPanelPx / view_side_px);
+  const int panel = view_side_px * scale;
+  const int cell_width = 2 * panel + kPanelGapPx + kLegendGapPx + kLegendWidthPx;
+  const int cell_height = kTitleHeightPx + panel;
+  const int num_views = static_cast<int>(step.views.size());
+  const int columns = std::clamp(num_views, 1, kCellsPerRow);
+  const int rows = (num_views + kCellsPerRow - 1) / kCellsPerRow;
+
+  RgbImage frame;
+  frame.width = 2 * kMarginPx + columns * cell_width + (columns - 1) * kCellGapXPx;
+  frame.height =
+      kCaptionHeightPx + 2 * kMarginPx + rows * cell_height + std::max(rows - 1, 0) * kCellGapYPx;
+  frame.width += frame.width % 2;  // H.264 wants even sizes
+  frame.height += frame.height % 2;
+  frame.rgb.resize(static_cast<size_t>(frame.width) * frame.height * 3);
+  for (size_t p = 0; p < frame.rgb.size(); p += 3) {
+    std::copy(kBackground.begin(), kBackground.end(), &frame.rgb[p]);
+  }
+  DrawCaption(&frame, caption);
+
+  for (int v = 0; v < num_views; ++v) {
+    const TraceView& view = step.views[v];
+    const int view_block = block < 0 ? static_cast<int>(view.blocks.size()) : block;
+    const SegmentGroups groups = GroupsAfterBlock(view, view_block);
+    const int x0 = kMarginPx + (v % kCellsPerRow) * (cell_width + kCellGapXPx);
+    const int y0 = kCaptionHeightPx + kMarginPx + (v / kCellsPerRow) * (cell_height + kCellGapYPx);
+    const int panel_y = y0 + kTitleHeightPx;
+    const int title_baseline = y0 + 9;
+
+    // The groups overlay, titled with the view and the block (its kind).
+    std::string title = view.camera + "  block " + std::to_string(view_block) + "/" +
+                        std::to_string(view.blocks.size());
+    if (view_block > 0) title += std::string(" ") + BlockKindName(view.blocks[view_block - 1].kind);
+    DrawText(&frame, x0, title_baseline, FitText(title, panel, TextSize::kSmall), kText,
+             TextSize::kSmall);
+    Blit(&frame, DrawView(view, OverlayKind::kGroups, view_block, scale), x0, panel_y);
+
+    // Beside it the heatmap with the predicted target, or (no heatmap: the wrist) the depth.
+    const int second_x = x0 + panel + kPanelGapPx;
+    const bool has_heatmap = view.heatmap_size > 0 && !view.heatmap.empty();
+    DrawText(&frame, second_x, title_baseline,
+             FitText(has_heatmap ? "heatmap, predicted target" : "depth (no heatmap)", panel,
+                     TextSize::kSmall),
+             kDimText, TextSize::kSmall);
+    Blit(&frame,
+         DrawView(view, has_heatmap ? OverlayKind::kHeatmap : OverlayKind::kDepth, view_block,
+                  scale),
+         second_x, panel_y);
+
+    // The legend: alive tokens, then the pruned ones ("[bN]": pruned in block N).
+    const std::vector<LegendEntry> entries = LegendEntries(view, groups);
+    const size_t num_alive = groups.token_attention.size();
+    const int legend_x = second_x + panel + kLegendGapPx;
+    DrawText(&frame, legend_x, title_baseline,
+             FitText("goal attention: " + std::to_string(num_alive) + " tokens, " +
+                         std::to_string(entries.size() - num_alive) + " pruned",
+                     kLegendWidthPx, TextSize::kSmall),
+             kDimText, TextSize::kSmall);
+    DrawLegend(&frame, entries, legend_x, panel_y, panel);
+  }
+  return frame;
+}
+
+}  // namespace gos
