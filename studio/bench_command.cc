@@ -1,7 +1,11 @@
 // gos bench: rendering and physics speed on this machine, one JSON object on stdout.
+#include <stdlib.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <stdexcept>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -105,6 +109,29 @@ int RunBench(const BenchArgs& args) {
     json["gos_gflops"] = gos_gflops;
     json["sam_gflops"] = sam_gflops;
     json["sam_over_gos_flops"] = sam_gflops / gos_gflops;
+  }
+  if (args.record) {
+    // `gos record` of the scripted expert's first 10 steps of open_oven (challenging, seed 0):
+    // the whole command (scene, render, segments, frames, trace, video, HTML), into a
+    // temporary folder removed afterwards.
+    char pattern[] = "/tmp/gos_bench_record_XXXXXX";
+    if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot create a temporary folder");
+    const std::filesystem::path dir = pattern;
+    RecordArgs record;
+    record.expert = true;
+    record.task = "open_oven";
+    record.variant = "challenging";
+    record.seed = 0;
+    record.max_steps = 10;
+    record.out = dir / "rec";
+    record.quiet = true;
+    const Clock::time_point start = Clock::now();
+    RunRecord(record);
+    json["record_10_steps_s"] = MillisecondsSince(start) / 1000.0;
+    json["record_html_bytes"] = std::filesystem::file_size(record.out / "snapshot.html");
+    json["record_video_bytes"] = std::filesystem::file_size(record.out / "episode.mp4");
+    json["record_trace_bytes"] = std::filesystem::file_size(record.out / "trace.json");
+    std::filesystem::remove_all(dir);
   }
   json["gl_renderer"] = renderer->gl_renderer();
   json["gl_version"] = renderer->gl_version();

@@ -78,6 +78,9 @@ int Main(int argc, char** argv) {
   bench_command->add_flag("--policy", bench.policy,
                           "also time the gos and sam forward passes (small config, 6 views x 20 "
                           "segments, 2 threads) and count their FLOPs");
+  bench_command->add_flag("--record", bench.record,
+                          "also time gos record of a 10-step episode (scripted expert, "
+                          "open_oven challenging seed 0: frames, video, trace, HTML)");
 
   InferArgs infer;
   CLI::App* infer_command = app.add_subcommand(

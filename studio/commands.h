@@ -36,6 +36,7 @@ struct BenchArgs {
   int physics_steps = 4800;  // 20 s of simulated time at 240 Hz
   int size_px = 192;
   bool policy = false;  // also time the gos and sam forward passes (small config)
+  bool record = false;  // also time `gos record` of a 10-step episode (expert, open_oven)
 };
 int RunBench(const BenchArgs& args);
 
@@ -137,6 +138,7 @@ struct RecordArgs {
   int block = -1;  // block whose groups the frames show; -1: the last
   int fps = 2;     // video frames per second (one frame per step)
   std::string segments = "parts";
+  bool quiet = false;  // no progress or summary lines (gos bench --record)
 };
 int RunRecord(const RecordArgs& args);
 

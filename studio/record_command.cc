@@ -222,14 +222,18 @@ int RunRecord(const RecordArgs& args) {
     (void)task_scene;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "gos record: step %d: %s; elapsed %s\n", step.step + 1,
-                 captions.back().status.c_str(), FormatDuration(elapsed).c_str());
+    if (!args.quiet) {
+      std::fprintf(stderr, "gos record: step %d: %s; elapsed %s\n", step.step + 1,
+                   captions.back().status.c_str(), FormatDuration(elapsed).c_str());
+    }
   };
 
-  std::fprintf(stderr, "gos record: %s on %s %s seed %llu, up to %d steps -> %s\n",
-               policy ? ModelVariantName(policy->variant()) : "expert", task.c_str(),
-               VariantName(variant), static_cast<unsigned long long>(args.seed), args.max_steps,
-               args.out.c_str());
+  if (!args.quiet) {
+    std::fprintf(stderr, "gos record: %s on %s %s seed %llu, up to %d steps -> %s\n",
+                 policy ? ModelVariantName(policy->variant()) : "expert", task.c_str(),
+                 VariantName(variant), static_cast<unsigned long long>(args.seed), args.max_steps,
+                 args.out.c_str());
+  }
   const EvalEpisodeResult result =
       RunEvalEpisode(EvalEpisodeSpec{task, variant, args.seed}, *source, options);
   if (trace.steps.empty()) {
@@ -248,6 +252,7 @@ int RunRecord(const RecordArgs& args) {
   }
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (args.quiet) return 0;
   std::printf("gos record: %s after %d steps (%s): %zu frames%s in %.1f s -> %s\n",
               result.success ? "success" : "failure", result.steps, result.reason.c_str(),
               frames.size(), args.frames_only ? "" : ", episode.mp4, snapshot.html", elapsed,
