@@ -25,7 +25,6 @@
 //   gos eval-merge results/canonical_*.json --out results/canonical.json
 //
 // Any other scheduler works the same way: run shard I/N anywhere, then merge the files.
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -39,28 +38,11 @@
 #include "policy/evaluation.h"
 #include "scenes/task.h"
 #include "studio/commands.h"
+#include "studio/output_paths.h"
 
 namespace gos {
 
 namespace {
-
-// Refuses an --out that cannot be written before any episode runs: its folder must exist and
-// be writable, and it must not be a folder itself.
-void CheckWritableOutput(const std::filesystem::path& out) {
-  if (out.empty()) throw InputError("--out: no file given");
-  std::error_code error;
-  if (std::filesystem::is_directory(out, error)) {
-    throw InputError("--out: " + out.string() + " is a folder, not a file");
-  }
-  const std::filesystem::path parent =
-      out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path();
-  if (!std::filesystem::is_directory(parent, error)) {
-    throw InputError("--out: folder " + parent.string() + " does not exist");
-  }
-  if (::access(parent.c_str(), W_OK) != 0) {
-    throw InputError("--out: folder " + parent.string() + " is not writable");
-  }
-}
 
 void PrintSummary(const char* verb, const EvalResults& results, const std::filesystem::path& out) {
   const SuccessStats overall = Aggregate(results.episodes);
@@ -89,7 +71,7 @@ int RunEval(const EvalArgs& args) {
   if (args.checkpoint.empty() == !args.expert) {
     throw InputError("give exactly one of --checkpoint and --expert");
   }
-  CheckWritableOutput(args.out);
+  CheckWritableOutputFile(args.out);
 
   EvalResults results;
   results.checkpoint = args.checkpoint.string();
@@ -148,7 +130,7 @@ int RunEval(const EvalArgs& args) {
 
 int RunEvalMerge(const EvalMergeArgs& args) {
   if (args.inputs.empty()) throw InputError("eval-merge: no results files given");
-  CheckWritableOutput(args.out);
+  CheckWritableOutputFile(args.out);
   std::vector<EvalResults> parts;
   std::vector<std::string> names;
   for (const std::filesystem::path& input : args.inputs) {

@@ -29,6 +29,7 @@
 #include "policy/observation.h"
 #include "scenes/task.h"
 #include "studio/commands.h"
+#include "studio/output_paths.h"
 #include "studio/overlay.h"
 #include "studio/snapshot.h"
 
@@ -73,23 +74,6 @@ class ObservedExpertSource : public ActionSource {
   std::unique_ptr<Renderer> renderer_;
   PolicySample sample_;
 };
-
-// An output folder we can write into: created if missing; refused when it is a file or not
-// writable (before any simulation runs).
-void PrepareOutputFolder(const std::filesystem::path& out) {
-  std::error_code error;
-  if (std::filesystem::exists(out, error) && !std::filesystem::is_directory(out, error)) {
-    throw InputError("--out: " + out.string() + " exists and is not a folder");
-  }
-  try {
-    CreateOutputDirectory(out / "frames");
-  } catch (const std::exception& e) {
-    throw InputError("--out: cannot create " + (out / "frames").string() + " (" + e.what() + ")");
-  }
-  if (::access(out.c_str(), W_OK) != 0 || ::access((out / "frames").c_str(), W_OK) != 0) {
-    throw InputError("--out: folder " + out.string() + " is not writable");
-  }
-}
 
 std::string StatusText(const EvalStep& step) {
   if (step.check.success) return "success: " + step.check.reason;
@@ -162,7 +146,7 @@ int RunRecord(const RecordArgs& args) {
   if (!args.expert) {
     policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
   }
-  PrepareOutputFolder(args.out);
+  PrepareOutputFolder(args.out, "frames");
   const auto start = std::chrono::steady_clock::now();
 
   std::unique_ptr<ActionSource> source;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/file_io.h"
+#include "engine/html_escape.h"
 #include "engine/image_io.h"
 #include "policy/model_config.h"
 
@@ -152,33 +153,6 @@ std::string DefaultTitle(const EpisodeTrace& trace) {
 }
 
 }  // namespace
-
-std::string EscapeHtml(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string SnapshotTraceJson(const EpisodeTrace& trace, const std::string& title) {
   Json json;

@@ -33,9 +33,6 @@ std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& titl
 void WriteSnapshot(const std::filesystem::path& out, const EpisodeTrace& trace,
                    const std::string& title = "");
 
-// Text escaped for HTML element content and attribute values (& < > " ').
-std::string EscapeHtml(std::string_view text);
-
 // The viewer's sources, generated from studio/snapshot_viewer.* (studio/snapshot.cmake).
 std::string_view SnapshotViewerHtml();
 std::string_view SnapshotViewerJs();

@@ -1,7 +1,5 @@
 // gos snapshot: a trace file (gos infer --trace, gos record) -> one self-contained HTML page
 // (studio/snapshot.h).
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -10,34 +8,13 @@
 #include "engine/error.h"
 #include "policy/trace.h"
 #include "studio/commands.h"
+#include "studio/output_paths.h"
 #include "studio/snapshot.h"
 
 namespace gos {
 
-namespace {
-
-// Refuses an --out that cannot be written before the trace is read: its folder must exist and
-// be writable, and it must not be a folder itself.
-void CheckWritableOutput(const std::filesystem::path& out) {
-  if (out.empty()) throw InputError("--out: no file given");
-  std::error_code error;
-  if (std::filesystem::is_directory(out, error)) {
-    throw InputError(out.string() + ": is a folder, not a file (--out)");
-  }
-  const std::filesystem::path parent =
-      out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path();
-  if (!std::filesystem::is_directory(parent, error)) {
-    throw InputError(out.string() + ": folder " + parent.string() + " does not exist (--out)");
-  }
-  if (::access(parent.c_str(), W_OK) != 0) {
-    throw InputError(out.string() + ": folder " + parent.string() + " is not writable (--out)");
-  }
-}
-
-}  // namespace
-
 int RunSnapshot(const SnapshotArgs& args) {
-  CheckWritableOutput(args.out);
+  CheckWritableOutputFile(args.out);
   const EpisodeTrace trace = ReadTrace(args.trace);
   WriteSnapshot(args.out, trace);
   std::error_code error;

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/error.h"
+#include "engine/html_escape.h"
 
 namespace gos::testing {
 namespace {
@@ -20,32 +21,6 @@ namespace {
 bool UpdateRequested() {
   const char* value = std::getenv("UPDATE_GOLDEN");
   return value != nullptr && value[0] != '\0' && std::strcmp(value, "0") != 0;
-}
-
-std::string EscapeHtml(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // An 8-bit RGB view of any image, for eyes and browsers: 16-bit images are stretched over the

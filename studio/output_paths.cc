@@ -1,0 +1,48 @@
+#include "studio/output_paths.h"
+
+#include <unistd.h>
+
+#include <exception>
+#include <string>
+#include <system_error>
+
+#include "engine/error.h"
+#include "engine/file_io.h"
+
+namespace gos {
+
+void CheckWritableOutputFile(const std::filesystem::path& out) {
+  if (out.empty()) throw InputError("--out: no file given");
+  std::error_code error;
+  if (std::filesystem::is_directory(out, error)) {
+    throw InputError("--out " + out.string() + ": is a folder, not a file");
+  }
+  const std::filesystem::path parent =
+      out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path();
+  if (!std::filesystem::is_directory(parent, error)) {
+    throw InputError("--out " + out.string() + ": folder " + parent.string() + " does not exist");
+  }
+  if (::access(parent.c_str(), W_OK) != 0) {
+    throw InputError("--out " + out.string() + ": folder " + parent.string() + " is not writable");
+  }
+}
+
+void PrepareOutputFolder(const std::filesystem::path& out, const std::filesystem::path& subfolder) {
+  if (out.empty()) throw InputError("--out: no folder given");
+  std::error_code error;
+  if (std::filesystem::exists(out, error) && !std::filesystem::is_directory(out, error)) {
+    throw InputError("--out " + out.string() + ": exists and is not a folder");
+  }
+  const std::filesystem::path inner = subfolder.empty() ? out : out / subfolder;
+  try {
+    CreateOutputDirectory(inner);
+  } catch (const std::exception& e) {
+    throw InputError("--out " + out.string() + ": cannot create " + inner.string() + " (" +
+                     e.what() + ")");
+  }
+  if (::access(out.c_str(), W_OK) != 0 || ::access(inner.c_str(), W_OK) != 0) {
+    throw InputError("--out " + out.string() + ": folder is not writable");
+  }
+}
+
+}  // namespace gos

@@ -1,0 +1,42 @@
+// The ImGui studio's UI: one function of the selection (studio/studio_script.h), redrawn every
+// frame, the same in a GLFW window and in the headless EGL framebuffer (studio_command.cc
+// drives both). Panels, laid out at fixed places from the display size (no imgui.ini): a
+// toolbar, the 3D scene, the selected view big, the camera grid, the block stepper, the token
+// table, the heatmaps and the timeline of steps.
+//
+// No ImGui or GL type appears here: the caller owns the ImGui context, its OpenGL3 backend and
+// the GL context; the app owns only the GL textures of the views it shows.
+#pragma once
+
+#include <memory>
+
+#include "studio/studio_script.h"
+
+namespace gos {
+
+// The ImGui settings the studio draws with (and its goldens were made with): the dark style,
+// square corners, no imgui.ini, no log file. Call once after ImGui::CreateContext().
+void ConfigureStudioImGui();
+
+class StudioApp {
+ public:
+  explicit StudioApp(StudioSelection selection = {});
+  // Deletes the app's GL textures: the GL context must still be current.
+  ~StudioApp();
+  StudioApp(const StudioApp&) = delete;
+  StudioApp& operator=(const StudioApp&) = delete;
+
+  StudioSelection& selection();
+
+  // Builds the frame's windows for ImGui::GetIO().DisplaySize; call between ImGui::NewFrame()
+  // and ImGui::Render(), with the GL context current (views are uploaded as textures). Mouse
+  // and keys (when the frame has any) change the selection and the 3D panel's orbit; a
+  // headless frame has none, so it is a pure function of the selection.
+  void DrawFrame();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gos
