@@ -144,15 +144,16 @@ TEST(PandaTableTest, GraspAttachesOnCloseAndReleasesOnOpen) {
   EXPECT_NEAR(open[0], open[1], 2e-3);
 }
 
-// Goldens of the front and wrist views. llvmpipe is deterministic on one machine; the
+// Goldens of every camera of the fixed scene. llvmpipe is deterministic on one machine; the
 // tolerance absorbs rasterisation differences between Mesa builds and CPUs.
-TEST(PandaTableTest, FrontAndWristViewsMatchGoldens) {
+TEST(PandaTableTest, EveryCameraMatchesItsGolden) {
   const auto scene = MakePandaTableScene(0);
   const auto renderer = Renderer::Create(scene->render_model());
   const Observation observation = Render(*scene, *renderer);
   const testing::Tolerance rgb_tolerance{24, 0.01};
   const testing::Tolerance id_tolerance{0, 0.01};
-  for (int index : {0, 5}) {
+  ASSERT_EQ(observation.cameras.size(), 6u);
+  for (size_t index = 0; index < observation.cameras.size(); ++index) {
     const std::string name = "scenes/panda_table_" + observation.cameras[index].name;
     testing::ExpectImageMatchesGolden(name + "_rgb", MakeRgbPngImage(observation.frames[index]),
                                       rgb_tolerance);
