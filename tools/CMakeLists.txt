@@ -25,3 +25,8 @@ target_link_libraries(make_object_meshes PRIVATE gos_engine gos_warnings)
 #   make_fridge_meshes <output folder>
 add_executable(make_fridge_meshes make_fridge_meshes.cc)
 target_link_libraries(make_fridge_meshes PRIVATE gos_engine gos_warnings)
+
+# Writes a checkpoint without its optimizer state, for shipping (assets/policy/):
+#   export_checkpoint IN.ckpt OUT.ckpt
+add_executable(export_checkpoint export_checkpoint.cc)
+target_link_libraries(export_checkpoint PRIVATE gos_policy gos_warnings)
