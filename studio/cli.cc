@@ -295,7 +295,26 @@ int Main(int argc, char** argv) {
       "studio",
       "the interactive token studio (Dear ImGui): a window when a display exists, or --headless "
       "driven by a script");
-  studio_command->add_option("--trace", studio.trace, "trace JSON to open");
+  CLI::Option* studio_trace =
+      studio_command->add_option("--trace", studio.trace, "trace JSON to open");
+  CLI::Option* studio_checkpoint =
+      studio_command
+          ->add_option("--checkpoint", studio.checkpoint,
+                       "instead of --trace: run this policy once on a task scene (gos infer)")
+          ->excludes(studio_trace);
+  CLI::Option* studio_task =
+      studio_command->add_option("--task", studio.task, "with --checkpoint: task name")
+          ->needs(studio_checkpoint);
+  studio_checkpoint->needs(studio_task);
+  studio_command
+      ->add_option("--variant", studio.variant,
+                   "with --checkpoint: canonical, challenging or "
+                   "challenging_train")
+      ->capture_default_str()
+      ->needs(studio_checkpoint);
+  studio_command->add_option("--seed", studio.seed, "with --checkpoint: scene seed")
+      ->capture_default_str()
+      ->needs(studio_checkpoint);
   CLI::Option* studio_headless = studio_command->add_flag(
       "--headless", studio.headless, "draw offscreen (EGL) and run --script; captures go to --out");
   studio_command

@@ -70,6 +70,9 @@ struct InferArgs {
   std::filesystem::path trace;
 };
 int RunInfer(const InferArgs& args);
+// What RunInfer writes (args.trace unused): one step, no outcome.
+struct EpisodeTrace;
+EpisodeTrace InferEpisodeTrace(const InferArgs& args);
 
 struct FlopsArgs {
   std::string model = "gos";
@@ -150,7 +153,12 @@ int RunSnapshot(const SnapshotArgs& args);
 
 struct StudioArgs {
   std::filesystem::path trace;  // load this trace at start
-  bool headless = false;        // draw offscreen (EGL); needs --script and --out
+  // Or: one forward pass of this checkpoint on a task scene's first observation (gos infer).
+  std::filesystem::path checkpoint;
+  std::string task;
+  std::string variant = "canonical";
+  uint64_t seed = 0;
+  bool headless = false;  // draw offscreen (EGL); needs --script and --out
   std::filesystem::path script;
   std::filesystem::path out;
   int width = 1280, height = 800;  // the UI's framebuffer, px

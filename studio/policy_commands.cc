@@ -17,7 +17,7 @@
 
 namespace gos {
 
-int RunInfer(const InferArgs& args) {
+EpisodeTrace InferEpisodeTrace(const InferArgs& args) {
   // A checkpoint brings its own variant and config; otherwise an untrained network.
   std::unique_ptr<Policy> policy_storage;
   if (!args.checkpoint.empty()) {
@@ -56,7 +56,15 @@ int RunInfer(const InferArgs& args) {
   trace.seed = args.seed;
   trace.step = 0;
   trace.segment_source = source;
-  WriteTrace(args.trace, EpisodeTrace{{trace}, std::nullopt});
+  EpisodeTrace episode{{std::move(trace)}, std::nullopt};
+  ValidateEpisodeTrace(episode, "gos infer");
+  return episode;
+}
+
+int RunInfer(const InferArgs& args) {
+  const EpisodeTrace episode = InferEpisodeTrace(args);
+  WriteTrace(args.trace, episode);
+  const Trace& trace = episode.steps[0];
 
   // A one-line summary per view: tokens after each block.
   std::printf("gos infer: %s (%s, %s) on %s %s seed %llu (\"%s\") -> %s\n", trace.model.c_str(),

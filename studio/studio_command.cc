@@ -279,6 +279,18 @@ int RunStudio(const StudioArgs& args) {
   if (args.headless) script = ReadStudioScript(args.script);
   StudioSelection selection;
   if (!args.trace.empty()) SelectTrace(LoadTrace(args.trace), args.trace.string(), &selection);
+  if (!args.checkpoint.empty()) {
+    if (!args.trace.empty()) throw InputError("give --trace or --checkpoint, not both");
+    if (args.task.empty()) throw InputError("--checkpoint needs --task");
+    InferArgs infer;
+    infer.checkpoint = args.checkpoint;
+    infer.task = args.task;
+    infer.variant = args.variant;
+    infer.seed = args.seed;
+    const std::string name = args.checkpoint.filename().string() + " on " + args.task + " " +
+                             args.variant + " seed " + std::to_string(args.seed);
+    SelectTrace(std::make_shared<const EpisodeTrace>(InferEpisodeTrace(infer)), name, &selection);
+  }
   if (!args.headless) return RunWindow(args, selection);
   CheckStudioScript(selection, LoadTrace, &script);
   return RunHeadless(args, script, selection);

@@ -8,6 +8,9 @@
 
 #include "engine/error.h"
 #include "engine/image_io.h"
+#include "policy/checkpoint.h"
+#include "policy/model_config.h"
+#include "policy/network.h"
 #include "policy/trace.h"
 #include "studio/studio_scene.h"
 #include "studio/studio_script.h"
@@ -305,6 +308,38 @@ TEST(StudioCliTest, HeadlessCapturesFollowTheBlocksAndRepeatExactly) {
   // The UI is a function of the selection: the same selection draws the same pixels, whatever
   // was shown before.
   EXPECT_EQ(DifferingPixels(first, again), 0u);
+}
+
+// --checkpoint runs the policy once (gos infer) and opens the result: the same frame as
+// loading the trace that `gos infer` writes for that checkpoint and scene.
+TEST(StudioCliTest, CheckpointRunsThePolicyOnceAndShowsItsTrace) {
+  TempDir dir;
+  const fs::path checkpoint = dir.path() / "untrained.ckpt";
+  SaveCheckpoint(checkpoint, Policy(ModelVariant::kGos, SmallConfig(), 0));
+  const fs::path trace = dir.path() / "infer.json";
+  ASSERT_EQ(RunGos("infer --checkpoint " + checkpoint.string() +
+                   " --task open_oven --variant challenging --seed 0 --trace " + trace.string())
+                .exit_code,
+            0);
+  const fs::path script = dir.Write("s.txt", "block 2\nview left\ncapture c\n");
+  const std::string size = " --width 640 --height 480";
+  const RunResult from_checkpoint =
+      RunGos("studio --headless --checkpoint " + checkpoint.string() +
+             " --task open_oven --variant challenging --seed 0 --script " + script.string() +
+             " --out " + (dir.path() / "a").string() + size);
+  ASSERT_EQ(from_checkpoint.exit_code, 0) << from_checkpoint.stderr_text;
+  const fs::path script_b =
+      dir.Write("t.txt", "load " + trace.string() + "\nblock 2\nview left\ncapture c\n");
+  const RunResult from_trace = RunGos("studio --headless --script " + script_b.string() +
+                                      " --out " + (dir.path() / "b").string() + size);
+  ASSERT_EQ(from_trace.exit_code, 0) << from_trace.stderr_text;
+  // The toolbar names the source (checkpoint vs trace path); the rest of the frame is equal.
+  const PngImage a = ReadPng(dir.path() / "a" / "c.png");
+  const PngImage b = ReadPng(dir.path() / "b" / "c.png");
+  EXPECT_LT(DifferingPixels(a, b), static_cast<size_t>(640 * 40)) << "more than the toolbar";
+  ExpectOneLineError(RunGos("studio --headless --checkpoint " + checkpoint.string() + " --script " +
+                            script.string() + " --out " + (dir.path() / "c").string()),
+                     "--task");
 }
 
 TEST(StudioCliTest, FrameOfOpenOvenMatchesGolden) {
