@@ -83,20 +83,6 @@ Json BlockJson(const TraceBlock& block) {
   return json;
 }
 
-// [value, count, value, count, ...]: a label map has long runs of one segment.
-Json RunLengthJson(const std::vector<int>& values) {
-  Json runs = Json::array();
-  size_t i = 0;
-  while (i < values.size()) {
-    size_t end = i + 1;
-    while (end < values.size() && values[end] == values[i]) ++end;
-    runs.push_back(values[i]);
-    runs.push_back(end - i);
-    i = end;
-  }
-  return runs;
-}
-
 Json ViewJson(const TraceView& view) {
   Json json;
   json["camera"] = view.camera;
@@ -112,7 +98,7 @@ Json ViewJson(const TraceView& view) {
   for (const double value : view.heatmap) heatmap.push_back(RoundHeatmapValue(value));
   json["heatmap"] = std::move(heatmap);
   json["argmax_px"] = NumberArray(view.argmax_px);
-  json["labels"] = RunLengthJson(view.labels);
+  json["labels"] = RunLengthPairs(view.labels);
   json["rgb_png_base64"] = EncodeBase64(view.rgb_png);
   json["depth_png_base64"] = EncodeBase64(view.depth_png);
   return json;
@@ -632,6 +618,19 @@ void ValidateAction(const Checker& check, const TraceAction& action, const std::
 
 // ---------------------------------------------------------------------------------------------
 // Public API
+
+std::vector<int> RunLengthPairs(const std::vector<int>& values) {
+  std::vector<int> runs;
+  size_t i = 0;
+  while (i < values.size()) {
+    size_t end = i + 1;
+    while (end < values.size() && values[end] == values[i]) ++end;
+    runs.push_back(values[i]);
+    runs.push_back(static_cast<int>(end - i));
+    i = end;
+  }
+  return runs;
+}
 
 double RoundHeatmapValue(double value) {
   if (value == 0 || !std::isfinite(value)) return value;

@@ -134,6 +134,8 @@ struct EpisodeTrace {
 std::string TraceToJson(const Trace& trace);
 // The value a heatmap entry reads back as.
 double RoundHeatmapValue(double value);
+// A label map as the trace's run-length pairs [value, count, value, count, ...].
+std::vector<int> RunLengthPairs(const std::vector<int>& values);
 
 // Throws InputError("<source_name>: <path>: <problem>"), one line, where <path> is the JSON
 // path of the offending value ("views[2].blocks[1].tokens[0].members"), on malformed JSON, a

@@ -48,20 +48,6 @@ Json BlockJson(const TraceBlock& block) {
   return json;
 }
 
-// [value, count, value, count, ...], as in the trace file.
-Json RunLengthJson(const std::vector<int>& values) {
-  Json runs = Json::array();
-  size_t i = 0;
-  while (i < values.size()) {
-    size_t end = i + 1;
-    while (end < values.size() && values[end] == values[i]) ++end;
-    runs.push_back(values[i]);
-    runs.push_back(end - i);
-    i = end;
-  }
-  return runs;
-}
-
 // The heatmap as bytes scaled to its maximum: the page only shows it, and 8 bits are a fifth
 // of the JSON numbers' size (a 48 x 48 heatmap: 3 kB of base64 instead of ~23 kB).
 std::vector<uint8_t> QuantiseHeatmap(const std::vector<double>& heatmap, double max_value) {
@@ -92,7 +78,7 @@ Json ViewJson(const TraceView& view) {
   json["heatmap_max"] = heatmap_max;
   json["heatmap_u8"] = EncodeBase64(QuantiseHeatmap(view.heatmap, heatmap_max));
   json["argmax_px"] = view.argmax_px;
-  json["labels"] = RunLengthJson(view.labels);
+  json["labels"] = RunLengthPairs(view.labels);
   json["rgb_png"] = EncodeBase64(view.rgb_png);
   return json;
 }
