@@ -21,6 +21,7 @@
 #include "engine/error.h"
 #include "engine/file_io.h"
 #include "engine/image_io.h"
+#include "policy/trace_json.h"
 #include "scenes/task.h"
 
 namespace gos {
@@ -54,35 +55,6 @@ Json SegmentJson(const TraceSegment& segment) {
   return json;
 }
 
-Json BlockJson(const TraceBlock& block) {
-  Json json;
-  json["kind"] = BlockKindName(block.kind);
-  json["tokens"] = Json::array();
-  for (const TraceToken& token : block.tokens) {
-    Json token_json;
-    token_json["members"] = token.members;
-    token_json["goal_attention"] = token.goal_attention;
-    json["tokens"].push_back(std::move(token_json));
-  }
-  json["groups"] = Json::array();
-  for (const TraceMergeGroup& group : block.groups) {
-    Json group_json;
-    group_json["token"] = group.token;
-    group_json["inputs"] = group.inputs;
-    group_json["weights"] = group.weights;
-    json["groups"].push_back(std::move(group_json));
-  }
-  json["pruned"] = Json::array();
-  for (const TracePrunedToken& pruned : block.pruned) {
-    Json pruned_json;
-    pruned_json["input"] = pruned.input;
-    pruned_json["members"] = pruned.members;
-    pruned_json["score"] = pruned.score;
-    json["pruned"].push_back(std::move(pruned_json));
-  }
-  return json;
-}
-
 Json ViewJson(const TraceView& view) {
   Json json;
   json["camera"] = view.camera;
@@ -92,7 +64,7 @@ Json ViewJson(const TraceView& view) {
   for (const TraceSegment& segment : view.segments)
     json["segments"].push_back(SegmentJson(segment));
   json["blocks"] = Json::array();
-  for (const TraceBlock& block : view.blocks) json["blocks"].push_back(BlockJson(block));
+  for (const TraceBlock& block : view.blocks) json["blocks"].push_back(TraceBlockJson(block));
   json["heatmap_size"] = view.heatmap_size;
   Json heatmap = Json::array();
   for (const double value : view.heatmap) heatmap.push_back(RoundHeatmapValue(value));
@@ -618,6 +590,27 @@ void ValidateAction(const Checker& check, const TraceAction& action, const std::
 
 // ---------------------------------------------------------------------------------------------
 // Public API
+
+nlohmann::ordered_json TraceBlockJson(const TraceBlock& block) {
+  Json json;
+  json["kind"] = BlockKindName(block.kind);
+  json["tokens"] = Json::array();
+  for (const TraceToken& token : block.tokens) {
+    json["tokens"].push_back(
+        {{"members", token.members}, {"goal_attention", token.goal_attention}});
+  }
+  json["groups"] = Json::array();
+  for (const TraceMergeGroup& group : block.groups) {
+    json["groups"].push_back(
+        {{"token", group.token}, {"inputs", group.inputs}, {"weights", group.weights}});
+  }
+  json["pruned"] = Json::array();
+  for (const TracePrunedToken& pruned : block.pruned) {
+    json["pruned"].push_back(
+        {{"input", pruned.input}, {"members", pruned.members}, {"score", pruned.score}});
+  }
+  return json;
+}
 
 std::vector<int> RunLengthPairs(const std::vector<int>& values) {
   std::vector<int> runs;

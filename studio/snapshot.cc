@@ -14,6 +14,7 @@
 #include "engine/html_escape.h"
 #include "engine/image_io.h"
 #include "policy/model_config.h"
+#include "policy/trace_json.h"
 
 namespace gos {
 
@@ -26,27 +27,6 @@ constexpr std::string_view kTitlePlaceholder = "<!--GOS:TITLE-->";
 constexpr std::string_view kStylePlaceholder = "/*GOS:STYLE*/";
 constexpr std::string_view kScriptPlaceholder = "/*GOS:SCRIPT*/";
 constexpr std::string_view kTracePlaceholder = "/*GOS:TRACE*/";
-
-Json BlockJson(const TraceBlock& block) {
-  Json json;
-  json["kind"] = BlockKindName(block.kind);
-  json["tokens"] = Json::array();
-  for (const TraceToken& token : block.tokens) {
-    json["tokens"].push_back(
-        {{"members", token.members}, {"goal_attention", token.goal_attention}});
-  }
-  json["groups"] = Json::array();
-  for (const TraceMergeGroup& group : block.groups) {
-    json["groups"].push_back(
-        {{"token", group.token}, {"inputs", group.inputs}, {"weights", group.weights}});
-  }
-  json["pruned"] = Json::array();
-  for (const TracePrunedToken& pruned : block.pruned) {
-    json["pruned"].push_back(
-        {{"input", pruned.input}, {"members", pruned.members}, {"score", pruned.score}});
-  }
-  return json;
-}
 
 // The heatmap as bytes scaled to its maximum: the page only shows it, and 8 bits are a fifth
 // of the JSON numbers' size (a 48 x 48 heatmap: 3 kB of base64 instead of ~23 kB).
@@ -71,7 +51,7 @@ Json ViewJson(const TraceView& view) {
         {{"name", segment.name}, {"area_px", segment.area_px}, {"bbox_px", segment.bbox_px}});
   }
   json["blocks"] = Json::array();
-  for (const TraceBlock& block : view.blocks) json["blocks"].push_back(BlockJson(block));
+  for (const TraceBlock& block : view.blocks) json["blocks"].push_back(TraceBlockJson(block));
   const double heatmap_max =
       view.heatmap.empty() ? 0.0 : *std::max_element(view.heatmap.begin(), view.heatmap.end());
   json["heatmap_size"] = view.heatmap.empty() ? 0 : view.heatmap_size;
