@@ -43,6 +43,31 @@ const ImVec4 kSelectedButton(0.85f, 0.62f, 0.10f, 1.0f);
 const ImVec4 kSuccessText(0.35f, 0.85f, 0.35f, 1.0f);
 const ImVec4 kFailureText(0.95f, 0.35f, 0.30f, 1.0f);
 
+// `count` square images with a caption line each, three to a row, filling the panel's content
+// region from the cursor (the camera grid and the heatmaps).
+struct SquareGrid {
+  ImVec2 origin;
+  float cell_width = 0, cell_height = 0;
+  float side = 0;  // of each image, px
+  ImVec2 Cell(int index) const {
+    return ImVec2(origin.x + (index % kColumns) * cell_width,
+                  origin.y + (index / kColumns) * cell_height);
+  }
+  static constexpr int kColumns = 3;
+};
+
+SquareGrid LayOutSquareGrid(int count) {
+  SquareGrid grid;
+  const int rows = std::max(1, (count + SquareGrid::kColumns - 1) / SquareGrid::kColumns);
+  grid.origin = ImGui::GetCursorScreenPos();
+  const ImVec2 available = ImGui::GetContentRegionAvail();
+  grid.cell_width = available.x / SquareGrid::kColumns;
+  grid.cell_height = available.y / rows;
+  const float caption = ImGui::GetTextLineHeightWithSpacing();
+  grid.side = std::max(8.0f, std::min(grid.cell_width - 6, grid.cell_height - caption - 4));
+  return grid;
+}
+
 struct PanelRect {
   ImVec2 position, size;
 };
@@ -593,16 +618,11 @@ void StudioApp::Impl::DrawCameraGrid(const PanelRect& rect) {
   BeginPanel("Cameras###cameras", rect);
   if (selection.trace) {
     const int num_views = static_cast<int>(step().views.size());
-    const int columns = 3, rows = std::max(1, (num_views + columns - 1) / columns);
-    const ImVec2 origin = ImGui::GetCursorScreenPos();
-    const ImVec2 available = ImGui::GetContentRegionAvail();
-    const float cell_width = available.x / columns, cell_height = available.y / rows;
-    const float caption = ImGui::GetTextLineHeightWithSpacing();
-    const float side = std::max(8.0f, std::min(cell_width - 6, cell_height - caption - 4));
+    const SquareGrid grid = LayOutSquareGrid(num_views);
+    const float side = grid.side;
     ImDrawList* draw = ImGui::GetWindowDrawList();
     for (int v = 0; v < num_views; ++v) {
-      const ImVec2 cell(origin.x + (v % columns) * cell_width,
-                        origin.y + (v / columns) * cell_height);
+      const ImVec2 cell = grid.Cell(v);
       ImGui::SetCursorScreenPos(cell);
       ImGui::PushID(v);
       if (ImGui::InvisibleButton("##camera", ImVec2(side, side))) {
@@ -620,7 +640,8 @@ void StudioApp::Impl::DrawCameraGrid(const PanelRect& rect) {
       // The caption stays inside its cell when the panel is narrow.
       ImGui::SetCursorScreenPos(ImVec2(cell.x, cell.y + side + 2));
       const TraceView& trace_view = view(v);
-      ImGui::PushClipRect(cell, ImVec2(cell.x + cell_width - 4, cell.y + cell_height), true);
+      ImGui::PushClipRect(cell, ImVec2(cell.x + grid.cell_width - 4, cell.y + grid.cell_height),
+                          true);
       ImGui::Text("%s: %d tokens", trace_view.camera.c_str(),
                   TokensAfterBlock(trace_view, BlockOf(trace_view)));
       ImGui::PopClipRect();
@@ -790,19 +811,13 @@ void StudioApp::Impl::DrawHeatmaps(const PanelRect& rect) {
     if (with_heatmap.empty()) {
       ImGui::TextDisabled("no heatmaps in this step (expert steps have none)");
     }
-    const int columns = 3;
-    const int rows = std::max(1, (static_cast<int>(with_heatmap.size()) + columns - 1) / columns);
-    const ImVec2 origin = ImGui::GetCursorScreenPos();
-    const ImVec2 available = ImGui::GetContentRegionAvail();
-    const float cell_width = available.x / columns, cell_height = available.y / rows;
-    const float caption = ImGui::GetTextLineHeightWithSpacing();
-    const float side = std::max(8.0f, std::min(cell_width - 6, cell_height - caption - 4));
+    const SquareGrid grid = LayOutSquareGrid(static_cast<int>(with_heatmap.size()));
+    const float side = grid.side;
     ImDrawList* draw = ImGui::GetWindowDrawList();
     for (size_t i = 0; i < with_heatmap.size(); ++i) {
       const int v = with_heatmap[i];
       const TraceView& trace_view = view(v);
-      const ImVec2 cell(origin.x + (i % columns) * cell_width,
-                        origin.y + (i / columns) * cell_height);
+      const ImVec2 cell = grid.Cell(static_cast<int>(i));
       const ImVec2 end(cell.x + side, cell.y + side);
       draw->AddImage(Heatmap(v).imgui_id(), cell, end);
       // The predicted target (argmax, image pixels) on the heatmap's square.
