@@ -45,6 +45,30 @@ struct WorldBox {
   bool IntersectsSegment(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
 };
 
+// A box with its own axes: X_WorldBox places its centre and axes in the world, half_extent
+// is along those axes, metres. Implicitly made from a WorldBox (same box, world axes).
+struct OrientedBox {
+  Eigen::Isometry3d X_WorldBox = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half_extent = Eigen::Vector3d::Zero();
+
+  OrientedBox() = default;
+  OrientedBox(const WorldBox& box);  // NOLINT(google-explicit-constructor): same box
+  OrientedBox(const Eigen::Isometry3d& X_WorldBox, const Eigen::Vector3d& half_extent)
+      : X_WorldBox(X_WorldBox), half_extent(half_extent) {}
+  // The box min_F..max_F given in the frame X_WorldFrame.
+  static OrientedBox InFrame(const Eigen::Isometry3d& X_WorldFrame, const Eigen::Vector3d& min_F,
+                             const Eigen::Vector3d& max_F);
+
+  // The world-aligned box around it.
+  WorldBox Bounds() const;
+  bool Contains(const Eigen::Vector3d& p_W) const;
+  bool IntersectsSegment(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
+  // True when `other` overlaps this box grown by `gap` along its own axes (the 15 axes of the
+  // separating-axis test). Conservative for a gap: boxes turned against each other count as
+  // overlapping up to sqrt(3) * gap apart.
+  bool Overlaps(const OrientedBox& other, double gap = 0) const;
+};
+
 // Per-episode facts about the task, filled by TaskSpec::AddTaskObjects and the variant
 // builder (scenes/variants.h).
 struct TaskEpisode {
@@ -56,6 +80,10 @@ struct TaskEpisode {
   std::vector<BodyId> extra_task_bodies;  // e.g. the cup of get_ice_from_fridge
   std::vector<BodyId> distractor_bodies;
   std::vector<BodyId> constraint_bodies;
+  // Per constraint body: true when it stands on the straight approach (the expert detours
+  // round it), false when it flanks the working space (where no spot on the approach is
+  // free of it; scenes/variants.h).
+  std::vector<bool> constraint_blocks_approach;
   // Poses of the constraint objects right after the scene settled (for the knock check).
   std::vector<Eigen::Isometry3d> constraint_start_poses;
   // Task-specific start values (e.g. the lid angle at the start), by name.
@@ -70,7 +98,11 @@ struct TaskEpisode {
 struct ApproachGeometry {
   Eigen::Vector3d start_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  // the pre-grasp / first contact point
-  std::vector<WorldBox> keep_free;
+  std::vector<OrientedBox> keep_free;
+  // The TCP poses of the expert's plan without obstacles, the start first. MakeTaskScene fills
+  // it (tasks need not): constraint objects keep off the hand along it, and flanking ones keep
+  // their obstacle box off the TCP's way.
+  std::vector<Eigen::Isometry3d> expert_path;
 };
 
 class TaskSpec {

@@ -17,37 +17,41 @@ Eigen::Isometry3d ReadyTcpPoseInWorld() {
   return X_WorldTcp;
 }
 
-WorldBox BodyWorldBox(const PhysicsWorld& world, BodyId body) {
+Eigen::Vector3d GeometryHalfExtent(const Geometry& geometry) {
+  switch (geometry.type) {
+    case GeometryType::kBox:
+      return geometry.box_size_m / 2;
+    case GeometryType::kCylinder:
+      return Eigen::Vector3d(geometry.radius_m, geometry.radius_m, geometry.length_m / 2);
+    case GeometryType::kSphere:
+      return Eigen::Vector3d::Constant(geometry.radius_m);
+    case GeometryType::kMesh:
+      break;
+  }
+  return Eigen::Vector3d::Constant(0.05);
+}
+
+std::vector<OrientedBox> BodyGeometryBoxes(const PhysicsWorld& world, BodyId body) {
   const RobotModel& model = world.body_model(body);
-  WorldBox box;
-  box.min_W = Eigen::Vector3d::Constant(1e9);
-  box.max_W = Eigen::Vector3d::Constant(-1e9);
-  const auto grow = [&](const Eigen::Isometry3d& X_WorldGeometry, const Geometry& geometry) {
-    Eigen::Vector3d half = Eigen::Vector3d::Zero();
-    switch (geometry.type) {
-      case GeometryType::kBox:
-        half = geometry.box_size_m / 2;
-        break;
-      case GeometryType::kCylinder:
-        half = Eigen::Vector3d(geometry.radius_m, geometry.radius_m, geometry.length_m / 2);
-        break;
-      case GeometryType::kSphere:
-        half = Eigen::Vector3d::Constant(geometry.radius_m);
-        break;
-      case GeometryType::kMesh:
-        half = Eigen::Vector3d::Constant(0.05);
-        break;
-    }
-    // Box of a rotated box: |R| * half.
-    const Eigen::Vector3d extent = X_WorldGeometry.linear().cwiseAbs() * half;
-    box.min_W = box.min_W.cwiseMin(X_WorldGeometry.translation() - extent);
-    box.max_W = box.max_W.cwiseMax(X_WorldGeometry.translation() + extent);
-  };
+  std::vector<OrientedBox> boxes;
   for (int l = 0; l < static_cast<int>(model.links.size()); ++l) {
     const Eigen::Isometry3d X_WorldLink = world.GetLinkPose(body, l);
     for (const CollisionSpec& collision : model.links[l].collisions) {
-      grow(X_WorldLink * collision.X_LinkGeometry, collision.geometry);
+      boxes.emplace_back(X_WorldLink * collision.X_LinkGeometry,
+                         GeometryHalfExtent(collision.geometry));
     }
+  }
+  return boxes;
+}
+
+WorldBox BodyWorldBox(const PhysicsWorld& world, BodyId body) {
+  WorldBox box;
+  box.min_W = Eigen::Vector3d::Constant(1e9);
+  box.max_W = Eigen::Vector3d::Constant(-1e9);
+  for (const OrientedBox& piece : BodyGeometryBoxes(world, body)) {
+    const WorldBox bounds = piece.Bounds();
+    box.min_W = box.min_W.cwiseMin(bounds.min_W);
+    box.max_W = box.max_W.cwiseMax(bounds.max_W);
   }
   return box;
 }
@@ -73,14 +77,18 @@ TaskScene MakeTaskScene(const std::string& task_name, Variant variant, uint64_t 
   scene.AddPanda(panda);
   result.task->AddTaskObjects(scene, rng, &episode);
 
-  const ApproachGeometry approach = result.task->Approach(scene, episode);
-  std::vector<WorldBox> keep_free = approach.keep_free;
+  ApproachGeometry approach = result.task->Approach(scene, episode);
+  const std::vector<OrientedBox>& keep_free = approach.keep_free;
   if (variant == Variant::kChallenging || variant == Variant::kChallengingTrain) {
+    approach.expert_path = {scene.panda().X_WorldTcp()};
+    for (const KeyframeAction& action : result.task->PlanExpert(scene, episode, {})) {
+      approach.expert_path.push_back(action.X_WorldTcp);
+    }
     const int constraints = std::uniform_int_distribution<int>(1, 2)(rng);
     AddConstraintObjects(scene, rng, approach, constraints, &episode);
     const int distractors = std::uniform_int_distribution<int>(3, 4)(rng);
     AddDistractors(scene, rng, /*unseen=*/variant == Variant::kChallenging, distractors, keep_free,
-                   &episode);
+                   &episode, DistractorFit::kShapes);
   } else {
     const int distractors = std::uniform_int_distribution<int>(0, 2)(rng);
     AddDistractors(scene, rng, /*unseen=*/false, distractors, keep_free, &episode);

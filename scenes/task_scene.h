@@ -31,6 +31,10 @@ std::vector<WorldBox> ConstraintObstacles(const TaskScene& task_scene, double ma
 
 // Axis-aligned world box of a body's collision geometry at its current pose.
 WorldBox BodyWorldBox(const PhysicsWorld& world, BodyId body);
+// Half extents of a collision geometry's own box; a mesh counts as a 0.1 m cube.
+Eigen::Vector3d GeometryHalfExtent(const Geometry& geometry);
+// Each collision geometry's own box (turned with its link) at the body's current pose.
+std::vector<OrientedBox> BodyGeometryBoxes(const PhysicsWorld& world, BodyId body);
 
 // The Panda's TCP in the ready pose, in the world: where every episode starts.
 Eigen::Isometry3d ReadyTcpPoseInWorld();

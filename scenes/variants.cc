@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "engine/error.h"
+#include "engine/kinematics.h"
 #include "scenes/expert.h"
 #include "scenes/expert_util.h"
 #include "scenes/task_scene.h"
@@ -21,8 +22,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Objects are dropped from just above the table so that they settle without a bounce.
 constexpr double kDropHeightM = 0.002;
-// Gap kept between placed objects, and between an object and a keep-free box.
+// Gap kept between placed objects, and between a distractor and a keep-free box.
 constexpr double kGapM = 0.015;
+// Between a constraint object and a keep-free box: a knocked constraint object fails the
+// episode, so it keeps more room than a distractor (the hand and arm are kept clear apart).
+constexpr double kConstraintKeepFreeGapM = 0.025;
 // The Panda's base (and the swept space of its lower links) stays free within this radius.
 constexpr double kRobotBaseKeepOutM = 0.2;
 // The expert's obstacles are the constraint boxes grown by kObstacleMarginM (6 cm, expert.h):
@@ -33,6 +37,12 @@ constexpr double kEndpointClearanceM = 0.04;
 constexpr double kMaxDetourHeightM = 1.36;
 constexpr int kDistractorTries = 200;
 constexpr int kConstraintTries = 60;
+constexpr int kFlankTries = 600;
+// How far constraint objects keep from the axes of the arm's links (the links are ~0.06 m in
+// radius), metres.
+constexpr double kArmClearanceM = 0.1;
+// How far a blocking object may rise above the approach where it crosses it, metres.
+constexpr double kMaxHeightAbovePathM = 0.17;
 // Knock thresholds of the design.
 constexpr double kMaxMovedM = 0.02;
 constexpr double kMaxTippedRad = 10.0 * kPi / 180.0;
@@ -48,21 +58,15 @@ struct KindShape {
   std::vector<RootGeometry> geometries;
   Eigen::Vector3d min_Root, max_Root;  // box of all geometries in the root frame
   double height_m() const { return max_Root.z() - min_Root.z(); }
-};
-
-Eigen::Vector3d HalfExtent(const Geometry& geometry) {
-  switch (geometry.type) {
-    case GeometryType::kBox:
-      return geometry.box_size_m / 2;
-    case GeometryType::kCylinder:
-      return Eigen::Vector3d(geometry.radius_m, geometry.radius_m, geometry.length_m / 2);
-    case GeometryType::kSphere:
-      return Eigen::Vector3d::Constant(geometry.radius_m);
-    case GeometryType::kMesh:
-      break;
+  // Each geometry's own box once the kind stands at X_WorldRoot.
+  std::vector<OrientedBox> Boxes(const Eigen::Isometry3d& X_WorldRoot) const {
+    std::vector<OrientedBox> boxes;
+    for (const RootGeometry& geometry : geometries) {
+      boxes.emplace_back(X_WorldRoot * geometry.X_RootGeometry, geometry.half_extent);
+    }
+    return boxes;
   }
-  return Eigen::Vector3d::Constant(0.05);  // as BodyWorldBox does
-}
+};
 
 const KindShape& ShapeOf(const Scene& scene, const ObjectKind& kind) {
   // Keyed by the resolved file: scenes may use different asset folders.
@@ -84,7 +88,7 @@ const KindShape& ShapeOf(const Scene& scene, const ObjectKind& kind) {
   for (size_t l = 0; l < model.links.size(); ++l) {
     for (const CollisionSpec& collision : model.links[l].collisions) {
       RootGeometry geometry{X_RootLink[l] * collision.X_LinkGeometry,
-                            HalfExtent(collision.geometry)};
+                            GeometryHalfExtent(collision.geometry)};
       const Eigen::Vector3d extent =
           geometry.X_RootGeometry.linear().cwiseAbs() * geometry.half_extent;
       shape->min_Root = shape->min_Root.cwiseMin(geometry.X_RootGeometry.translation() - extent);
@@ -151,6 +155,18 @@ std::vector<WorldBox> OccupiedBoxes(const Scene& scene) {
   return boxes;
 }
 
+// The same bodies as OccupiedBoxes, each collision geometry as its own box: a turned oven or
+// fridge then blocks only where it is, not its whole world-aligned box.
+std::vector<OrientedBox> OccupiedShapes(const Scene& scene) {
+  std::vector<OrientedBox> boxes;
+  for (const SceneObject& object : scene.objects()) {
+    if (object.name == "room" || object.name == "table" || object.role == "robot") continue;
+    const std::vector<OrientedBox> pieces = BodyGeometryBoxes(scene.world(), object.body);
+    boxes.insert(boxes.end(), pieces.begin(), pieces.end());
+  }
+  return boxes;
+}
+
 // A name not yet used in the scene: "mug_red", then "mug_red_2", ...
 std::string UniqueName(const Scene& scene, const std::string& base) {
   const auto taken = [&](const std::string& name) {
@@ -187,6 +203,35 @@ bool SpotIsFree(const WorldBox& box, const std::vector<WorldBox>& blocked) {
     if (BoxesOverlap(box, other, kGapM)) return false;
   }
   return true;
+}
+
+// The oriented version of SpotIsFree: `bounds` inside `area` and off the robot base, each of
+// `shape` (the object's geometry boxes) kGapM clear of `objects` and `keep_free_gap` clear of
+// `keep_free`.
+bool ShapeSpotIsFree(const WorldBox& bounds, const std::vector<OrientedBox>& shape,
+                     const std::vector<OrientedBox>& objects,
+                     const std::vector<OrientedBox>& keep_free, const WorldBox& area,
+                     double keep_free_gap = kConstraintKeepFreeGapM) {
+  if (bounds.min_W.x() < area.min_W.x() || bounds.max_W.x() > area.max_W.x() ||
+      bounds.min_W.y() < area.min_W.y() || bounds.max_W.y() > area.max_W.y()) {
+    return false;
+  }
+  const Eigen::Vector2d base = PandaBasePoseInWorld().translation().head<2>();
+  const Eigen::Vector2d nearest =
+      base.cwiseMax(bounds.min_W.head<2>()).cwiseMin(bounds.max_W.head<2>());
+  if ((nearest - base).norm() < kRobotBaseKeepOutM) return false;
+  const auto clear_of = [&](const std::vector<OrientedBox>& boxes, double gap) {
+    for (const OrientedBox& other : boxes) {
+      // Cheap rejection first: Overlaps grows a turned box along its own axes, which reaches
+      // up to sqrt(3) * gap further along the world's.
+      if (!BoxesOverlap(bounds, other.Bounds(), 1.75 * gap)) continue;
+      for (const OrientedBox& piece : shape) {
+        if (piece.Overlaps(other, gap)) return false;
+      }
+    }
+    return true;
+  };
+  return clear_of(objects, kGapM) && clear_of(keep_free, keep_free_gap);
 }
 
 BodyOptions FloatingOptions(const Eigen::Isometry3d& X_WorldRoot) {
@@ -258,11 +303,11 @@ const std::vector<ObjectKind>& DistractorKinds() {
 const std::vector<ObjectKind>& ConstraintKinds() {
   // Heavy (5-9 kg), wide-based, 0.12-0.39 m tall; the local x axis is their thin side, the one
   // the approach crosses. The tall ones are only chosen where the approach runs too high above
-  // the table for the low ones to reach it.
+  // the table for the low ones to reach it; the narrow carton stack fits between objects.
   static const std::vector<ObjectKind> kinds = {
       Kind("notebooks", true, 0.16), Kind("drawer_cabinet", true, 0.2),
       Kind("box_wall", true, 0.235), Kind("box_wall_tall", true, 0.235),
-      Kind("shelf", true, 0.2),
+      Kind("shelf", true, 0.2),      Kind("carton_stack", true, 0.14),
   };
   return kinds;
 }
@@ -276,8 +321,19 @@ WorldBox TableArea() {
   return box;
 }
 
+WorldBox ConstraintArea() {
+  // The table top (x [-0.6, 0.8], y [-0.6, 0.6]) less 4 cm at the edges, in front of the
+  // robot: constraint objects stand where the arm's paths run, which may be beyond the area
+  // of the small objects.
+  WorldBox box;
+  box.min_W = Eigen::Vector3d(-0.1, -0.56, kTableTopHeightM);
+  box.max_W = Eigen::Vector3d(0.76, 0.56, kTableTopHeightM);
+  return box;
+}
+
 void AddDistractors(Scene& scene, std::mt19937_64& rng, bool unseen, int count,
-                    const std::vector<WorldBox>& keep_free, TaskEpisode* episode) {
+                    const std::vector<OrientedBox>& keep_free, TaskEpisode* episode,
+                    DistractorFit fit) {
   GOS_CHECK(episode != nullptr);
   std::vector<const ObjectKind*> pool;
   for (const ObjectKind& kind : DistractorKinds()) {
@@ -285,31 +341,149 @@ void AddDistractors(Scene& scene, std::mt19937_64& rng, bool unseen, int count,
   }
   GOS_CHECK(!pool.empty());
   std::vector<WorldBox> blocked = OccupiedBoxes(scene);
-  blocked.insert(blocked.end(), keep_free.begin(), keep_free.end());
-  const WorldBox area = TableArea();
+  for (const OrientedBox& box : keep_free) blocked.push_back(box.Bounds());
+  std::vector<OrientedBox> shapes = OccupiedShapes(scene);
+  // The fuller challenging tables use the constraint objects' (larger) area as well.
+  const WorldBox area = fit == DistractorFit::kShapes ? ConstraintArea() : TableArea();
   std::uniform_real_distribution<double> x(area.min_W.x(), area.max_W.x());
   std::uniform_real_distribution<double> y(area.min_W.y(), area.max_W.y());
   std::uniform_real_distribution<double> yaw(-kPi, kPi);
+  const int tries = fit == DistractorFit::kShapes ? 5 * kDistractorTries : kDistractorTries;
   // Distinct kinds first (a shuffled pool), repeating only when asked for more than the pool.
   std::shuffle(pool.begin(), pool.end(), rng);
   for (int i = 0; i < count; ++i) {
     const ObjectKind& kind = *pool[i % pool.size()];
     const KindShape& shape = ShapeOf(scene, kind);
-    for (int attempt = 0; attempt < kDistractorTries; ++attempt) {
+    for (int attempt = 0; attempt < tries; ++attempt) {
       const Eigen::Isometry3d X_WorldRoot = PoseOnTable(x(rng), y(rng), yaw(rng));
       const WorldBox box = PredictWorldBox(shape, X_WorldRoot);
-      if (!SpotIsFree(box, blocked)) continue;
+      const std::vector<OrientedBox> pieces = shape.Boxes(X_WorldRoot);
+      const bool free = fit == DistractorFit::kShapes
+                            ? ShapeSpotIsFree(box, pieces, shapes, keep_free, area, kGapM)
+                            : SpotIsFree(box, blocked);
+      if (!free) continue;
       const BodyId body = scene.AddObject(UniqueName(scene, kind.name), kind.urdf, "distractor",
                                           FloatingOptions(X_WorldRoot));
       episode->distractor_bodies.push_back(body);
       blocked.push_back(box);
+      shapes.insert(shapes.end(), pieces.begin(), pieces.end());
       break;
     }
-    // No free spot after kDistractorTries: the scene gets fewer distractors.
+    // No free spot after `tries`: the scene gets fewer distractors.
   }
 }
 
 namespace {
+
+// The Panda hand around the TCP (fingers and palm, a little of the wrist), TCP frame: z
+// along the approach (the fingertips at 0), y across the fingers (the hand is 0.2 m wide).
+OrientedBox HandBox(const Eigen::Isometry3d& X_WorldTcp) {
+  return OrientedBox::InFrame(X_WorldTcp, Eigen::Vector3d(-0.045, -0.115, -0.17),
+                              Eigen::Vector3d(0.045, 0.115, 0.015));
+}
+
+// The hand along the expert's path, every <= 3 cm and 0.1 rad.
+std::vector<OrientedBox> HandBoxesAlong(const std::vector<Eigen::Isometry3d>& path) {
+  std::vector<OrientedBox> boxes;
+  for (size_t i = 0; i < path.size(); ++i) {
+    if (i == 0) {
+      boxes.push_back(HandBox(path[0]));
+      continue;
+    }
+    const Eigen::Isometry3d& from = path[i - 1];
+    const Eigen::Isometry3d& to = path[i];
+    const Eigen::Quaterniond q_from(from.linear()), q_to(to.linear());
+    const double distance = (to.translation() - from.translation()).norm();
+    const int samples =
+        1 + static_cast<int>(std::max(distance / 0.03, q_from.angularDistance(q_to) / 0.1));
+    for (int k = 1; k <= samples; ++k) {
+      const double t = static_cast<double>(k) / samples;
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = from.translation() + t * (to.translation() - from.translation());
+      X.linear() = q_from.slerp(t, q_to).toRotationMatrix();
+      boxes.push_back(HandBox(X));
+    }
+  }
+  return boxes;
+}
+
+// Points on the arm's links (origins of links 3 to the hand and the middle of each link
+// between them) along the expert's path, tracked by IK as MotionExecutor tracks it; samples
+// strictly inside the segment skip_a_W -> skip_b_W are left out (the approach a blocking
+// object stands on: the expert detours there). Stops where the IK fails.
+std::vector<Eigen::Vector3d> ArmPointsAlong(const PandaRobot& panda,
+                                            const std::vector<Eigen::Isometry3d>& path,
+                                            const Eigen::Vector3d& skip_a_W,
+                                            const Eigen::Vector3d& skip_b_W) {
+  static const char* const kLinks[] = {"panda_link3", "panda_link4", "panda_link5",
+                                       "panda_link6", "panda_link7", "panda_hand"};
+  const SerialChain& arm = panda.arm();
+  const RobotModel& model = panda.model();
+  std::vector<int> links;
+  for (const char* name : kLinks) {
+    const int link = model.FindLink(name);
+    if (link >= 0) links.push_back(link);  // a user's Panda URDF may name them otherwise
+  }
+  const KinematicTree tree(model);
+  const Eigen::Isometry3d X_WorldBase = panda.X_WorldBase();
+  const Eigen::Isometry3d X_BaseWorld = X_WorldBase.inverse();
+  const Eigen::Vector3d skip = skip_b_W - skip_a_W;
+  const auto skipped = [&](const Eigen::Vector3d& p_W) {
+    if (skip.squaredNorm() < 1e-6) return false;
+    const double t = (p_W - skip_a_W).dot(skip) / skip.squaredNorm();
+    return t > 0.001 && t < 0.999 && (skip_a_W + t * skip - p_W).norm() < 0.02;
+  };
+  Eigen::VectorXd q_full = Eigen::VectorXd::Zero(model.num_positions());
+  std::vector<Eigen::Isometry3d> X_BaseLink;
+  std::vector<Eigen::Vector3d> points;
+  const auto add = [&](const Eigen::VectorXd& q) {
+    for (int i = 0; i < arm.num_joints(); ++i) q_full[arm.position_indices()[i]] = q[i];
+    tree.CalcLinkPoses(q_full, &X_BaseLink);
+    for (size_t i = 0; i < links.size(); ++i) {
+      const Eigen::Vector3d p_W = X_WorldBase * X_BaseLink[links[i]].translation();
+      if (i > 0) points.push_back(0.5 * (p_W + points.back()));
+      points.push_back(p_W);
+    }
+  };
+  Eigen::VectorXd q = panda.arm_positions();
+  IkOptions tracking;
+  tracking.max_restarts = 0;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const IkResult goal = arm.SolveIk(X_BaseWorld * path[i], q);
+    if (!goal.success) break;
+    const Eigen::Quaterniond r_from(path[i - 1].linear()), r_to(path[i].linear());
+    const double distance = (path[i].translation() - path[i - 1].translation()).norm();
+    const int samples =
+        1 + static_cast<int>(std::max(distance / 0.04, r_from.angularDistance(r_to) / 0.15));
+    for (int k = 1; k <= samples; ++k) {
+      const double t = static_cast<double>(k) / samples;
+      Eigen::Isometry3d X_WorldTcp = Eigen::Isometry3d::Identity();
+      X_WorldTcp.translation() =
+          path[i - 1].translation() + t * (path[i].translation() - path[i - 1].translation());
+      X_WorldTcp.linear() = r_from.slerp(t, r_to).toRotationMatrix();
+      const IkResult ik = arm.SolveIk(X_BaseWorld * X_WorldTcp, q, tracking);
+      q = ik.success ? ik.q : goal.q;
+      if (!skipped(X_WorldTcp.translation())) add(q);
+    }
+    q = goal.q;
+  }
+  return points;
+}
+
+// True when no geometry box of `shape` comes within `clearance` of a point.
+bool ClearOfPoints(const WorldBox& bounds, const std::vector<OrientedBox>& shape,
+                   const std::vector<Eigen::Vector3d>& points, double clearance) {
+  const WorldBox near = Grown(bounds, clearance);
+  for (const Eigen::Vector3d& p_W : points) {
+    if (!near.Contains(p_W)) continue;
+    for (const OrientedBox& piece : shape) {
+      OrientedBox grown = piece;
+      grown.half_extent += Eigen::Vector3d::Constant(clearance);
+      if (grown.Contains(p_W)) return false;
+    }
+  }
+  return true;
+}
 
 // One way to put a constraint object in the path.
 struct Placement {
@@ -322,12 +496,20 @@ struct Placement {
 class BlockingSearch {
  public:
   BlockingSearch(const Scene& scene, const ApproachGeometry& approach)
-      : scene_(scene), a_W_(approach.start_W), b_W_(approach.goal_W) {
+      : scene_(scene),
+        a_W_(approach.start_W),
+        b_W_(approach.goal_W),
+        keep_free_(approach.keep_free) {
     const Eigen::Vector2d d_xy = (b_W_ - a_W_).head<2>();
     has_direction_ = d_xy.norm() > 0.05;
     path_yaw_ = has_direction_ ? std::atan2(d_xy.y(), d_xy.x()) : 0.0;
-    blocked_ = OccupiedBoxes(scene);
-    blocked_.insert(blocked_.end(), approach.keep_free.begin(), approach.keep_free.end());
+    blocked_ = OccupiedShapes(scene);
+    // The hand where the expert stops (grasps, pushes): a detour cannot move it off there. On
+    // the way between, InsertDetours takes the TCP round; the arm's links stay clear.
+    for (const Eigen::Isometry3d& X_WorldTcp : approach.expert_path) {
+      blocked_.push_back(HandBox(X_WorldTcp));
+    }
+    arm_points_ = ArmPointsAlong(scene.panda(), approach.expert_path, a_W_, b_W_);
   }
 
   // Seeded candidates: centres on the path's projection at t in [t_min, t_max], the object's
@@ -345,11 +527,17 @@ class BlockingSearch {
       const double lateral = (unit(rng) - 0.5) * 0.04;
       const Eigen::Vector2d centre = (a_W_ + t * (b_W_ - a_W_)).head<2>() + lateral * side;
       const Eigen::Isometry3d X_WorldRoot = PoseOnTable(centre.x(), centre.y(), yaw);
+      const double path_height = a_W_.z() + t * (b_W_.z() - a_W_.z()) - kTableTopHeightM;
       std::vector<std::pair<double, Placement>> fits;
       for (const ObjectKind& kind : ConstraintKinds()) {
         const KindShape& shape = ShapeOf(scene_, kind);
+        // Much taller than the path is not needed to block it, and leaves a carried object
+        // (the fridge's cup hangs below the TCP) no way over it.
+        if (shape.height_m() > path_height + kMaxHeightAbovePathM) continue;
         const WorldBox box = PredictWorldBox(shape, X_WorldRoot);
-        if (!SpotIsFree(box, blocked_)) continue;
+        const std::vector<OrientedBox> pieces = shape.Boxes(X_WorldRoot);
+        if (!ShapeSpotIsFree(box, pieces, blocked_, keep_free_, ConstraintArea())) continue;
+        if (!ClearOfPoints(box, pieces, arm_points_, kArmClearanceM)) continue;
         if (!box.IntersectsSegment(a_W_, b_W_) ||
             !SegmentHitsShape(shape, X_WorldRoot, a_W_, b_W_)) {
           continue;
@@ -378,7 +566,9 @@ class BlockingSearch {
   }
 
   void Accept(const Placement& placement) {
-    blocked_.push_back(placement.box);
+    const std::vector<OrientedBox> shape =
+        ShapeOf(scene_, *placement.kind).Boxes(placement.X_WorldRoot);
+    blocked_.insert(blocked_.end(), shape.begin(), shape.end());
     obstacles_.push_back(Grown(placement.box, kObstacleMarginM));
     used_.push_back(placement.kind->name);
   }
@@ -388,21 +578,144 @@ class BlockingSearch {
   Eigen::Vector3d a_W_, b_W_;
   bool has_direction_ = false;
   double path_yaw_ = 0;
-  std::vector<WorldBox> blocked_;
-  std::vector<WorldBox> obstacles_;  // placed objects, grown as the expert grows them
+  std::vector<OrientedBox> keep_free_;
+  std::vector<OrientedBox> blocked_;  // objects' geometry and the hand at the expert's keyframes
+  std::vector<Eigen::Vector3d> arm_points_;  // the arm's links along the expert's path
+  std::vector<WorldBox> obstacles_;          // placed objects, grown as the expert grows them
   std::vector<std::string> used_;
 };
 
 }  // namespace
 
-void AddConstraintObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
-                          int count, TaskEpisode* episode) {
+namespace {
+
+// Distance in the table plane from the box to the segment a_W -> b_W (0 when they overlap).
+double GroundDistance(const WorldBox& box, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) {
+  double best = 1e9;
+  constexpr int kSamples = 24;
+  for (int i = 0; i <= kSamples; ++i) {
+    const Eigen::Vector2d p = (a_W + (b_W - a_W) * i / kSamples).head<2>();
+    const Eigen::Vector2d nearest = p.cwiseMax(box.min_W.head<2>()).cwiseMin(box.max_W.head<2>());
+    best = std::min(best, (p - nearest).norm());
+  }
+  return best;
+}
+
+// Where the straight approach cannot be blocked (it runs above the task's working space the
+// whole way: the oven's and the grill's), a constraint object flanks the working space: a
+// free spot (off the keep-free boxes) as near the approach's ground track as they allow. Its
+// box grown as the expert grows obstacles keeps off the approach and the expert's path, so
+// the expert needs no detour; a path that strays from the working space knocks it.
+class FlankSearch {
+ public:
+  FlankSearch(const Scene& scene, const ApproachGeometry& approach)
+      : scene_(scene),
+        a_W_(approach.start_W),
+        b_W_(approach.goal_W),
+        keep_free_(approach.keep_free),
+        blocked_(OccupiedShapes(scene)) {
+    const Eigen::Vector2d d_xy = (b_W_ - a_W_).head<2>();
+    path_yaw_ = d_xy.norm() > 0.05 ? std::atan2(d_xy.y(), d_xy.x()) : 0.0;
+    for (const Eigen::Isometry3d& X_WorldTcp : approach.expert_path) {
+      path_W_.push_back(X_WorldTcp.translation());
+    }
+    // All of the hand's and the arm's way: the expert takes no detour round a flanking object.
+    const std::vector<OrientedBox> hand = HandBoxesAlong(approach.expert_path);
+    blocked_.insert(blocked_.end(), hand.begin(), hand.end());
+    arm_points_ = ArmPointsAlong(scene.panda(), approach.expert_path, Eigen::Vector3d::Zero(),
+                                 Eigen::Vector3d::Zero());
+  }
+
+  // Seeded spots on ConstraintArea(), the kinds low enough for the arm to pass over; of the
+  // free ones, one of those within 3 cm of the nearest to the ground track (a kind already
+  // used counts 10 cm further).
+  std::vector<Placement> Candidates(std::mt19937_64& rng, int tries) const {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    // Anywhere on the area: the nearest free spot wins, however far the free table is.
+    const Eigen::Vector2d lo = ConstraintArea().min_W.head<2>();
+    const Eigen::Vector2d hi = ConstraintArea().max_W.head<2>();
+    std::vector<std::pair<double, Placement>> fits;
+    for (int attempt = 0; attempt < tries; ++attempt) {
+      const double x = lo.x() + (hi.x() - lo.x()) * unit(rng);
+      const double y = lo.y() + (hi.y() - lo.y()) * unit(rng);
+      // Half the spots square to the approach (the task objects face along it, so the free
+      // strips beside them run along it), half at any yaw.
+      const double square = path_yaw_ + 0.5 * kPi * std::floor(4 * unit(rng));
+      const double yaw = unit(rng) < 0.5 ? square : (unit(rng) - 0.5) * 2 * kPi;
+      const Eigen::Isometry3d X_WorldRoot = PoseOnTable(x, y, yaw);
+      for (const ObjectKind& kind : ConstraintKinds()) {
+        const KindShape& shape = ShapeOf(scene_, kind);
+        if (shape.height_m() > kMaxFlankHeightM) continue;
+        const WorldBox box = PredictWorldBox(shape, X_WorldRoot);
+        const std::vector<OrientedBox> pieces = shape.Boxes(X_WorldRoot);
+        if (!ShapeSpotIsFree(box, pieces, blocked_, keep_free_, ConstraintArea())) continue;
+        if (!ClearOfPoints(box, pieces, arm_points_, kArmClearanceM)) continue;
+        // The expert's obstacle box (world-aligned, grown as it grows them) off its path.
+        const WorldBox grown = Grown(box, kObstacleMarginM + 0.01);
+        bool clear = !grown.IntersectsSegment(a_W_, b_W_);
+        for (size_t i = 1; clear && i < path_W_.size(); ++i) {
+          clear = !grown.IntersectsSegment(path_W_[i - 1], path_W_[i]);
+        }
+        if (!clear) continue;
+        const bool repeat = std::find(used_.begin(), used_.end(), kind.name) != used_.end();
+        fits.emplace_back(GroundDistance(box, a_W_, b_W_) + (repeat ? 0.1 : 0.0),
+                          Placement{&kind, X_WorldRoot, box});
+      }
+    }
+    if (fits.empty()) return {};
+    std::stable_sort(fits.begin(), fits.end(),
+                     [](const auto& l, const auto& r) { return l.first < r.first; });
+    size_t choices = 1;
+    while (choices < fits.size() && fits[choices].first < fits[0].first + 0.03) ++choices;
+    return {fits[std::uniform_int_distribution<size_t>(0, choices - 1)(rng)].second};
+  }
+
+  void Accept(const Placement& placement) {
+    const std::vector<OrientedBox> shape =
+        ShapeOf(scene_, *placement.kind).Boxes(placement.X_WorldRoot);
+    blocked_.insert(blocked_.end(), shape.begin(), shape.end());
+    used_.push_back(placement.kind->name);
+  }
+
+ private:
+  // Flanking objects stay below the arm's paths above the working space (the oven's and the
+  // grill's approach and pulls run >= 0.3 m above the table).
+  static constexpr double kMaxFlankHeightM = 0.31;
+  const Scene& scene_;
+  Eigen::Vector3d a_W_, b_W_;
+  double path_yaw_ = 0;
+  std::vector<Eigen::Vector3d> path_W_;
+  std::vector<OrientedBox> keep_free_;
+  std::vector<OrientedBox> blocked_;  // objects' geometry and the hand along the expert's path
+  std::vector<Eigen::Vector3d> arm_points_;  // the arm's links along the expert's path
+  std::vector<std::string> used_;
+};
+
+}  // namespace
+
+namespace {
+
+void AddPlaced(Scene& scene, const std::vector<Placement>& placements, bool blocking,
+               TaskEpisode* episode) {
+  for (const Placement& placement : placements) {
+    const BodyId body =
+        scene.AddObject(UniqueName(scene, placement.kind->name), placement.kind->urdf, "constraint",
+                        FloatingOptions(placement.X_WorldRoot));
+    episode->constraint_bodies.push_back(body);
+    episode->constraint_blocks_approach.push_back(blocking);
+  }
+}
+
+}  // namespace
+
+int AddBlockingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
+                       int count, TaskEpisode* episode) {
   GOS_CHECK(episode != nullptr);
   BlockingSearch search(scene, approach);
   std::vector<Placement> chosen;
   while (static_cast<int>(chosen.size()) < count) {
     const std::vector<Placement> candidates = search.Candidates(rng, kConstraintTries);
-    if (candidates.empty()) break;  // nothing fits: the scene gets fewer constraint objects
+    if (candidates.empty()) break;  // no (more) room on the path
     // When more are to come, take the first candidate that leaves room for the next one
     // (the path is short: one object placed carelessly can take all of it).
     size_t pick = 0;
@@ -420,12 +733,29 @@ void AddConstraintObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeom
     search.Accept(candidates[pick]);
     chosen.push_back(candidates[pick]);
   }
-  for (const Placement& placement : chosen) {
-    const BodyId body =
-        scene.AddObject(UniqueName(scene, placement.kind->name), placement.kind->urdf, "constraint",
-                        FloatingOptions(placement.X_WorldRoot));
-    episode->constraint_bodies.push_back(body);
+  AddPlaced(scene, chosen, /*blocking=*/true, episode);
+  return static_cast<int>(chosen.size());
+}
+
+int AddFlankingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
+                       int count, TaskEpisode* episode) {
+  GOS_CHECK(episode != nullptr);
+  FlankSearch search(scene, approach);
+  std::vector<Placement> chosen;
+  while (static_cast<int>(chosen.size()) < count) {
+    const std::vector<Placement> candidates = search.Candidates(rng, kFlankTries);
+    if (candidates.empty()) break;  // the table is full: the scene gets fewer
+    search.Accept(candidates.front());
+    chosen.push_back(candidates.front());
   }
+  AddPlaced(scene, chosen, /*blocking=*/false, episode);
+  return static_cast<int>(chosen.size());
+}
+
+void AddConstraintObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
+                          int count, TaskEpisode* episode) {
+  const int blocking = AddBlockingObjects(scene, rng, approach, count, episode);
+  AddFlankingObjects(scene, rng, approach, count - blocking, episode);
 }
 
 SuccessCheck CheckConstraintsUndisturbed(const Scene& scene, const TaskEpisode& episode) {

@@ -26,14 +26,37 @@ const std::vector<ObjectKind>& ConstraintKinds();
 // The table area where objects may be placed (world, z = table top).
 WorldBox TableArea();
 
+// Where constraint objects may stand: most of the table top in front of the robot.
+WorldBox ConstraintArea();
+
+// How distractors are fitted around what is already there. kWorldBoxes tests world-aligned
+// boxes around everything (what the canonical datasets were drawn with: changing it would
+// redraw every canonical scene); kShapes tests each collision box as it is turned, which
+// leaves room beside turned objects (the challenging variants, whose tables are fuller).
+enum class DistractorFit { kWorldBoxes, kShapes };
+
 // Adds `count` distractors from the seen or unseen set on free table spots, avoiding
 // `keep_free` and everything already placed; records them in episode->distractor_bodies.
 void AddDistractors(Scene& scene, std::mt19937_64& rng, bool unseen, int count,
-                    const std::vector<WorldBox>& keep_free, TaskEpisode* episode);
+                    const std::vector<OrientedBox>& keep_free, TaskEpisode* episode,
+                    DistractorFit fit = DistractorFit::kWorldBoxes);
 
-// Adds `count` constraint objects so that the straight segment approach.start_W ->
-// approach.goal_W passes through each, outside approach.keep_free; records them in
-// episode->constraint_bodies.
+// Constraint objects stand in ConstraintArea(), each collision geometry clear of every
+// object's geometry, 2.5 cm clear of approach.keep_free and of the hand where the expert's path
+// (approach.expert_path) stops, 0.1 m clear of the arm's links along it. They are recorded in
+// episode->constraint_bodies and episode->constraint_blocks_approach.
+//
+// Up to `count` on the straight segment approach.start_W -> approach.goal_W: it passes
+// through each, and the expert has a detour over or around them. Returns how many fitted.
+int AddBlockingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
+                       int count, TaskEpisode* episode);
+// Up to `count` flanking the working space instead, for where the segment has no such spot
+// (it runs above the working space: the oven's and the grill's approaches): the free spots
+// nearest its ground track whose obstacle box (grown by kObstacleMarginM) keeps off the
+// segment and the expert's path, so the expert needs no detour. Returns how many fitted.
+int AddFlankingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
+                       int count, TaskEpisode* episode);
+// Blocking objects first, flanking ones for the rest.
 void AddConstraintObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
                           int count, TaskEpisode* episode);
 

@@ -28,12 +28,20 @@ int main(int argc, char** argv) {
     }
     for (const std::string& task : tasks) {
       int successes = 0;
-      int with_constraints = 0;  // scenes that got at least one constraint object
+      int with_constraints = 0;        // scenes that got at least one constraint object
+      int blocking = 0, flanking = 0;  // constraint objects on the approach, beside it
+      int with_blocking = 0;           // scenes with at least one on the approach
       std::map<std::string, int> failures;
       const auto start = std::chrono::steady_clock::now();
       for (int i = 0; i < seeds; ++i) {
         gos::TaskScene scene = gos::MakeTaskScene(task, variant, first + i);
         with_constraints += scene.episode.constraint_bodies.empty() ? 0 : 1;
+        bool any_blocking = false;
+        for (const bool blocks : scene.episode.constraint_blocks_approach) {
+          ++(blocks ? blocking : flanking);
+          any_blocking |= blocks;
+        }
+        with_blocking += any_blocking ? 1 : 0;
         const gos::ExpertRun run = gos::RunExpert(scene);
         if (run.check.success) {
           ++successes;
@@ -47,9 +55,9 @@ int main(int argc, char** argv) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::printf(
           "%s %s: %d/%d successes (%.1f%%), %.2f s per episode, %d/%d scenes with constraint "
-          "objects\n",
+          "objects (%d on the approach in %d scenes, %d flanking)\n",
           task.c_str(), gos::VariantName(variant), successes, seeds, 100.0 * successes / seeds,
-          seconds / seeds, with_constraints, seeds);
+          seconds / seeds, with_constraints, seeds, blocking, with_blocking, flanking);
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "expert_sweep: %s\n", error.what());

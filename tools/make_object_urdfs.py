@@ -368,6 +368,25 @@ def box_wall(rows=2):
     return r
 
 
+def carton_stack():
+    # Narrow: it fits on a path between objects where the walls and shelves are too wide.
+    r = Robot("carton_stack", "A stack of 3 cartons, one wide (16 x 22 x 36 cm, 6 kg); each "
+              "carton its own link.")
+    c = r.material("cardboard")
+    t = r.material("tape")
+    sx, sy, sz = 0.16, 0.22, 0.12
+    for row in range(3):
+        link = "carton_%d" % row
+        centre = (0.003 * (row % 2), 0.0, row * sz + sz / 2)
+        r.link(link, 2.0, centre, box_inertia(2.0, sx, sy, sz)) \
+            .both(box((sx, sy - 0.002, sz - 0.001)), c, centre) \
+            .visual(box((sx + 0.002, 0.05, 0.003)), t,
+                    (centre[0], centre[1], centre[2] + sz / 2 - 0.0005))
+        if row > 0:
+            r.fixed("carton_0", link, (0, 0, 0))
+    return r
+
+
 def shelf():
     r = Robot("shelf", "A low bookshelf (18 x 40 x 30 cm, 7 kg) with a back panel, a middle "
               "board and two books, each book its own link.")
@@ -401,7 +420,7 @@ def main():
               apple("red"), apple("green"), book("purple"),
               bottle("green"), bottle("blue"), bowl("yellow"), block_stack(), pear("yellow"),
               jar("teal"), milk_carton("white"),
-              notebooks(), drawer_cabinet(), box_wall(), box_wall(3), shelf()]
+              notebooks(), drawer_cabinet(), box_wall(), box_wall(3), shelf(), carton_stack()]
     for robot in robots:
         with open(os.path.join(out, robot.name + ".urdf"), "w") as file:
             file.write(robot.text())

@@ -125,11 +125,6 @@ std::vector<KeyframeAction> StrokeKeyframes(const GrillKinematics& kinematics, d
   return plan;
 }
 
-void GrowBox(WorldBox* box, const Eigen::Vector3d& p_W) {
-  box->min_W = box->min_W.cwiseMin(p_W);
-  box->max_W = box->max_W.cwiseMax(p_W);
-}
-
 }  // namespace
 
 Eigen::Isometry3d GrillKinematics::X_WorldHandle(double lid_angle) const {
@@ -243,19 +238,13 @@ LidPlan PlanLidMotion(const Scene& scene, BodyId grill, const std::vector<LidStr
   return result;
 }
 
-std::vector<WorldBox> KeepFreeBoxes(const GrillKinematics& kinematics,
-                                    const std::vector<KeyframeAction>& plan) {
-  std::vector<WorldBox> boxes;
+std::vector<OrientedBox> KeepFreeBoxes(const GrillKinematics& kinematics,
+                                       const std::vector<KeyframeAction>& plan) {
+  std::vector<OrientedBox> boxes;
   // The grill with the shelf and everything the lid sweeps up to its upper limit (it reaches
-  // ~0.1 m behind the hinge and ~0.42 m above the rim), as a world box of the grill-frame box.
-  WorldBox grill{Eigen::Vector3d::Constant(1e9), Eigen::Vector3d::Constant(-1e9)};
-  const Eigen::Vector3d lo(-0.28, -0.22, 0.0), hi(0.24, 0.36, 0.70);
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
-                            (corner & 4) ? hi.z() : lo.z());
-    GrowBox(&grill, kinematics.X_WorldGrill * p);
-  }
-  boxes.push_back(grill);
+  // ~0.1 m behind the hinge and ~0.42 m above the rim), a box in the grill frame.
+  boxes.push_back(OrientedBox::InFrame(kinematics.X_WorldGrill, Eigen::Vector3d(-0.28, -0.22, 0.0),
+                                       Eigen::Vector3d(0.24, 0.36, 0.70)));
   // The hand around every keyframe: the TCP and the hand behind it, with room for the palm.
   for (const KeyframeAction& action : plan) {
     const Eigen::Vector3d p_tcp = action.X_WorldTcp.translation();

@@ -77,7 +77,7 @@ LidPlan PlanLidMotion(const Scene& scene, BodyId grill, const std::vector<LidStr
 
 // Regions that must stay free of constraint objects: the grill with its lid's sweep, and the
 // space the hand needs around every keyframe of `plan`.
-std::vector<WorldBox> KeepFreeBoxes(const GrillKinematics& kinematics,
-                                    const std::vector<KeyframeAction>& plan);
+std::vector<OrientedBox> KeepFreeBoxes(const GrillKinematics& kinematics,
+                                       const std::vector<KeyframeAction>& plan);
 
 }  // namespace gos::grill

@@ -83,20 +83,9 @@ Eigen::Isometry3d FixedJointOffset(const PhysicsWorld& world, BodyId body,
   return spec.X_ParentJoint;
 }
 
-WorldBox OvenBoxInWorld(const Eigen::Isometry3d& X_WorldOven, const Eigen::Vector3d& min_O,
-                        const Eigen::Vector3d& max_O) {
-  WorldBox box;
-  box.min_W = Eigen::Vector3d::Constant(1e9);
-  box.max_W = Eigen::Vector3d::Constant(-1e9);
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p_O((corner & 1) ? max_O.x() : min_O.x(),
-                              (corner & 2) ? max_O.y() : min_O.y(),
-                              (corner & 4) ? max_O.z() : min_O.z());
-    const Eigen::Vector3d p_W = X_WorldOven * p_O;
-    box.min_W = box.min_W.cwiseMin(p_W);
-    box.max_W = box.max_W.cwiseMax(p_W);
-  }
-  return box;
+OrientedBox OvenBox(const Eigen::Isometry3d& X_WorldOven, const Eigen::Vector3d& min_O,
+                    const Eigen::Vector3d& max_O) {
+  return OrientedBox::InFrame(X_WorldOven, min_O, max_O);
 }
 
 namespace {

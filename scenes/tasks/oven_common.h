@@ -54,9 +54,9 @@ Eigen::Isometry3d JointFrameInWorld(const PhysicsWorld& world, BodyId body,
 Eigen::Isometry3d FixedJointOffset(const PhysicsWorld& world, BodyId body,
                                    const std::string& joint);
 
-// World-axis-aligned box around a box given in the oven frame.
-WorldBox OvenBoxInWorld(const Eigen::Isometry3d& X_WorldOven, const Eigen::Vector3d& min_O,
-                        const Eigen::Vector3d& max_O);
+// A box given in the oven frame, in the world (it turns with the oven).
+OrientedBox OvenBox(const Eigen::Isometry3d& X_WorldOven, const Eigen::Vector3d& min_O,
+                    const Eigen::Vector3d& max_O);
 
 // How well the arm can follow the TCP from where it is through `path_W` (world poses, each the
 // goal of a straight-line move), emulating MotionExecutor: the smallest distance to a joint

@@ -1,4 +1,5 @@
 // get_ice_from_fridge: the fridge and cup assets, the success check and the scripted expert.
+#include <algorithm>
 #include <set>
 #include <string>
 
@@ -131,27 +132,38 @@ TEST(FridgeTaskTest, ExpertSucceedsCanonical) {
   }
 }
 
-TEST(FridgeTaskTest, ExpertSucceedsChallengingAroundConstraintObjects) {
+TEST(FridgeTaskTest, NaiveCarryKnocksTheConstraintObjectTheExpertGoesOverIt) {
   // The first two seeds whose scene has a constraint object on the carry.
   int runs = 0;
   for (uint64_t seed = 0; seed < 20 && runs < 2; ++seed) {
-    TaskScene task_scene = MakeTaskScene(kTask, Variant::kChallenging, seed);
-    if (task_scene.episode.constraint_bodies.empty()) continue;
+    SCOPED_TRACE(seed);
+    TaskScene naive = MakeTaskScene(kTask, Variant::kChallenging, seed);
+    const auto& blocks = naive.episode.constraint_blocks_approach;
+    const auto blocking = std::find(blocks.begin(), blocks.end(), true);
+    if (blocking == blocks.end()) continue;
     ++runs;
-    // The naive carry runs into an object; the expert's plan does not.
-    const ApproachGeometry approach =
-        task_scene.task->Approach(*task_scene.scene, task_scene.episode);
-    const std::vector<WorldBox> boxes = ConstraintObstacles(task_scene, 0.0);
-    bool naive_hits = false;
-    for (const WorldBox& box : boxes) {
-      naive_hits |= box.IntersectsSegment(approach.start_W, approach.goal_W);
-    }
-    EXPECT_TRUE(naive_hits) << "seed " << seed;
-    const std::vector<KeyframeAction> plan = PlanExpertWithDetours(task_scene);
-    EXPECT_FALSE(PlanHitsObstacles(task_scene.scene->panda().X_WorldTcp(), plan, boxes))
-        << "seed " << seed;
-    const ExpertRun run = RunExpert(task_scene);
-    EXPECT_TRUE(run.check.success) << "seed " << seed << ": " << run.check.reason;
+    const BodyId blocker = naive.episode.constraint_bodies[blocking - blocks.begin()];
+    const std::string blocker_name = naive.scene->world().body_name(blocker);
+    // Its box crosses the straight carry.
+    const ApproachGeometry approach = naive.task->Approach(*naive.scene, naive.episode);
+    EXPECT_TRUE(BodyWorldBox(naive.scene->world(), blocker)
+                    .IntersectsSegment(approach.start_W, approach.goal_W));
+    // Executed without detours, the plan really runs into it (physics, not boxes).
+    const std::vector<KeyframeAction> straight =
+        naive.task->PlanExpert(*naive.scene, naive.episode, {});
+    MotionExecutor executor(&naive.scene->panda(), [&] { naive.scene->Step(); });
+    for (const KeyframeAction& action : straight) executor.Execute(action);
+    const SuccessCheck knocked = CheckEpisode(naive);
+    EXPECT_FALSE(knocked.success);
+    EXPECT_EQ(knocked.reason.rfind("knocked constraint object '" + blocker_name + "'", 0), 0u)
+        << knocked.reason;
+    // The same scene with the expert: its plan clears every object's box, and it succeeds.
+    TaskScene expert = MakeTaskScene(kTask, Variant::kChallenging, seed);
+    const std::vector<WorldBox> boxes = ConstraintObstacles(expert, 0.0);
+    EXPECT_FALSE(PlanHitsObstacles(expert.scene->panda().X_WorldTcp(),
+                                   PlanExpertWithDetours(expert), boxes));
+    const ExpertRun run = RunExpert(expert);
+    EXPECT_TRUE(run.check.success) << run.check.reason;
   }
   EXPECT_EQ(runs, 2);
 }

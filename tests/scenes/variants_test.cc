@@ -45,6 +45,16 @@ bool Overlap(const WorldBox& a, const WorldBox& b) {
   return true;
 }
 
+// True when a box of `a` comes within `gap` of a box of `b`.
+bool AnyOverlap(const std::vector<OrientedBox>& a, const std::vector<OrientedBox>& b, double gap) {
+  for (const OrientedBox& x : a) {
+    for (const OrientedBox& y : b) {
+      if (x.Overlaps(y, gap)) return true;
+    }
+  }
+  return false;
+}
+
 double TiltRad(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return std::acos(std::clamp(a.linear().col(2).dot(b.linear().col(2)), -1.0, 1.0));
 }
@@ -262,7 +272,7 @@ TEST(VariantsTest, DistractorsAvoidKeepFreeTheTaskObjectTheBaseAndEachOther) {
       EXPECT_EQ(kind->seen, !unseen) << object.name;
       const WorldBox box = BodyWorldBox(world, body);
       EXPECT_FALSE(Overlap(box, task_box)) << object.name;
-      EXPECT_FALSE(Overlap(box, test.approach.keep_free[0])) << object.name;
+      EXPECT_FALSE(Overlap(box, test.approach.keep_free[0].Bounds())) << object.name;
       EXPECT_GE(box.min_W.x(), area.min_W.x());
       EXPECT_LE(box.max_W.x(), area.max_W.x());
       EXPECT_GE(box.min_W.y(), area.min_W.y());
@@ -319,22 +329,26 @@ TEST(VariantsTest, ConstraintObjectsBlockTheStraightApproach) {
     const int count = 1 + static_cast<int>(seed % 2);
     AddChallenging(&test, rng, count, 3);
     // Two objects need a long stretch of low path (next test); on this short, steep one a
-    // single object may be all that fits.
-    ASSERT_GE(test.episode.constraint_bodies.size(), 1u);
-    ASSERT_LE(test.episode.constraint_bodies.size(), static_cast<size_t>(count));
+    // single object may be all that fits on it, and the second flanks it.
+    ASSERT_EQ(test.episode.constraint_bodies.size(), static_cast<size_t>(count));
+    ASSERT_EQ(test.episode.constraint_blocks_approach.size(), static_cast<size_t>(count));
+    ASSERT_TRUE(test.episode.constraint_blocks_approach[0]);
     const PhysicsWorld& world = test.scene->world();
-    const WorldBox task_box = BodyWorldBox(world, test.task_body);
-    for (BodyId body : test.episode.constraint_bodies) {
+    for (size_t i = 0; i < test.episode.constraint_bodies.size(); ++i) {
+      const BodyId body = test.episode.constraint_bodies[i];
       const SceneObject& object = ObjectOf(*test.scene, body);
       EXPECT_EQ(object.role, "constraint");
       ++kinds_used[object.name];
       const WorldBox box = BodyWorldBox(world, body);
-      EXPECT_TRUE(box.IntersectsSegment(test.approach.start_W, test.approach.goal_W))
+      EXPECT_EQ(box.IntersectsSegment(test.approach.start_W, test.approach.goal_W),
+                test.episode.constraint_blocks_approach[i])
           << object.name;
-      EXPECT_FALSE(Overlap(box, task_box)) << object.name;
-      EXPECT_FALSE(Overlap(box, test.approach.keep_free[0])) << object.name;
+      // The geometry (not the coarser world boxes: a flanking object may stand turned).
+      const std::vector<OrientedBox> pieces = BodyGeometryBoxes(world, body);
+      EXPECT_FALSE(AnyOverlap(pieces, BodyGeometryBoxes(world, test.task_body), 0.014))
+          << object.name;
+      EXPECT_FALSE(AnyOverlap(pieces, test.approach.keep_free, 0.024)) << object.name;
       // The expert's grown obstacle leaves the path's ends free, so a detour exists.
-      const std::vector<WorldBox> obstacles = {box};
       WorldBox grown = box;
       grown.min_W -= Eigen::Vector3d::Constant(0.06);
       grown.max_W += Eigen::Vector3d::Constant(0.06);
@@ -346,10 +360,8 @@ TEST(VariantsTest, ConstraintObjectsBlockTheStraightApproach) {
     }
     FinishAndSettle(&test);
     // Still in the way once settled, and undisturbed by settling.
-    for (BodyId body : test.episode.constraint_bodies) {
-      EXPECT_TRUE(
-          BodyWorldBox(world, body).IntersectsSegment(test.approach.start_W, test.approach.goal_W));
-    }
+    EXPECT_TRUE(BodyWorldBox(world, test.episode.constraint_bodies[0])
+                    .IntersectsSegment(test.approach.start_W, test.approach.goal_W));
     const SuccessCheck check = CheckConstraintsUndisturbed(*test.scene, test.episode);
     EXPECT_TRUE(check.success) << check.reason;
   }
@@ -365,14 +377,22 @@ TEST(VariantsTest, TwoObjectsOnALongLowPathSitAtDifferentPlaces) {
     test.approach.start_W = Eigen::Vector3d(-0.05, 0.0, 1.0);
     std::mt19937_64 rng(seed);
     AddConstraintObjects(*test.scene, rng, test.approach, 2, &test.episode);
-    ASSERT_GE(test.episode.constraint_bodies.size(), 1u);
-    if (test.episode.constraint_bodies.size() < 2) continue;
+    ASSERT_EQ(test.episode.constraint_bodies.size(), 2u);
+    const PhysicsWorld& world = test.scene->world();
+    // Apart: no geometry box of one within 1.5 cm of the other's.
+    for (const OrientedBox& a : BodyGeometryBoxes(world, test.episode.constraint_bodies[0])) {
+      for (const OrientedBox& b : BodyGeometryBoxes(world, test.episode.constraint_bodies[1])) {
+        EXPECT_FALSE(a.Overlaps(b, 0.014));
+      }
+    }
+    const auto& blocks = test.episode.constraint_blocks_approach;
+    ASSERT_TRUE(blocks[0]);
+    if (!blocks[1]) continue;  // no room left on the path: the second flanks it
     ++pairs;
-    const WorldBox first = BodyWorldBox(test.scene->world(), test.episode.constraint_bodies[0]);
-    const WorldBox second = BodyWorldBox(test.scene->world(), test.episode.constraint_bodies[1]);
-    EXPECT_FALSE(Overlap(first, second));
-    EXPECT_TRUE(first.IntersectsSegment(test.approach.start_W, test.approach.goal_W));
-    EXPECT_TRUE(second.IntersectsSegment(test.approach.start_W, test.approach.goal_W));
+    EXPECT_TRUE(BodyWorldBox(world, test.episode.constraint_bodies[0])
+                    .IntersectsSegment(test.approach.start_W, test.approach.goal_W));
+    EXPECT_TRUE(BodyWorldBox(world, test.episode.constraint_bodies[1])
+                    .IntersectsSegment(test.approach.start_W, test.approach.goal_W));
   }
   EXPECT_GE(pairs, 4);
 }
@@ -388,15 +408,49 @@ TEST(VariantsTest, HighApproachGetsATallConstraintObject) {
   EXPECT_GT(box.max_W.z() - kTableTopHeightM, 0.2);
 }
 
-TEST(VariantsTest, VerticalApproachPlacesFewerWithoutThrowing) {
-  // Straight down onto the goal: there is no table spot the path crosses outside the object.
-  TestScene test = MakeTestScene(2);
-  test.approach.start_W = test.approach.goal_W + Eigen::Vector3d(0, 0, 0.4);
-  std::mt19937_64 rng(2);
-  AddConstraintObjects(*test.scene, rng, test.approach, 2, &test.episode);
-  for (BodyId body : test.episode.constraint_bodies) {
-    EXPECT_TRUE(BodyWorldBox(test.scene->world(), body)
-                    .IntersectsSegment(test.approach.start_W, test.approach.goal_W));
+TEST(VariantsTest, WhereTheApproachCannotBeBlockedObjectsFlankIt) {
+  // Straight down onto the goal: no table spot under the path is outside the task object, so
+  // both objects flank the working space, off the hand's and the TCP's way.
+  for (uint64_t seed = 2; seed < 6; ++seed) {
+    SCOPED_TRACE(seed);
+    TestScene test = MakeTestScene(seed);
+    test.approach.start_W = test.approach.goal_W + Eigen::Vector3d(0, 0, 0.4);
+    // The expert's path: from the ready pose over the goal, down onto it (TCP pointing down).
+    Eigen::Isometry3d X_above = ReadyTcpPoseInWorld();
+    X_above.translation() = test.approach.start_W;
+    Eigen::Isometry3d X_goal = X_above;
+    X_goal.translation() = test.approach.goal_W;
+    test.approach.expert_path = {ReadyTcpPoseInWorld(), X_above, X_goal};
+    std::mt19937_64 rng(seed);
+    AddConstraintObjects(*test.scene, rng, test.approach, 2, &test.episode);
+    ASSERT_EQ(test.episode.constraint_bodies.size(), 2u);
+    const PhysicsWorld& world = test.scene->world();
+    const OrientedBox keep_free = test.approach.keep_free[0];
+    for (size_t i = 0; i < 2; ++i) {
+      EXPECT_FALSE(test.episode.constraint_blocks_approach[i]);
+      const BodyId body = test.episode.constraint_bodies[i];
+      const WorldBox box = BodyWorldBox(world, body);
+      const std::vector<OrientedBox> pieces = BodyGeometryBoxes(world, body);
+      EXPECT_FALSE(AnyOverlap(pieces, BodyGeometryBoxes(world, test.task_body), 0.014));
+      // 2.5 cm off the keep-free box (the gap constraint objects keep from the working space).
+      EXPECT_FALSE(AnyOverlap(pieces, {keep_free}, 0.024)) << ObjectOf(*test.scene, body).name;
+      // The expert's obstacle box (grown 6 cm) misses its path: it needs no detour.
+      WorldBox grown = box;
+      grown.min_W -= Eigen::Vector3d::Constant(0.06);
+      grown.max_W += Eigen::Vector3d::Constant(0.06);
+      for (size_t k = 1; k < test.approach.expert_path.size(); ++k) {
+        EXPECT_FALSE(grown.IntersectsSegment(test.approach.expert_path[k - 1].translation(),
+                                             test.approach.expert_path[k].translation()));
+      }
+      // Near the working space: within 0.45 m of the goal (table plane).
+      const Eigen::Vector2d goal = test.approach.goal_W.head<2>();
+      const Eigen::Vector2d nearest =
+          goal.cwiseMax(box.min_W.head<2>()).cwiseMin(box.max_W.head<2>());
+      EXPECT_LT((goal - nearest).norm(), 0.45);
+      EXPECT_LE(box.max_W.z() - kTableTopHeightM, 0.32);  // low enough for the arm to pass over
+    }
+    FinishAndSettle(&test);
+    EXPECT_TRUE(CheckConstraintsUndisturbed(*test.scene, test.episode).success);
   }
 }
 
@@ -510,8 +564,8 @@ TEST(VariantsTest, ChallengingTrainHasSeenDistractorsAndConstraintObjects) {
     }
     with_constraints += !train.episode.constraint_bodies.empty();
   }
-  EXPECT_GE(with_constraints, 1) << "the fridge places constraint objects in about a third of "
-                                    "seeds; none in 10";
+  // On the carry where it is free, flanking the working space where it is not.
+  EXPECT_EQ(with_constraints, 10);
   EXPECT_EQ(ParseVariant("challenging_train"), Variant::kChallengingTrain);
   EXPECT_STREQ(VariantName(Variant::kChallengingTrain), "challenging_train");
 }
