@@ -346,25 +346,31 @@ def drawer_cabinet():
     return r
 
 
-def box_wall(rows=2):
-    name = "box_wall" if rows == 2 else "box_wall_tall"
-    r = Robot(name, "A wall of %d cartons, two wide and %d high (16 x 44 x %d cm, %d kg); each "
-              "carton its own link." % (2 * rows, rows, round(100 * 0.13 * rows), 3 * rows))
+def add_cartons(r, rows, columns, sz, mass):
+    """Cartons (16 x 22 cm, sz high, mass kg each) in `rows` rows of 1 or 2, each its own link."""
     c = r.material("cardboard")
     t = r.material("tape")
-    sx, sy, sz = 0.16, 0.22, 0.13
+    sx, sy = 0.16, 0.22
     # Link frames all sit at the root (bottom centre of the wall); each carton's geometry is
     # offset to its cell, so the root frame stays at the wall's bottom centre.
-    cells = [(side, row) for row in range(rows) for side in (-1, 1)]
+    sides = (-1, 1) if columns == 2 else (0,)
+    cells = [(side, row) for row in range(rows) for side in sides]
     for i, (side, row) in enumerate(cells):
         link = "carton_%d" % i
         centre = (0.003 * (row % 2), side * sy / 2, row * sz + sz / 2)
-        r.link(link, 1.5, centre, box_inertia(1.5, sx, sy, sz)) \
+        r.link(link, mass, centre, box_inertia(mass, sx, sy, sz)) \
             .both(box((sx, sy - 0.002, sz - 0.001)), c, centre) \
             .visual(box((sx + 0.002, 0.05, 0.003)), t,
                     (centre[0], centre[1], centre[2] + sz / 2 - 0.0005))
         if i > 0:
             r.fixed("carton_0", link, (0, 0, 0))
+
+
+def box_wall(rows=2):
+    name = "box_wall" if rows == 2 else "box_wall_tall"
+    r = Robot(name, "A wall of %d cartons, two wide and %d high (16 x 44 x %d cm, %d kg); each "
+              "carton its own link." % (2 * rows, rows, round(100 * 0.13 * rows), 3 * rows))
+    add_cartons(r, rows, 2, 0.13, 1.5)
     return r
 
 
@@ -372,18 +378,7 @@ def carton_stack():
     # Narrow: it fits on a path between objects where the walls and shelves are too wide.
     r = Robot("carton_stack", "A stack of 3 cartons, one wide (16 x 22 x 36 cm, 6 kg); each "
               "carton its own link.")
-    c = r.material("cardboard")
-    t = r.material("tape")
-    sx, sy, sz = 0.16, 0.22, 0.12
-    for row in range(3):
-        link = "carton_%d" % row
-        centre = (0.003 * (row % 2), 0.0, row * sz + sz / 2)
-        r.link(link, 2.0, centre, box_inertia(2.0, sx, sy, sz)) \
-            .both(box((sx, sy - 0.002, sz - 0.001)), c, centre) \
-            .visual(box((sx + 0.002, 0.05, 0.003)), t,
-                    (centre[0], centre[1], centre[2] + sz / 2 - 0.0005))
-        if row > 0:
-            r.fixed("carton_0", link, (0, 0, 0))
+    add_cartons(r, 3, 1, 0.12, 2.0)
     return r
 
 
