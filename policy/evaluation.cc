@@ -16,6 +16,7 @@
 #include "engine/file_io.h"
 #include "policy/observation.h"
 #include "scenes/expert.h"
+#include "scenes/variants.h"
 
 namespace gos {
 
@@ -178,6 +179,10 @@ EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& sour
     } else if (check.success) {
       result.success = true;
       result.reason = check.reason;
+      ended = true;
+    } else if (!CheckConstraintsUndisturbed(scene, task_scene.episode).success) {
+      // Knocked: the episode has failed whatever comes next (check.reason says what moved).
+      result.reason = "step " + std::to_string(step) + ": " + check.reason;
       ended = true;
     }
   }

@@ -131,6 +131,7 @@ struct EvalEpisodeResult {
   // Success: the check's reason ("door opened to 1.31 rad (needs > 1.20)"). Failure, one of:
   //   "step K: unreachable pose (target x, y, z m)"   -- ends the episode at once
   //   "step K: non-finite target pose"                -- likewise
+  //   "step K: knocked constraint object 'NAME' (moved 3.1 cm)" -- likewise: it cannot succeed
   //   "no success after N steps: <check reason>"      -- the step limit
   //   "actions ran out after N steps: <check reason>" -- a recorded source
   std::string reason;

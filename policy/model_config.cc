@@ -123,7 +123,7 @@ std::vector<int> TokenCountsAfterBlocks(const std::vector<BlockSpec>& blocks, in
   int count = tokens_in;
   for (const BlockSpec& block : blocks) {
     if (block.kind != BlockKind::kPlain && block.tokens_after > 0) {
-      count = std::max(1, std::min(count, block.tokens_after));
+      count = std::min(count, block.tokens_after);  // tokens_after >= 1 (ParseBlockSchedule)
     }
     counts.push_back(count);
   }

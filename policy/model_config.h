@@ -43,7 +43,7 @@ std::string BlockScheduleString(const std::vector<BlockSpec>& blocks);
 
 // Tokens per view after each block, starting from `tokens_in` (e.g. 20 -> 10 -> 8 ...). When a
 // view has fewer tokens than a block asks for, the block keeps what there is (a merge or prune
-// never goes below 1 token and never increases the count).
+// never increases the count; a view with no segments keeps its 0 tokens, as the network does).
 std::vector<int> TokenCountsAfterBlocks(const std::vector<BlockSpec>& blocks, int tokens_in);
 
 // The schedule a variant runs with: gos "B10,C8,B6,C5,A5,B4,A4"; merge the same with every C
@@ -78,11 +78,11 @@ struct ModelConfig {
   int decoder_features = 16;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
-  int workspace_grid = 32;      // cells per axis of the 3D grid over the workspace
-  int rotation_bins = 72;       // per Euler angle (5 deg each)
-  int proprio_dim = 9;          // 7 arm joints + 2 finger positions
-  int text_dim = 64;            // width of the learned text encoder
-  int max_text_tokens = 16;     // words of a language goal (longer ones are cut)
+  int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace
+  int rotation_bins = 72;     // per Euler angle (5 deg each)
+  int proprio_dim = 9;        // 7 arm joints + 2 finger positions
+  int text_dim = 64;          // width of the learned text encoder
+  int max_text_tokens = 16;   // words of a language goal (longer ones are cut)
 };
 
 // Every int field of ModelConfig by name, for checkpoints (policy/checkpoint.h). A field added

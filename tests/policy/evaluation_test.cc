@@ -3,6 +3,7 @@
 // the merge of shards.
 #include "policy/evaluation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -84,6 +85,30 @@ TEST(EvaluationTest, UnreachablePoseEndsTheEpisodeAtOnce) {
   EXPECT_EQ(result.physics_steps, 0);  // nothing moved
   EXPECT_EQ(result.reason.rfind("step 0: unreachable pose (target 5.000, 5.000, 5.000 m)", 0), 0u)
       << result.reason;
+}
+
+TEST(EvaluationTest, AKnockedConstraintObjectEndsTheEpisodeAtOnce) {
+  // The fridge expert's plan without its detour carries the cup straight into the constraint
+  // object on the carry (the first challenging seed that has one).
+  EvalOptions options = SmallOptions();
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    const TaskScene scene =
+        MakeTaskScene("get_ice_from_fridge", Variant::kChallenging, seed, options.scene);
+    const auto& blocks = scene.episode.constraint_blocks_approach;
+    if (std::find(blocks.begin(), blocks.end(), true) == blocks.end()) continue;
+    const std::vector<KeyframeAction> straight =
+        scene.task->PlanExpert(*scene.scene, scene.episode, {});
+    RecordedActionSource source(straight);
+    const EvalEpisodeResult result =
+        RunEvalEpisode({"get_ice_from_fridge", Variant::kChallenging, seed}, source, options);
+    EXPECT_FALSE(result.success);
+    EXPECT_LT(result.steps, static_cast<int>(straight.size()));  // it stopped there
+    const std::string prefix =
+        "step " + std::to_string(result.steps - 1) + ": knocked constraint object '";
+    EXPECT_EQ(result.reason.rfind(prefix, 0), 0u) << result.reason;
+    return;
+  }
+  FAIL() << "no challenging fridge scene with an object on the carry in seeds 0-19";
 }
 
 TEST(EvaluationTest, StepLimitAndExhaustedActionsAreReasons) {

@@ -18,6 +18,8 @@ TEST(ModelConfigTest, GosScheduleGivesThePapersTokenCounts) {
   // A view with fewer segments keeps what it has and still ends at most at 4.
   EXPECT_EQ(TokenCountsAfterBlocks(blocks, 7), (std::vector<int>{7, 7, 6, 5, 5, 4, 4}));
   EXPECT_EQ(TokenCountsAfterBlocks(blocks, 1), (std::vector<int>{1, 1, 1, 1, 1, 1, 1}));
+  // A view with no segments stays empty (the network's valid mask keeps it at 0 tokens).
+  EXPECT_EQ(TokenCountsAfterBlocks(blocks, 0), std::vector<int>(7, 0));
   EXPECT_EQ(BlockScheduleString(blocks), "B10,C8,B6,C5,A5,B4,A4");
 }
 

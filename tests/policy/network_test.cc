@@ -82,8 +82,7 @@ TEST(NetworkTest, TokenCountsFollowTheScheduleInAPaddedBatch) {
       const int n = counts[b][v];
       const std::vector<TraceBlock>& view_blocks = output.samples[b].blocks[v];
       ASSERT_EQ(view_blocks.size(), blocks.size());
-      std::vector<int> expected = TokenCountsAfterBlocks(blocks, n);
-      if (n == 0) expected.assign(blocks.size(), 0);  // nothing to keep
+      const std::vector<int> expected = TokenCountsAfterBlocks(blocks, n);
       std::set<int> alive;
       for (int s = 0; s < n; ++s) alive.insert(s);
       int before = n;
