@@ -351,8 +351,8 @@ void AddDistractors(Scene& scene, std::mt19937_64& rng, bool unseen, int count,
   const int tries = fit == DistractorFit::kShapes ? 5 * kDistractorTries : kDistractorTries;
   // Distinct kinds first (a shuffled pool), repeating only when asked for more than the pool.
   std::shuffle(pool.begin(), pool.end(), rng);
-  for (int i = 0; i < count; ++i) {
-    const ObjectKind& kind = *pool[i % pool.size()];
+  // One distractor of `kind`; false when no spot fits it after `tries`.
+  const auto place = [&](const ObjectKind& kind, int tries) {
     const KindShape& shape = ShapeOf(scene, kind);
     for (int attempt = 0; attempt < tries; ++attempt) {
       const Eigen::Isometry3d X_WorldRoot = PoseOnTable(x(rng), y(rng), yaw(rng));
@@ -367,9 +367,18 @@ void AddDistractors(Scene& scene, std::mt19937_64& rng, bool unseen, int count,
       episode->distractor_bodies.push_back(body);
       blocked.push_back(box);
       shapes.insert(shapes.end(), pieces.begin(), pieces.end());
-      break;
+      return true;
     }
-    // No free spot after `tries`: the scene gets fewer distractors.
+    return false;
+  };
+  for (int i = 0; i < count; ++i) {
+    if (place(*pool[i % pool.size()], tries)) continue;
+    // The fuller challenging tables try the pool's other kinds (smaller ones may fit) before
+    // giving up; canonical scenes get fewer distractors (as their datasets were drawn).
+    if (fit != DistractorFit::kShapes) continue;
+    for (size_t k = 1; k < pool.size(); ++k) {
+      if (place(*pool[(i + k) % pool.size()], kDistractorTries)) break;
+    }
   }
 }
 

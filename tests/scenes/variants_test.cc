@@ -302,6 +302,30 @@ TEST(VariantsTest, DistractorsGiveUpGracefullyWhenTheTableIsFull) {
   }
 }
 
+TEST(VariantsTest, FullChallengingTablesTrySmallerKinds) {
+  // Only an 18 cm square is free: a book drawn first does not fit, and the challenging fit
+  // then tries the pool's other kinds until a smaller one does.
+  const std::vector<OrientedBox> keep_free = {
+      WorldBox{Eigen::Vector3d(-0.2, -0.7, 0.7), Eigen::Vector3d(0.9, 0.28, 1.5)},
+      WorldBox{Eigen::Vector3d(-0.2, 0.46, 0.7), Eigen::Vector3d(0.9, 0.7, 1.5)},
+      WorldBox{Eigen::Vector3d(-0.2, 0.28, 0.7), Eigen::Vector3d(0.04, 0.46, 1.5)},
+      WorldBox{Eigen::Vector3d(0.22, 0.28, 0.7), Eigen::Vector3d(0.9, 0.46, 1.5)}};
+  std::set<std::string> kinds;
+  // Seeds whose shuffled pool starts with the book (8, 36) or the cereal box (0, 7).
+  for (const uint64_t seed : {0, 7, 8, 36}) {
+    SCOPED_TRACE(seed);
+    TestScene test = MakeTestScene(seed);
+    std::mt19937_64 rng(seed);
+    AddDistractors(*test.scene, rng, false, 1, keep_free, &test.episode, DistractorFit::kShapes);
+    ASSERT_EQ(test.episode.distractor_bodies.size(), 1u);
+    const BodyId body = test.episode.distractor_bodies[0];
+    kinds.insert(ObjectOf(*test.scene, body).name);
+    EXPECT_FALSE(AnyOverlap(BodyGeometryBoxes(test.scene->world(), body), keep_free, 0.014));
+  }
+  // What fits is never the book.
+  for (const std::string& name : kinds) EXPECT_NE(name.rfind("book_", 0), 0u) << name;
+}
+
 TEST(VariantsTest, SameKindTwiceGetsUniqueNames) {
   TestScene test = MakeTestScene(0);
   std::mt19937_64 rng(3);
