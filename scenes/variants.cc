@@ -416,14 +416,17 @@ std::vector<OrientedBox> HandBoxesAlong(const std::vector<Eigen::Isometry3d>& pa
   return boxes;
 }
 
-// Points on the arm's links (origins of links 3 to the hand and the middle of each link
-// between them) along the expert's path, tracked by IK as MotionExecutor tracks it; samples
-// strictly inside the segment skip_a_W -> skip_b_W are left out (the approach a blocking
-// object stands on: the expert detours there). Stops where the IK fails.
-std::vector<Eigen::Vector3d> ArmPointsAlong(const PandaRobot& panda,
-                                            const std::vector<Eigen::Isometry3d>& path,
-                                            const Eigen::Vector3d& skip_a_W,
-                                            const Eigen::Vector3d& skip_b_W) {
+// The arm at one sample of the expert's path: where the TCP is, and points on the arm's links
+// (origins of links 3 to the hand and the middle of each link between them).
+struct ArmSample {
+  Eigen::Vector3d p_WorldTcp;
+  std::vector<Eigen::Vector3d> link_points_W;
+};
+
+// The arm along the expert's path, tracked by IK as MotionExecutor tracks it. Stops where the
+// IK fails. Computed once per scene: both placements read it.
+std::vector<ArmSample> ArmAlong(const PandaRobot& panda,
+                                const std::vector<Eigen::Isometry3d>& path) {
   static const char* const kLinks[] = {"panda_link3", "panda_link4", "panda_link5",
                                        "panda_link6", "panda_link7", "panda_hand"};
   const SerialChain& arm = panda.arm();
@@ -436,23 +439,19 @@ std::vector<Eigen::Vector3d> ArmPointsAlong(const PandaRobot& panda,
   const KinematicTree tree(model);
   const Eigen::Isometry3d X_WorldBase = panda.X_WorldBase();
   const Eigen::Isometry3d X_BaseWorld = X_WorldBase.inverse();
-  const Eigen::Vector3d skip = skip_b_W - skip_a_W;
-  const auto skipped = [&](const Eigen::Vector3d& p_W) {
-    if (skip.squaredNorm() < 1e-6) return false;
-    const double t = (p_W - skip_a_W).dot(skip) / skip.squaredNorm();
-    return t > 0.001 && t < 0.999 && (skip_a_W + t * skip - p_W).norm() < 0.02;
-  };
   Eigen::VectorXd q_full = Eigen::VectorXd::Zero(model.num_positions());
   std::vector<Eigen::Isometry3d> X_BaseLink;
-  std::vector<Eigen::Vector3d> points;
-  const auto add = [&](const Eigen::VectorXd& q) {
+  std::vector<ArmSample> samples_out;
+  const auto add = [&](const Eigen::Vector3d& p_WorldTcp, const Eigen::VectorXd& q) {
     for (int i = 0; i < arm.num_joints(); ++i) q_full[arm.position_indices()[i]] = q[i];
     tree.CalcLinkPoses(q_full, &X_BaseLink);
+    ArmSample sample{p_WorldTcp, {}};
     for (size_t i = 0; i < links.size(); ++i) {
       const Eigen::Vector3d p_W = X_WorldBase * X_BaseLink[links[i]].translation();
-      if (i > 0) points.push_back(0.5 * (p_W + points.back()));
-      points.push_back(p_W);
+      if (i > 0) sample.link_points_W.push_back(0.5 * (p_W + sample.link_points_W.back()));
+      sample.link_points_W.push_back(p_W);
     }
+    samples_out.push_back(std::move(sample));
   };
   Eigen::VectorXd q = panda.arm_positions();
   IkOptions tracking;
@@ -472,9 +471,29 @@ std::vector<Eigen::Vector3d> ArmPointsAlong(const PandaRobot& panda,
       X_WorldTcp.linear() = r_from.slerp(t, r_to).toRotationMatrix();
       const IkResult ik = arm.SolveIk(X_BaseWorld * X_WorldTcp, q, tracking);
       q = ik.success ? ik.q : goal.q;
-      if (!skipped(X_WorldTcp.translation())) add(q);
+      add(X_WorldTcp.translation(), q);
     }
     q = goal.q;
+  }
+  return samples_out;
+}
+
+// The arm's points of every sample except those whose TCP is strictly inside the segment
+// skip_a_W -> skip_b_W (the approach a blocking object stands on: the expert detours there);
+// a zero-length segment skips none.
+std::vector<Eigen::Vector3d> ArmPointsOutside(const std::vector<ArmSample>& arm,
+                                              const Eigen::Vector3d& skip_a_W,
+                                              const Eigen::Vector3d& skip_b_W) {
+  const Eigen::Vector3d skip = skip_b_W - skip_a_W;
+  const auto skipped = [&](const Eigen::Vector3d& p_W) {
+    if (skip.squaredNorm() < 1e-6) return false;
+    const double t = (p_W - skip_a_W).dot(skip) / skip.squaredNorm();
+    return t > 0.001 && t < 0.999 && (skip_a_W + t * skip - p_W).norm() < 0.02;
+  };
+  std::vector<Eigen::Vector3d> points;
+  for (const ArmSample& sample : arm) {
+    if (skipped(sample.p_WorldTcp)) continue;
+    points.insert(points.end(), sample.link_points_W.begin(), sample.link_points_W.end());
   }
   return points;
 }
@@ -504,7 +523,8 @@ struct Placement {
 // Where the approach a_W -> b_W can be blocked by one more object, given what is placed.
 class BlockingSearch {
  public:
-  BlockingSearch(const Scene& scene, const ApproachGeometry& approach)
+  BlockingSearch(const Scene& scene, const ApproachGeometry& approach,
+                 const std::vector<ArmSample>& arm)
       : scene_(scene),
         a_W_(approach.start_W),
         b_W_(approach.goal_W),
@@ -518,7 +538,7 @@ class BlockingSearch {
     for (const Eigen::Isometry3d& X_WorldTcp : approach.expert_path) {
       blocked_.push_back(HandBox(X_WorldTcp));
     }
-    arm_points_ = ArmPointsAlong(scene.panda(), approach.expert_path, a_W_, b_W_);
+    arm_points_ = ArmPointsOutside(arm, a_W_, b_W_);
   }
 
   // Seeded candidates: centres on the path's projection at t in [t_min, t_max], the object's
@@ -594,10 +614,6 @@ class BlockingSearch {
   std::vector<std::string> used_;
 };
 
-}  // namespace
-
-namespace {
-
 // Distance in the table plane from the box to the segment a_W -> b_W (0 when they overlap).
 double GroundDistance(const WorldBox& box, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) {
   double best = 1e9;
@@ -617,7 +633,8 @@ double GroundDistance(const WorldBox& box, const Eigen::Vector3d& a_W, const Eig
 // the expert needs no detour; a path that strays from the working space knocks it.
 class FlankSearch {
  public:
-  FlankSearch(const Scene& scene, const ApproachGeometry& approach)
+  FlankSearch(const Scene& scene, const ApproachGeometry& approach,
+              const std::vector<ArmSample>& arm)
       : scene_(scene),
         a_W_(approach.start_W),
         b_W_(approach.goal_W),
@@ -631,8 +648,7 @@ class FlankSearch {
     // All of the hand's and the arm's way: the expert takes no detour round a flanking object.
     const std::vector<OrientedBox> hand = HandBoxesAlong(approach.expert_path);
     blocked_.insert(blocked_.end(), hand.begin(), hand.end());
-    arm_points_ = ArmPointsAlong(scene.panda(), approach.expert_path, Eigen::Vector3d::Zero(),
-                                 Eigen::Vector3d::Zero());
+    arm_points_ = ArmPointsOutside(arm, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   }
 
   // Seeded spots on ConstraintArea(), the kinds low enough for the arm to pass over; of the
@@ -700,10 +716,6 @@ class FlankSearch {
   std::vector<std::string> used_;
 };
 
-}  // namespace
-
-namespace {
-
 void AddPlaced(Scene& scene, const std::vector<Placement>& placements, bool blocking,
                TaskEpisode* episode) {
   for (const Placement& placement : placements) {
@@ -715,12 +727,10 @@ void AddPlaced(Scene& scene, const std::vector<Placement>& placements, bool bloc
   }
 }
 
-}  // namespace
-
+// Up to `count` objects on the approach; returns how many fitted.
 int AddBlockingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
-                       int count, TaskEpisode* episode) {
-  GOS_CHECK(episode != nullptr);
-  BlockingSearch search(scene, approach);
+                       const std::vector<ArmSample>& arm, int count, TaskEpisode* episode) {
+  BlockingSearch search(scene, approach, arm);
   std::vector<Placement> chosen;
   while (static_cast<int>(chosen.size()) < count) {
     const std::vector<Placement> candidates = search.Candidates(rng, kConstraintTries);
@@ -746,10 +756,10 @@ int AddBlockingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometr
   return static_cast<int>(chosen.size());
 }
 
-int AddFlankingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
-                       int count, TaskEpisode* episode) {
-  GOS_CHECK(episode != nullptr);
-  FlankSearch search(scene, approach);
+// Up to `count` objects flanking the working space.
+void AddFlankingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
+                        const std::vector<ArmSample>& arm, int count, TaskEpisode* episode) {
+  FlankSearch search(scene, approach, arm);
   std::vector<Placement> chosen;
   while (static_cast<int>(chosen.size()) < count) {
     const std::vector<Placement> candidates = search.Candidates(rng, kFlankTries);
@@ -758,13 +768,16 @@ int AddFlankingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometr
     chosen.push_back(candidates.front());
   }
   AddPlaced(scene, chosen, /*blocking=*/false, episode);
-  return static_cast<int>(chosen.size());
 }
+
+}  // namespace
 
 void AddConstraintObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
                           int count, TaskEpisode* episode) {
-  const int blocking = AddBlockingObjects(scene, rng, approach, count, episode);
-  AddFlankingObjects(scene, rng, approach, count - blocking, episode);
+  GOS_CHECK(episode != nullptr);
+  const std::vector<ArmSample> arm = ArmAlong(scene.panda(), approach.expert_path);
+  const int blocking = AddBlockingObjects(scene, rng, approach, arm, count, episode);
+  if (blocking < count) AddFlankingObjects(scene, rng, approach, arm, count - blocking, episode);
 }
 
 SuccessCheck CheckConstraintsUndisturbed(const Scene& scene, const TaskEpisode& episode) {

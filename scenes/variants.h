@@ -41,22 +41,17 @@ void AddDistractors(Scene& scene, std::mt19937_64& rng, bool unseen, int count,
                     const std::vector<OrientedBox>& keep_free, TaskEpisode* episode,
                     DistractorFit fit = DistractorFit::kWorldBoxes);
 
-// Constraint objects stand in ConstraintArea(), each collision geometry clear of every
-// object's geometry, 2.5 cm clear of approach.keep_free and of the hand where the expert's path
-// (approach.expert_path) stops, 0.1 m clear of the arm's links along it. They are recorded in
+// Adds `count` constraint objects in ConstraintArea(), each collision geometry clear of every
+// object's geometry, 2.5 cm clear of approach.keep_free and of the hand where the expert's
+// path (approach.expert_path) stops, 0.1 m clear of the arm's links along it. Records them in
 // episode->constraint_bodies and episode->constraint_blocks_approach.
 //
-// Up to `count` on the straight segment approach.start_W -> approach.goal_W: it passes
-// through each, and the expert has a detour over or around them. Returns how many fitted.
-int AddBlockingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
-                       int count, TaskEpisode* episode);
-// Up to `count` flanking the working space instead, for where the segment has no such spot
-// (it runs above the working space: the oven's and the grill's approaches): the free spots
-// nearest its ground track whose obstacle box (grown by kObstacleMarginM) keeps off the
-// segment and the expert's path, so the expert needs no detour. Returns how many fitted.
-int AddFlankingObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
-                       int count, TaskEpisode* episode);
-// Blocking objects first, flanking ones for the rest.
+// First as many as fit on the straight segment approach.start_W -> approach.goal_W: it passes
+// through each, and the expert has a detour over or around them. The rest flank the working
+// space instead, for where the segment has no such spot (it runs above the working space: the
+// oven's and the grill's approaches): the free spots nearest its ground track whose obstacle
+// box (grown by kObstacleMarginM) keeps off the segment and the expert's path, so the expert
+// needs no detour. Fewer when the table has no room.
 void AddConstraintObjects(Scene& scene, std::mt19937_64& rng, const ApproachGeometry& approach,
                           int count, TaskEpisode* episode);
 
