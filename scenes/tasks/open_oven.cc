@@ -74,13 +74,13 @@ class OpenOvenTask : public TaskSpec {
     approach.goal_W = PreGraspPose(scene, episode).translation();
     using oven::kFrontX;
     // The door's sweep with the handle, the hand and the wrist on it, out to the pull angle.
-    approach.keep_free.push_back(
-        oven::OvenBox(X_WorldOven, Eigen::Vector3d(kFrontX - 0.36, -oven::kHalfWidth - 0.03, 0.0),
-                      Eigen::Vector3d(kFrontX, oven::kHalfWidth + 0.03, oven::kDoorTopZ + 0.03)));
+    approach.keep_free.push_back(OrientedBox::InFrame(
+        X_WorldOven, Eigen::Vector3d(kFrontX - 0.36, -oven::kHalfWidth - 0.03, 0.0),
+        Eigen::Vector3d(kFrontX, oven::kHalfWidth + 0.03, oven::kDoorTopZ + 0.03)));
     // The hand's way down onto the handle.
-    approach.keep_free.push_back(oven::OvenBox(X_WorldOven,
-                                               Eigen::Vector3d(kFrontX - 0.20, -0.15, 0.2),
-                                               Eigen::Vector3d(kFrontX, 0.15, oven::kTopZ + 0.15)));
+    approach.keep_free.push_back(
+        OrientedBox::InFrame(X_WorldOven, Eigen::Vector3d(kFrontX - 0.20, -0.15, 0.2),
+                             Eigen::Vector3d(kFrontX, 0.15, oven::kTopZ + 0.15)));
     return approach;
   }
 

@@ -83,11 +83,6 @@ Eigen::Isometry3d FixedJointOffset(const PhysicsWorld& world, BodyId body,
   return spec.X_ParentJoint;
 }
 
-OrientedBox OvenBox(const Eigen::Isometry3d& X_WorldOven, const Eigen::Vector3d& min_O,
-                    const Eigen::Vector3d& max_O) {
-  return OrientedBox::InFrame(X_WorldOven, min_O, max_O);
-}
-
 namespace {
 
 // One straight segment as MotionExecutor runs it: the goal IK from the configuration at the

@@ -54,10 +54,6 @@ Eigen::Isometry3d JointFrameInWorld(const PhysicsWorld& world, BodyId body,
 Eigen::Isometry3d FixedJointOffset(const PhysicsWorld& world, BodyId body,
                                    const std::string& joint);
 
-// A box given in the oven frame, in the world (it turns with the oven).
-OrientedBox OvenBox(const Eigen::Isometry3d& X_WorldOven, const Eigen::Vector3d& min_O,
-                    const Eigen::Vector3d& max_O);
-
 // How well the arm can follow the TCP from where it is through `path_W` (world poses, each the
 // goal of a straight-line move), emulating MotionExecutor: the smallest distance to a joint
 // limit on the way (rad), or -1 when the IK tracking loses a line or ends a move on another

@@ -79,7 +79,7 @@ class TurnOvenOnTask : public TaskSpec {
     const Eigen::Isometry3d X_WorldOven = world.GetRootPose(episode.task_body);
     const Eigen::Vector3d p_OvenKnob =
         X_WorldOven.inverse() * KnobFrame(scene, episode).translation();
-    approach.keep_free.push_back(oven::OvenBox(
+    approach.keep_free.push_back(OrientedBox::InFrame(
         X_WorldOven,
         Eigen::Vector3d(oven::kDoorOuterX - 0.30, p_OvenKnob.y() - 0.12, p_OvenKnob.z() - 0.12),
         Eigen::Vector3d(oven::kDoorOuterX, p_OvenKnob.y() + 0.12, p_OvenKnob.z() + 0.20)));
