@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(gos_studio VERSION 0.1.0 LANGUAGES C CXX)
 
-# engine <- scenes <- policy <- studio: one library per folder, a folder never includes to its right.
+# base <- engine <- scenes <- policy <- studio <- cli: one library per folder, a folder never
+# includes from a folder to its right.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -43,6 +44,7 @@ target_compile_options(gos_warnings INTERFACE -Wall -Wextra -Wno-unused-paramete
 # Where assets and shaders live when no --assets flag / GOS_ASSET_DIR is given.
 set(GOS_DEFAULT_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
+add_subdirectory(base)
 add_subdirectory(engine)
 add_subdirectory(scenes)
 add_subdirectory(policy)

@@ -7,7 +7,7 @@
 #include <string>
 #include <thread>
 
-#include "engine/bench_support.h"
+#include "base/bench_support.h"
 #include "policy/flops.h"
 #include "policy/network.h"
 

@@ -2,7 +2,7 @@
 
 #include <system_error>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 namespace {

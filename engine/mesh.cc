@@ -21,7 +21,7 @@
 #include <assimp/Importer.hpp>
 
 #include "engine/asset_path.h"
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 namespace {

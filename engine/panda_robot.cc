@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/panda.h"
 
 namespace gos {

@@ -18,7 +18,7 @@
 #include <btBulletDynamicsCommon.h>
 #include <Eigen/Eigenvalues>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/mesh.h"
 
 namespace gos {

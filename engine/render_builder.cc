@@ -3,7 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 

@@ -16,7 +16,7 @@
 #include <map>
 
 #include "engine/embedded_shaders.h"
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 namespace {

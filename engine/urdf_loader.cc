@@ -10,7 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "engine/asset_path.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/robot_model.h"
 
 namespace gos {

@@ -4,7 +4,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 

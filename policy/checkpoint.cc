@@ -7,7 +7,7 @@
 #include <torch/serialize.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "policy/torch_network.h"
 
 namespace gos {

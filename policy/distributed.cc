@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 #if GOS_HAVE_GLOO
 #include <ATen/ATen.h>

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 

@@ -15,8 +15,8 @@
 #include <ATen/Parallel.h>
 #include <Eigen/Geometry>
 
-#include "engine/bench_support.h"
-#include "engine/error.h"
+#include "base/bench_support.h"
+#include "base/error.h"
 #include "engine/image_io.h"
 #include "policy/backproject.h"
 #include "policy/torch_network.h"

@@ -17,7 +17,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/ximgproc/segmentation.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 

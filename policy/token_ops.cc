@@ -5,7 +5,7 @@
 #include <numeric>
 #include <tuple>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 

@@ -10,7 +10,7 @@
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "policy/flops.h"
 
 namespace gos {

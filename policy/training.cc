@@ -19,8 +19,8 @@
 #include <torch/serialize/output-archive.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/duration_text.h"
-#include "engine/error.h"
+#include "base/duration_text.h"
+#include "base/error.h"
 #include "policy/backproject.h"
 #include "policy/distributed.h"
 #include "policy/torch_network.h"

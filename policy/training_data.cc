@@ -6,7 +6,7 @@
 #include <cmath>
 #include <utility>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"

@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/panda.h"
 #include "scenes/camera_rig.h"
 

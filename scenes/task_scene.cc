@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/panda.h"
 #include "scenes/variants.h"
 

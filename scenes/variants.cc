@@ -9,7 +9,7 @@
 #include <memory>
 #include <mutex>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/kinematics.h"
 #include "scenes/expert.h"
 #include "scenes/expert_util.h"

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/bench_support.h"
+#include "base/bench_support.h"
 #include "engine/panda.h"
 #include "engine/renderer.h"
 #include "policy/flops.h"

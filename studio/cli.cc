@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "studio/commands.h"
 
 namespace gos {

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/duration_text.h"
-#include "engine/error.h"
-#include "engine/file_io.h"
+#include "base/duration_text.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "engine/renderer.h"
 #include "scenes/dataset.h"
 #include "scenes/observation_io.h"

@@ -32,8 +32,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/duration_text.h"
-#include "engine/error.h"
+#include "base/duration_text.h"
+#include "base/error.h"
 #include "policy/checkpoint.h"
 #include "policy/evaluation.h"
 #include "scenes/task.h"

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/renderer.h"
 #include "policy/checkpoint.h"
 #include "policy/flops.h"

@@ -18,10 +18,10 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "engine/duration_text.h"
+#include "base/duration_text.h"
 #include "engine/egl_context.h"
-#include "engine/error.h"
-#include "engine/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
 #include "policy/checkpoint.h"

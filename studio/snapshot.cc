@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/file_io.h"
-#include "engine/html_escape.h"
+#include "base/file_io.h"
+#include "base/html_escape.h"
 #include "engine/image_io.h"
 #include "policy/model_config.h"
 #include "policy/trace_json.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <system_error>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "policy/trace.h"
 #include "studio/commands.h"
 #include "studio/output_paths.h"

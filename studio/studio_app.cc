@@ -20,7 +20,7 @@
 #include <tuple>
 #include <vector>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "policy/backproject.h"
 #include "policy/model_config.h"
 #include "policy/trace.h"

@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "engine/egl_context.h"
-#include "engine/error.h"
-#include "engine/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "engine/image_io.h"
 #include "policy/trace.h"
 #include "studio/commands.h"

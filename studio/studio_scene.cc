@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/image_io.h"
 #include "scenes/camera_rig.h"
 

@@ -18,7 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
 #include "policy/model_config.h"

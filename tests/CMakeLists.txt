@@ -26,6 +26,7 @@ function(gos_add_test_folder folder library)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+gos_add_test_folder(base gos_base)
 gos_add_test_folder(engine gos_engine)
 gos_add_test_folder(scenes gos_scenes)
 gos_add_test_folder(policy gos_policy)

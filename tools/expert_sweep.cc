@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "scenes/expert.h"
 #include "scenes/task.h"
 #include "scenes/task_scene.h"

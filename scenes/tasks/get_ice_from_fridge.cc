@@ -33,7 +33,7 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "scenes/expert_util.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "scenes/expert_util.h"
 
 namespace gos::grill {

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/mesh.h"
 
 namespace gos {

@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 namespace {

@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/mesh.h"
 #include "tests/support/golden.h"
 

@@ -12,7 +12,7 @@
 #include <torch/serialize/input-archive.h>
 #include <torch/serialize/output-archive.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "policy/torch_network.h"
 #include "tests/support/temp_dir.h"
 

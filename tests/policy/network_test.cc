@@ -9,7 +9,7 @@
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "policy/backproject.h"
 #include "policy/flops.h"
 #include "policy/torch_network.h"

@@ -7,7 +7,7 @@
 #include <limits>
 #include <set>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/renderer.h"
 #include "scenes/task_scene.h"
 

@@ -13,7 +13,7 @@
 #include <random>
 #include <set>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"

@@ -12,7 +12,7 @@
 #include <numeric>
 #include <thread>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "policy/backproject.h"
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"

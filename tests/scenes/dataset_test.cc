@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "scenes/expert.h"
 #include "scenes/keyframes.h"
 #include "scenes/task_scene.h"

@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
 #include "policy/network.h"

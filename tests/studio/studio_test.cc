@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/image_io.h"
 #include "policy/checkpoint.h"
 #include "policy/model_config.h"

@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/error.h"
-#include "engine/html_escape.h"
+#include "base/error.h"
+#include "base/html_escape.h"
 
 namespace gos::testing {
 namespace {

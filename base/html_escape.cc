@@ -1,4 +1,4 @@
-#include "engine/html_escape.h"
+#include "base/html_escape.h"
 
 namespace gos {
 

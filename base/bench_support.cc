@@ -1,9 +1,9 @@
-#include "engine/bench_support.h"
+#include "base/bench_support.h"
 
 #include <algorithm>
 #include <fstream>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 

@@ -1,10 +1,10 @@
-#include "engine/file_io.h"
+#include "base/file_io.h"
 
 #include <unistd.h>
 
 #include <fstream>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace gos {
 

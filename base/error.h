@@ -1,4 +1,4 @@
-// Error types for the engine. Bad user input (a file, a flag) throws InputError whose message
+// Error types for every layer. Bad user input (a file, a flag) throws InputError whose message
 // names the file and the problem on one line; broken invariants abort via GOS_CHECK.
 #pragma once
 
