@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "engine/held_joint_path.h"
 #include "engine/panda.h"
 
 namespace gos {
@@ -22,8 +23,60 @@ MotionExecutor::MotionExecutor(PandaRobot* panda, std::function<void()> step,
   GOS_CHECK(panda_ != nullptr && step_);
 }
 
+MotionResult MotionExecutor::MoveTcp(const Eigen::Isometry3d& X_WorldTcp_goal) {
+  if (const std::optional<GraspablePart> held = panda_->grasped()) {
+    if (std::optional<HeldJointPath> path =
+            FindHeldJointPath(panda_->world(), held->body, held->link, panda_->X_WorldTcp())) {
+      if (X_WorldTcp_goal.matrix().allFinite()) return MoveAlongHeldJoint(*path, X_WorldTcp_goal);
+    }
+  }
+  return MoveTcpLinear(X_WorldTcp_goal);
+}
+
 MotionResult MotionExecutor::MoveTcpLinear(const Eigen::Isometry3d& X_WorldTcp_goal) {
+  const Eigen::Isometry3d X_WorldTcp_start = panda_->X_WorldTcp();
+  const Eigen::Vector3d p_start = X_WorldTcp_start.translation();
+  const Eigen::Vector3d p_goal = X_WorldTcp_goal.translation();
+  const Eigen::Quaterniond q_start(X_WorldTcp_start.linear());
+  const Eigen::Quaterniond q_goal(X_WorldTcp_goal.linear());
+  const auto pose_at = [&](double t) {
+    Eigen::Isometry3d X_WorldTcp = Eigen::Isometry3d::Identity();
+    X_WorldTcp.translation() = p_start + (p_goal - p_start) * t;
+    X_WorldTcp.linear() = q_start.slerp(t, q_goal).toRotationMatrix();
+    return X_WorldTcp;
+  };
+  return TrackPath(pose_at, X_WorldTcp_goal, (p_goal - p_start).norm(),
+                   RotationAngle(X_WorldTcp_start.linear(), X_WorldTcp_goal.linear()));
+}
+
+MotionResult MotionExecutor::MoveAlongHeldJoint(const HeldJointPath& path,
+                                                const Eigen::Isometry3d& X_WorldTcp_target) {
+  const double q_goal = NearestJointPosition(path, X_WorldTcp_target);
+  const Eigen::Isometry3d X_WorldTcp_goal = path.X_WorldTcpAt(q_goal);
+  // The path's length: the TCP's arc (sampled) and its turn.
+  constexpr int kLengthSamples = 32;
+  double distance = 0;
+  for (int i = 1; i <= kLengthSamples; ++i) {
+    const double q_a = path.q_start + (q_goal - path.q_start) * (i - 1) / kLengthSamples;
+    const double q_b = path.q_start + (q_goal - path.q_start) * i / kLengthSamples;
+    distance +=
+        (path.X_WorldTcpAt(q_b).translation() - path.X_WorldTcpAt(q_a).translation()).norm();
+  }
+  const double angle =
+      RotationAngle(path.X_WorldTcpAt(path.q_start).linear(), X_WorldTcp_goal.linear());
+  MotionResult result = TrackPath(
+      [&](double t) { return path.X_WorldTcpAt(path.q_start + (q_goal - path.q_start) * t); },
+      X_WorldTcp_goal, distance, angle);
+  result.followed_held_joint = true;
+  result.off_path_m = (X_WorldTcp_target.translation() - X_WorldTcp_goal.translation()).norm();
+  return result;
+}
+
+MotionResult MotionExecutor::TrackPath(const std::function<Eigen::Isometry3d(double)>& pose_at,
+                                       const Eigen::Isometry3d& X_WorldTcp_goal, double distance_m,
+                                       double angle_rad) {
   MotionResult result;
+  result.X_WorldTcp_goal = X_WorldTcp_goal;
   if (!X_WorldTcp_goal.matrix().allFinite()) {
     result.failure = "non-finite target pose";
     return result;
@@ -38,17 +91,9 @@ MotionResult MotionExecutor::MoveTcpLinear(const Eigen::Isometry3d& X_WorldTcp_g
     result.rotation_error_rad = goal.rotation_error_rad;
     return result;
   }
-  // Interpolate the commanded TCP from where the arm is commanded now.
-  const Eigen::Isometry3d X_WorldTcp_start = panda_->X_WorldTcp();
-  const Eigen::Vector3d p_start = X_WorldTcp_start.translation();
-  const Eigen::Vector3d p_goal = X_WorldTcp_goal.translation();
-  const Eigen::Quaterniond q_start(X_WorldTcp_start.linear());
-  const Eigen::Quaterniond q_goal(X_WorldTcp_goal.linear());
-  const double distance = (p_goal - p_start).norm();
-  const double angle = RotationAngle(X_WorldTcp_start.linear(), X_WorldTcp_goal.linear());
   const double dt = 1.0 / 240.0;
   const double duration =
-      std::max(distance / options_.tcp_speed_mps, angle / options_.tcp_angular_speed_radps);
+      std::max(distance_m / options_.tcp_speed_mps, angle_rad / options_.tcp_angular_speed_radps);
   const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
 
   IkOptions tracking;
@@ -59,10 +104,7 @@ MotionResult MotionExecutor::MoveTcpLinear(const Eigen::Isometry3d& X_WorldTcp_g
     // Smooth start and stop (cubic ease) so that the arm does not jerk objects.
     const double t = static_cast<double>(s) / steps;
     const double eased = t * t * (3 - 2 * t);
-    Eigen::Isometry3d X_WorldTcp = Eigen::Isometry3d::Identity();
-    X_WorldTcp.translation() = p_start + (p_goal - p_start) * eased;
-    X_WorldTcp.linear() = q_start.slerp(eased, q_goal).toRotationMatrix();
-    IkResult ik = arm.SolveIk(X_BaseWorld * X_WorldTcp, q_seed, tracking);
+    IkResult ik = arm.SolveIk(X_BaseWorld * pose_at(eased), q_seed, tracking);
     // If tracking fails on the way (rare: near a singularity), head for the goal solution.
     const Eigen::VectorXd& q_target = ik.success ? ik.q : goal.q;
     tracked_last = ik.success;
@@ -75,19 +117,20 @@ MotionResult MotionExecutor::MoveTcpLinear(const Eigen::Isometry3d& X_WorldTcp_g
   // switching to it at the end would swing the arm in place.
   if (!tracked_last) panda_->SetArmTargets(goal.q);
   const Eigen::Isometry3d X_WorldTcp_now = panda_->X_WorldTcp();
-  result.position_error_m = (X_WorldTcp_now.translation() - p_goal).norm();
+  result.position_error_m = (X_WorldTcp_now.translation() - X_WorldTcp_goal.translation()).norm();
   result.rotation_error_rad = RotationAngle(X_WorldTcp_now.linear(), X_WorldTcp_goal.linear());
   result.reached = true;
   return result;
 }
 
 MotionResult MotionExecutor::Execute(const KeyframeAction& action) {
-  MotionResult result = MoveTcpLinear(action.X_WorldTcp);
+  MotionResult result = MoveTcp(action.X_WorldTcp);
   if (!result.failure.empty()) return result;
+  const Eigen::Isometry3d X_WorldTcp_goal = result.X_WorldTcp_goal;
   // Let the arm arrive and stop (PerAct's keyframes are where the arm stops).
   for (int s = 0; s < options_.max_settle_steps; ++s) {
     const Eigen::Vector3d error =
-        panda_->X_WorldTcp().translation() - action.X_WorldTcp.translation();
+        panda_->X_WorldTcp().translation() - X_WorldTcp_goal.translation();
     if (error.norm() < 0.002 && panda_->arm_speed() < options_.settle_arm_speed_radps) break;
     step_();
     ++result.steps;
@@ -98,10 +141,21 @@ MotionResult MotionExecutor::Execute(const KeyframeAction& action) {
       step_();
       ++result.steps;
     }
+    // Then until the fingers stop (closed on a part or fully open): the observation after a
+    // gripper action shows the fingers where evaluation will find them.
+    Eigen::Vector2d fingers = panda_->finger_positions();
+    for (int s = 0; s < options_.max_finger_settle_steps; ++s) {
+      step_();
+      ++result.steps;
+      const Eigen::Vector2d now = panda_->finger_positions();
+      const double speed = (now - fingers).cwiseAbs().maxCoeff() * 240.0;
+      fingers = now;
+      if (speed < options_.settle_finger_speed_mps) break;
+    }
   }
   const Eigen::Isometry3d X_WorldTcp_now = panda_->X_WorldTcp();
-  result.position_error_m = (X_WorldTcp_now.translation() - action.X_WorldTcp.translation()).norm();
-  result.rotation_error_rad = RotationAngle(X_WorldTcp_now.linear(), action.X_WorldTcp.linear());
+  result.position_error_m = (X_WorldTcp_now.translation() - X_WorldTcp_goal.translation()).norm();
+  result.rotation_error_rad = RotationAngle(X_WorldTcp_now.linear(), X_WorldTcp_goal.linear());
   result.reached = result.position_error_m <= options_.reached_position_tolerance_m &&
                    result.rotation_error_rad <= options_.reached_rotation_tolerance_rad;
   if (!result.reached) {

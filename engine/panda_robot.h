@@ -39,6 +39,7 @@ class PandaRobot {
              const PandaOptions& options = {});
 
   BodyId body() const { return body_; }
+  const PhysicsWorld& world() const { return *world_; }
   const RobotModel& model() const { return *model_; }
   const SerialChain& arm() const { return arm_; }
   int hand_link() const { return hand_link_; }

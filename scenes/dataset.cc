@@ -93,16 +93,19 @@ InputError EpisodeError(const fs::path& episode_dir, const std::string& message)
   return InputError(episode_dir.string() + ": " + inner);
 }
 
-TrajectoryStep CaptureStep(const Scene& scene, const std::vector<int>& arm_velocity_indices) {
+// The robot's state after one physics step.
+struct TrajectoryStep {
+  Eigen::Isometry3d X_WorldTcp = Eigen::Isometry3d::Identity();
+  Eigen::Matrix<double, 9, 1> joint_positions =  // 7 arm + 2 fingers, rad / m
+      Eigen::Matrix<double, 9, 1>::Zero();
+};
+
+TrajectoryStep CaptureStep(const Scene& scene) {
   const PandaRobot& panda = scene.panda();
   TrajectoryStep step;
   step.X_WorldTcp = panda.X_WorldTcp();
-  step.gripper_open = panda.gripper_commanded_open();
-  step.finger_positions = panda.finger_positions();
   step.joint_positions.head<7>() = panda.arm_positions();
-  step.joint_positions.tail<2>() = step.finger_positions;
-  const Eigen::VectorXd v = scene.world().GetJointVelocities(panda.body());
-  for (int i = 0; i < 7; ++i) step.arm_speeds[i] = v[arm_velocity_indices[i]];
+  step.joint_positions.tail<2>() = panda.finger_positions();
   return step;
 }
 
@@ -201,6 +204,11 @@ DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& sou
   }
   if (!json.is_object()) throw InputError(source + ": not a JSON object");
   const std::string format = Get<std::string>(json, "format", source);
+  if (format == "gos-demo-1") {
+    throw InputError(source +
+                     ": format 'gos-demo-1' (keyframes from arm stops, which dropped "
+                     "waypoints) is no longer read; record the demos again with gos demos");
+  }
   if (format != kDemoFormat) {
     throw InputError(source + ": format '" + format + "', expected '" + kDemoFormat + "'");
   }
@@ -312,15 +320,11 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
 
   TaskScene task_scene = MakeTaskScene(task, variant, seed, options_.scene);
   Scene& scene = *task_scene.scene;
-  std::vector<int> arm_velocity_indices;
-  for (const char* joint : kPandaArmJointNames) {
-    arm_velocity_indices.push_back(scene.panda().model().PositionIndex(joint));
-  }
   // snapshots[s] is the state after s physics steps.
   std::vector<RenderSnapshot> snapshots = {CaptureSnapshot(scene)};
   std::vector<TrajectoryStep> trajectory;
   const ExpertRun run = RunExpert(task_scene, [&](int) {
-    trajectory.push_back(CaptureStep(scene, arm_velocity_indices));
+    trajectory.push_back(CaptureStep(scene));
     snapshots.push_back(CaptureSnapshot(scene));
   });
   GOS_CHECK(static_cast<int>(trajectory.size()) == run.steps);
@@ -343,65 +347,45 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
     }
   }
 
-  // The step (count after) at which each executed action ended.
-  std::vector<int> action_end_steps;
+  // One keyframe per executed action, at the step where the executor finished it (the arm
+  // settled, then the gripper moved and the fingers settled): the executor's settle rule is
+  // the keyframe rule, so no waypoint is dropped and every label is the action itself. An
+  // unreachable action was not executed and ends the run.
+  std::map<int, int> keyframe_at_step;  // step -> keyframe index
   int steps_so_far = 0;
-  for (const MotionResult& motion : run.motions) {
+  for (size_t a = 0; a < run.motions.size(); ++a) {
+    const MotionResult& motion = run.motions[a];
+    if (motion.failure == "unreachable pose") break;
     steps_so_far += motion.steps;
-    action_end_steps.push_back(steps_so_far);
+    GOS_CHECK(motion.steps > 0 && steps_so_far <= run.steps);
+    const KeyframeAction& action = run.plan[a];
+    const TrajectoryStep& state = trajectory[steps_so_far - 1];
+    DemoKeyframe keyframe;
+    keyframe.step = steps_so_far;
+    keyframe.tcp_position = action.X_WorldTcp.translation();
+    keyframe.tcp_quaternion = CanonicalQuaternion(action.X_WorldTcp);
+    keyframe.reached_tcp_position = state.X_WorldTcp.translation();
+    keyframe.reached_tcp_quaternion = CanonicalQuaternion(state.X_WorldTcp);
+    keyframe.gripper_open = action.gripper_open;
+    keyframe.ignore_collisions = action.ignore_collisions;
+    keyframe.joint_positions = state.joint_positions;
+    keyframe_at_step[keyframe.step] = static_cast<int>(episode.keyframes.size());
+    episode.keyframes.push_back(keyframe);
   }
-  // The expert action a keyframe stands for: the one being executed for a gripper change or
-  // the end; for a stop, the one whose target is nearer the stopped TCP among that one and the
-  // one before (the stop is often seen only in the slow start of the next line).
-  const auto action_for = [&](int step, KeyframeReason reason,
-                              const Eigen::Vector3d& p_WorldTcp) -> const KeyframeAction* {
-    if (run.motions.empty()) return nullptr;
-    size_t a = 0;
-    while (a + 1 < action_end_steps.size() && step > action_end_steps[a]) ++a;
-    if (reason == KeyframeReason::kStopped && a > 0) {
-      const double to_this = (run.plan[a].X_WorldTcp.translation() - p_WorldTcp).norm();
-      const double to_previous = (run.plan[a - 1].X_WorldTcp.translation() - p_WorldTcp).norm();
-      if (to_previous < to_this) --a;
-    }
-    return &run.plan[a];
-  };
 
   // Observations: the start, every keyframe, and every `every`-th step, in step order.
-  const std::vector<KeyframeIndex> keyframe_indices =
-      ExtractKeyframes(trajectory, options_.keyframes);
-  std::map<int, int> keyframe_at_step;  // step -> keyframe index
-  for (size_t k = 0; k < keyframe_indices.size(); ++k) {
-    keyframe_at_step[keyframe_indices[k].step + 1] = static_cast<int>(k);
-  }
   std::set<int> observation_steps = {0};
   for (const auto& [step, k] : keyframe_at_step) observation_steps.insert(step);
   if (options_.every > 0) {
     for (int s = options_.every; s <= run.steps; s += options_.every) observation_steps.insert(s);
   }
-  episode.keyframes.resize(keyframe_indices.size());
   for (int step : observation_steps) {
     DemoObservationRef ref;
     ref.dir = ObservationDirName(static_cast<int>(episode.observations.size()));
     ref.step = step;
     if (auto it = keyframe_at_step.find(step); it != keyframe_at_step.end()) {
       ref.keyframe = it->second;
-      const TrajectoryStep& state = trajectory[step - 1];
-      DemoKeyframe& keyframe = episode.keyframes[it->second];
-      keyframe.step = step;
-      const KeyframeAction* action =
-          action_for(step, keyframe_indices[it->second].reason, state.X_WorldTcp.translation());
-      // The target the expert commanded (under load the arm lags behind it: replaying the
-      // reached pose would undershoot every pull), and the pose reached.
-      const Eigen::Isometry3d& X_WorldTcp_target =
-          action != nullptr ? action->X_WorldTcp : state.X_WorldTcp;
-      keyframe.tcp_position = X_WorldTcp_target.translation();
-      keyframe.tcp_quaternion = CanonicalQuaternion(X_WorldTcp_target);
-      keyframe.reached_tcp_position = state.X_WorldTcp.translation();
-      keyframe.reached_tcp_quaternion = CanonicalQuaternion(state.X_WorldTcp);
-      keyframe.gripper_open = state.gripper_open;
-      keyframe.ignore_collisions = action != nullptr && action->ignore_collisions;
-      keyframe.joint_positions = state.joint_positions;
-      keyframe.observation = static_cast<int>(episode.observations.size());
+      episode.keyframes[it->second].observation = static_cast<int>(episode.observations.size());
     }
     episode.observations.push_back(ref);
   }

@@ -27,13 +27,14 @@
 #include "engine/egl_context.h"
 #include "engine/motion_executor.h"
 #include "engine/render_model.h"
-#include "scenes/keyframes.h"
 #include "scenes/task.h"
 
 namespace gos {
 
-// meta.json's "format"; bumped when the layout changes incompatibly.
-inline constexpr const char* kDemoFormat = "gos-demo-1";
+// meta.json's "format"; bumped when the layout or the meaning of a field changes. gos-demo-2:
+// one keyframe per executed expert action, observed once the executor has settled (gos-demo-1
+// detected keyframes from arm stops and dropped waypoints).
+inline constexpr const char* kDemoFormat = "gos-demo-2";
 
 struct DemoKeyframe {
   int step = 0;  // physics steps since the start (the state after that many steps)
@@ -92,8 +93,7 @@ std::filesystem::path EpisodeDir(const std::filesystem::path& root, const std::s
 
 struct DemoOptions {
   int camera_size_px = 192;
-  int every = 0;  // also render every K-th physics step; 0 = start and keyframes only
-  KeyframeOptions keyframes;
+  int every = 0;       // also render every K-th physics step; 0 = start and keyframes only
   SceneOptions scene;  // camera_size_px is taken from above
 };
 

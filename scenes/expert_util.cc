@@ -64,7 +64,10 @@ std::vector<KeyframeAction> InsertDetours(const Eigen::Isometry3d& X_WorldTcp_st
   for (const KeyframeAction& action : plan) {
     const Eigen::Vector3d a = previous.translation();
     const Eigen::Vector3d b = action.X_WorldTcp.translation();
-    if (SegmentHits(a, b, obstacles)) {
+    // A contact move of the closed hand (pulling a door, pressing a tongue) is not detoured:
+    // while it holds a hinged part the hand follows the hinge, not this segment.
+    const bool contact_move = !gripper_open && action.ignore_collisions;
+    if (!contact_move && SegmentHits(a, b, obstacles)) {
       // Over the top: rise above the highest obstacle on the way, cross, then descend.
       double top = -1e9;
       for (const WorldBox& box : obstacles) {

@@ -21,6 +21,8 @@ Eigen::Isometry3d TcpPose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& app
 
 // Returns `plan` with detour keyframes inserted wherever the straight TCP path (starting at
 // start_W) would pass through an obstacle: over the top when possible, else around the side.
+// Contact moves of the closed hand (ignore_collisions with the gripper closed before it) are
+// left as they are.
 std::vector<KeyframeAction> InsertDetours(const Eigen::Isometry3d& X_WorldTcp_start,
                                           const std::vector<KeyframeAction>& plan,
                                           const std::vector<WorldBox>& obstacles);

@@ -116,6 +116,15 @@ double TaskEpisode::StartValue(const std::string& name) const {
   return 0;
 }
 
+std::vector<Eigen::Isometry3d> TaskSpec::ExpertSweptPoses(const Scene& scene,
+                                                          const TaskEpisode& episode) const {
+  std::vector<Eigen::Isometry3d> poses;
+  for (const KeyframeAction& action : PlanExpert(scene, episode, {})) {
+    poses.push_back(action.X_WorldTcp);
+  }
+  return poses;
+}
+
 const std::vector<std::shared_ptr<const TaskSpec>>& AllTasks() {
   static const std::vector<std::shared_ptr<const TaskSpec>> tasks = {
       MakeOpenOvenTask(), MakeTurnOvenOnTask(), MakeOpenGrillTask(), MakeCloseGrillTask(),

@@ -124,6 +124,12 @@ class TaskSpec {
   // boxes of the constraint objects: the plan must not pass through them (add a detour).
   virtual std::vector<KeyframeAction> PlanExpert(const Scene& scene, const TaskEpisode& episode,
                                                  const std::vector<WorldBox>& obstacles) const = 0;
+  // The TCP poses the expert's hand passes from the current (start) state without obstacles,
+  // densely enough that straight lines between them stay near the hand's real path: the plan's
+  // poses, with waypoints along the arcs that held-joint moves follow. Constraint objects and
+  // the arm's clearance are checked against it. Default: PlanExpert's poses.
+  virtual std::vector<Eigen::Isometry3d> ExpertSweptPoses(const Scene& scene,
+                                                          const TaskEpisode& episode) const;
   // Names of the parts (RenderPart names) related to the goal: the `vlm` oracle list.
   virtual std::vector<std::string> GoalPartNames() const = 0;
 };

@@ -81,8 +81,8 @@ TaskScene MakeTaskScene(const std::string& task_name, Variant variant, uint64_t 
   const std::vector<OrientedBox>& keep_free = approach.keep_free;
   if (variant == Variant::kChallenging || variant == Variant::kChallengingTrain) {
     approach.expert_path = {scene.panda().X_WorldTcp()};
-    for (const KeyframeAction& action : result.task->PlanExpert(scene, episode, {})) {
-      approach.expert_path.push_back(action.X_WorldTcp);
+    for (const Eigen::Isometry3d& X_WorldTcp : result.task->ExpertSweptPoses(scene, episode)) {
+      approach.expert_path.push_back(X_WorldTcp);
     }
     const int constraints = std::uniform_int_distribution<int>(1, 2)(rng);
     AddConstraintObjects(scene, rng, approach, constraints, &episode);

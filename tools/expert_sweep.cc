@@ -1,5 +1,8 @@
 // Runs a task's scripted expert over many seeds without rendering and prints the success
-// rate and the failure reasons:  expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED]
+// rate, the keyframe actions per episode and the failure reasons:
+//   expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED] [--verbose]
+// --verbose prints every action of a failed episode (target, gripper, what the executor did).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -11,8 +14,15 @@
 #include "scenes/task_scene.h"
 
 int main(int argc, char** argv) {
+  bool verbose = false;
+  if (argc > 1 && std::string(argv[argc - 1]) == "--verbose") {
+    verbose = true;
+    --argc;
+  }
   if (argc < 4) {
-    std::fprintf(stderr, "usage: expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED]\n");
+    std::fprintf(stderr,
+                 "usage: expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED] "
+                 "[--verbose]\n");
     return 2;
   }
   try {
@@ -32,6 +42,7 @@ int main(int argc, char** argv) {
       int blocking = 0, flanking = 0;  // constraint objects on the approach, beside it
       int with_blocking = 0;           // scenes with at least one on the approach
       std::map<std::string, int> failures;
+      int min_actions = 1 << 30, max_actions = 0, total_actions = 0;
       const auto start = std::chrono::steady_clock::now();
       for (int i = 0; i < seeds; ++i) {
         gos::TaskScene scene = gos::MakeTaskScene(task, variant, first + i);
@@ -43,21 +54,39 @@ int main(int argc, char** argv) {
         }
         with_blocking += any_blocking ? 1 : 0;
         const gos::ExpertRun run = gos::RunExpert(scene);
+        const int actions = static_cast<int>(run.plan.size());
+        min_actions = std::min(min_actions, actions);
+        max_actions = std::max(max_actions, actions);
+        total_actions += actions;
         if (run.check.success) {
           ++successes;
         } else {
           ++failures[run.check.reason];
           std::fprintf(stderr, "%s seed %llu: %s\n", task.c_str(),
                        static_cast<unsigned long long>(first + i), run.check.reason.c_str());
+          for (size_t a = 0; verbose && a < run.motions.size(); ++a) {
+            const gos::MotionResult& m = run.motions[a];
+            const Eigen::Vector3d p = run.plan[a].X_WorldTcp.translation();
+            std::fprintf(stderr,
+                         "  action %zu: (%.3f, %.3f, %.3f) %s%s -> %s, %.1f mm off%s, off path "
+                         "%.1f mm, %d steps\n",
+                         a, p.x(), p.y(), p.z(), run.plan[a].gripper_open ? "open" : "closed",
+                         run.plan[a].ignore_collisions ? " (contact)" : "",
+                         m.failure.empty() ? "reached" : m.failure.c_str(),
+                         m.position_error_m * 1000, m.followed_held_joint ? ", held joint" : "",
+                         m.off_path_m * 1000, m.steps);
+          }
         }
       }
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::printf(
-          "%s %s: %d/%d successes (%.1f%%), %.2f s per episode, %d/%d scenes with constraint "
-          "objects (%d on the approach in %d scenes, %d flanking)\n",
+          "%s %s: %d/%d successes (%.1f%%), %.2f s per episode, keyframe actions %d-%d (mean "
+          "%.1f), %d/%d scenes with constraint objects (%d on the approach in %d scenes, %d "
+          "flanking)\n",
           task.c_str(), gos::VariantName(variant), successes, seeds, 100.0 * successes / seeds,
-          seconds / seeds, with_constraints, seeds, blocking, with_blocking, flanking);
+          seconds / seeds, min_actions, max_actions, static_cast<double>(total_actions) / seeds,
+          with_constraints, seeds, blocking, with_blocking, flanking);
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "expert_sweep: %s\n", error.what());

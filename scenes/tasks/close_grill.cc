@@ -46,7 +46,7 @@ class CloseGrillTask : public TaskSpec {
     approach.start_W = ReadyTcpPoseInWorld().translation();
     approach.goal_W = plan.pregrasp_W;
     approach.keep_free = grill::KeepFreeBoxes(
-        grill::ReadGrillKinematics(scene.world(), episode.task_body), plan.keyframes);
+        grill::ReadGrillKinematics(scene.world(), episode.task_body), plan.swept);
     return approach;
   }
 
@@ -68,6 +68,11 @@ class CloseGrillTask : public TaskSpec {
   std::vector<KeyframeAction> PlanExpert(const Scene& scene, const TaskEpisode& episode,
                                          const std::vector<WorldBox>&) const override {
     return Plan(scene, episode).keyframes;
+  }
+
+  std::vector<Eigen::Isometry3d> ExpertSweptPoses(const Scene& scene,
+                                                  const TaskEpisode& episode) const override {
+    return Plan(scene, episode).swept;
   }
 
   std::vector<std::string> GoalPartNames() const override {

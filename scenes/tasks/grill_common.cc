@@ -103,6 +103,9 @@ int TrackPlan(const PandaRobot& panda, const std::vector<KeyframeAction>& plan,
   return score;
 }
 
+// One stroke as straight segments: pre-grasp, grasp (close), waypoints along the arc every
+// kArcStepRad (closed), release at the last (open). What TrackPlan checks; the executed stroke
+// keeps the pre-grasp, the grasp and the last waypoint (CompactStroke).
 std::vector<KeyframeAction> StrokeKeyframes(const GrillKinematics& kinematics, double start_angle,
                                             double target_angle, double tilt, bool flip) {
   const Eigen::Isometry3d X_HandleTcp = GripInHandle(tilt, flip);
@@ -118,11 +121,26 @@ std::vector<KeyframeAction> StrokeKeyframes(const GrillKinematics& kinematics, d
   for (int k = 1; k <= steps; ++k) {
     plan.push_back(MakeKeyframeAction(tcp_at(start_angle + sweep * k / steps), false, true));
   }
-  const Eigen::Isometry3d X_last = plan.back().X_WorldTcp;
-  plan.push_back(MakeKeyframeAction(X_last, /*gripper_open=*/true, true));
-  plan.push_back(MakeKeyframeAction(Translated(X_last, -kPregraspBackoffM * X_last.linear().col(2)),
-                                    true, false));
+  plan.push_back(MakeKeyframeAction(plan.back().X_WorldTcp, /*gripper_open=*/true, true));
   return plan;
+}
+
+// The stroke's executed actions: the pre-grasp, the grasp, and the carry to the last arc
+// waypoint ending open (the executor follows the hinge in between).
+std::vector<KeyframeAction> CompactStroke(const std::vector<KeyframeAction>& stroke) {
+  std::vector<KeyframeAction> actions;
+  for (const KeyframeAction& action : stroke) {
+    if (!action.gripper_open && !actions.empty() && !actions.back().gripper_open &&
+        action.ignore_collisions) {
+      continue;  // an arc waypoint: followed, not stopped at
+    }
+    actions.push_back(action);
+  }
+  return actions;
+}
+
+Eigen::Isometry3d RetreatPose(const Eigen::Isometry3d& X_last) {
+  return Translated(X_last, -kPregraspBackoffM * X_last.linear().col(2));
 }
 
 }  // namespace
@@ -215,6 +233,8 @@ LidPlan PlanLidMotion(const Scene& scene, BodyId grill, const std::vector<LidStr
       // The previous stroke's wrist branch first: a half turn of the hand between strokes
       // has no well-defined straight path.
       const bool flip = (i % 2 == 1) != previous_flip;
+      // Every stroke from its own pre-grasp: after a release the hand backs off along the
+      // new grip's approach (turning the open hand about the bar in place knocks the lid).
       std::vector<KeyframeAction> plan =
           StrokeKeyframes(kinematics, stroke.from_angle, stroke.to_angle, tilt, flip);
       Eigen::VectorXd q_end = q;
@@ -230,25 +250,32 @@ LidPlan PlanLidMotion(const Scene& scene, BodyId grill, const std::vector<LidStr
     }
     if (best_score < 2) result.trackable = false;
     if (result.keyframes.empty()) result.pregrasp_W = best.front().X_WorldTcp.translation();
-    result.keyframes.insert(result.keyframes.end(), best.begin(), best.end());
+    for (const KeyframeAction& action : best) result.swept.push_back(action.X_WorldTcp);
+    const std::vector<KeyframeAction> executed = CompactStroke(best);
+    result.keyframes.insert(result.keyframes.end(), executed.begin(), executed.end());
     q = best_q;
     X_tcp = best_X;
     previous_flip = best_flip;
+  }
+  if (!result.keyframes.empty()) {
+    result.keyframes.push_back(
+        MakeKeyframeAction(RetreatPose(result.keyframes.back().X_WorldTcp), true, false));
+    result.swept.push_back(result.keyframes.back().X_WorldTcp);
   }
   return result;
 }
 
 std::vector<OrientedBox> KeepFreeBoxes(const GrillKinematics& kinematics,
-                                       const std::vector<KeyframeAction>& plan) {
+                                       const std::vector<Eigen::Isometry3d>& swept) {
   std::vector<OrientedBox> boxes;
   // The grill with the shelf and everything the lid sweeps up to its upper limit (it reaches
   // ~0.1 m behind the hinge and ~0.42 m above the rim), a box in the grill frame.
   boxes.push_back(OrientedBox::InFrame(kinematics.X_WorldGrill, Eigen::Vector3d(-0.28, -0.22, 0.0),
                                        Eigen::Vector3d(0.24, 0.36, 0.70)));
   // The hand around every keyframe: the TCP and the hand behind it, with room for the palm.
-  for (const KeyframeAction& action : plan) {
-    const Eigen::Vector3d p_tcp = action.X_WorldTcp.translation();
-    const Eigen::Vector3d p_hand = p_tcp - 0.1 * action.X_WorldTcp.linear().col(2);
+  for (const Eigen::Isometry3d& X_WorldTcp : swept) {
+    const Eigen::Vector3d p_tcp = X_WorldTcp.translation();
+    const Eigen::Vector3d p_hand = p_tcp - 0.1 * X_WorldTcp.linear().col(2);
     WorldBox box{p_tcp.cwiseMin(p_hand), p_tcp.cwiseMax(p_hand)};
     box.min_W -= Eigen::Vector3d::Constant(kHandMarginM);
     box.max_W += Eigen::Vector3d::Constant(kHandMarginM);

@@ -65,19 +65,25 @@ struct LidStroke {
 std::vector<LidStroke> EqualStrokes(double from_angle, double to_angle, int count,
                                     const std::vector<double>& mid_down_rad);
 
-// Pre-grasp, grasp, waypoints along the arc, release and retreat for every stroke. Each
-// stroke takes the first candidate grip (either wrist branch) that the Panda can track from
-// where the previous stroke left it, mimicking MotionExecutor's IK.
+// Every stroke as the expert's keyframe actions: its pre-grasp, the grasp (move onto the bar,
+// close) and the lid's carry (holding the handle, the executor follows the lid's hinge:
+// engine/held_joint_path.h) ending with the release; a retreat after the last stroke. Three
+// actions a stroke instead of one per 0.15 rad of arc plus a release and a retreat.
+// Each stroke takes the first candidate grip (either wrist branch) that the Panda can track
+// from where the previous stroke left it, mimicking MotionExecutor's IK along the arc.
 struct LidPlan {
   std::vector<KeyframeAction> keyframes;
+  // The TCP poses the hand passes: the keyframes with waypoints along every arc (every
+  // 0.15 rad). Distractors and constraint objects keep off them.
+  std::vector<Eigen::Isometry3d> swept;
   Eigen::Vector3d pregrasp_W = Eigen::Vector3d::Zero();  // of the first stroke
   bool trackable = false;                                // every stroke fully trackable
 };
 LidPlan PlanLidMotion(const Scene& scene, BodyId grill, const std::vector<LidStroke>& strokes);
 
 // Regions that must stay free of constraint objects: the grill with its lid's sweep, and the
-// space the hand needs around every keyframe of `plan`.
+// space the hand needs around every swept pose (LidPlan::swept).
 std::vector<OrientedBox> KeepFreeBoxes(const GrillKinematics& kinematics,
-                                       const std::vector<KeyframeAction>& plan);
+                                       const std::vector<Eigen::Isometry3d>& swept);
 
 }  // namespace gos::grill

@@ -30,6 +30,7 @@ constexpr double kOpenThresholdRad = 1.0;
 // Where the expert pulls the door to: past the threshold, short of the angle where the hand
 // (which opens 0.2 m wide across the bar, i.e. downward once the door is open) meets the table.
 constexpr double kPullToRad = 1.15;
+// Samples of the pull (the executor follows the hinge in between) for the joint-limit check.
 constexpr int kPullWaypoints = 8;
 // TCP offset from the bar's centre away from the door, so the inner finger (open) has room
 // between the bar and the door and the hand clears the control panel's recess.
@@ -112,17 +113,23 @@ class OpenOvenTask : public TaskSpec {
       plan.push_back(
           MakeKeyframeAction(X_WorldTcp, true, false));  // where a direct move would flip the arm
     }
-    plan.push_back(MakeKeyframeAction(path[0], true, false));  // pre-grasp, above the bar
-    plan.push_back(MakeKeyframeAction(path[1], true, false));  // down onto the bar
-    plan.push_back(MakeKeyframeAction(path[1], false, true));  // close
-    for (int k = 1; k <= kPullWaypoints; ++k) {                // along the door's arc
-      plan.push_back(MakeKeyframeAction(path[1 + k], false, true));
-    }
-    plan.push_back(MakeKeyframeAction(path[1 + kPullWaypoints], true, true));  // release
+    plan.push_back(MakeKeyframeAction(path[0], true, false));   // pre-grasp, above the bar
+    plan.push_back(MakeKeyframeAction(path[1], false, false));  // down onto the bar, close
+    // Pull the door open, then let go: holding the handle, the executor moves the hand along
+    // the door's hinge (engine/held_joint_path.h), so one keyframe is the whole pull.
+    plan.push_back(MakeKeyframeAction(path[1 + kPullWaypoints], true, true));
     plan.push_back(
         MakeKeyframeAction(path[2 + kPullWaypoints], true, false));  // off the bar, along the door
     plan.push_back(MakeKeyframeAction(path[3 + kPullWaypoints], true, false));  // up
     return plan;
+  }
+
+  std::vector<Eigen::Isometry3d> ExpertSweptPoses(const Scene& scene,
+                                                  const TaskEpisode& episode) const override {
+    const std::vector<Eigen::Isometry3d> path = Path(scene, episode, GraspInDoor(scene, episode));
+    std::vector<Eigen::Isometry3d> poses = oven::ViaPoses(scene.panda(), path[0]);
+    poses.insert(poses.end(), path.begin(), path.end());  // with the pull's waypoints
+    return poses;
   }
 
   std::vector<std::string> GoalPartNames() const override { return {"oven/door", "oven/handle"}; }

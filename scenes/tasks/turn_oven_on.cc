@@ -118,19 +118,37 @@ class TurnOvenOnTask : public TaskSpec {
     }
     plan.push_back(
         MakeKeyframeAction(knob(start) * X_KnobTcpPre, true, false));  // in front, on the axis
-    plan.push_back(MakeKeyframeAction(knob(start) * X_KnobTcp, true, false));  // onto the knob
-    plan.push_back(MakeKeyframeAction(knob(start) * X_KnobTcp, false, true));  // close
-    for (int k = 1; k <= kTurnWaypoints; ++k) {  // turn about the axis
-      plan.push_back(MakeKeyframeAction(knob(start + kTurnByRad * k / kTurnWaypoints) * X_KnobTcp,
-                                        false, true));
-    }
+    // Onto the knob and close; then turn it and let go: holding the knob, the executor turns
+    // the hand about the knob's axis (engine/held_joint_path.h), so one keyframe is the turn.
+    plan.push_back(MakeKeyframeAction(knob(start) * X_KnobTcp, false, false));
     const double end = start + kTurnByRad;
-    plan.push_back(MakeKeyframeAction(knob(end) * X_KnobTcp, true, true));  // release
+    plan.push_back(MakeKeyframeAction(knob(end) * X_KnobTcp, true, true));
     const Eigen::Isometry3d X_WorldTcpBack = knob(end) * X_KnobTcpPre;
     plan.push_back(MakeKeyframeAction(X_WorldTcpBack, true, false));  // back off along the axis
     plan.push_back(
         MakeKeyframeAction(Eigen::Translation3d(0, 0, kLiftM) * X_WorldTcpBack, true, false));
     return plan;
+  }
+
+  std::vector<Eigen::Isometry3d> ExpertSweptPoses(const Scene& scene,
+                                                  const TaskEpisode& episode) const override {
+    // The plan's poses with the turn's waypoints before the turned grasp.
+    const std::vector<KeyframeAction> plan = PlanExpert(scene, episode, {});
+    const PhysicsWorld& world = scene.world();
+    const double start = oven::JointPosition(world, episode.task_body, oven::kKnobJoint);
+    const Eigen::Isometry3d X_KnobTcp = ChooseGrasp(scene, episode);
+    std::vector<Eigen::Isometry3d> poses;
+    for (size_t a = 0; a < plan.size(); ++a) {
+      if (a + 3 == plan.size()) {  // the turn
+        for (int k = 1; k < kTurnWaypoints; ++k) {
+          poses.push_back(oven::JointFrameInWorld(world, episode.task_body, oven::kKnobJoint,
+                                                  start + kTurnByRad * k / kTurnWaypoints) *
+                          X_KnobTcp);
+        }
+      }
+      poses.push_back(plan[a].X_WorldTcp);
+    }
+    return poses;
   }
 
   std::vector<std::string> GoalPartNames() const override { return {"oven/knob_0"}; }

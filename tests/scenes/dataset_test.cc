@@ -21,7 +21,6 @@
 
 #include "base/error.h"
 #include "scenes/expert.h"
-#include "scenes/keyframes.h"
 #include "scenes/task_scene.h"
 #include "tests/support/files.h"
 #include "tests/support/temp_dir.h"
@@ -137,88 +136,6 @@ class KillChildEnvironment : public ::testing::Environment {
 };
 [[maybe_unused]] ::testing::Environment* const kKillChildEnvironment =
     ::testing::AddGlobalTestEnvironment(new KillChildEnvironment);
-
-// ------------------------------------------------------------------------------------------
-// Keyframes on synthetic trajectories.
-
-struct Segment {
-  int steps;
-  double speed;  // rad/s of joint 3
-  bool gripper_open;
-};
-
-std::vector<TrajectoryStep> MakeTrajectory(const std::vector<Segment>& segments) {
-  std::vector<TrajectoryStep> trajectory;
-  for (const Segment& segment : segments) {
-    for (int i = 0; i < segment.steps; ++i) {
-      TrajectoryStep step;
-      step.arm_speeds[3] = segment.speed;
-      step.gripper_open = segment.gripper_open;
-      step.X_WorldTcp.translation().x() = static_cast<double>(trajectory.size());
-      trajectory.push_back(step);
-    }
-  }
-  return trajectory;
-}
-
-std::vector<int> Steps(const std::vector<KeyframeIndex>& keyframes) {
-  std::vector<int> steps;
-  for (const KeyframeIndex& k : keyframes) steps.push_back(k.step);
-  return steps;
-}
-
-TEST(KeyframesTest, GripperChangesStopsAndTheLastStep) {
-  const std::vector<TrajectoryStep> trajectory = MakeTrajectory({
-      {10, 0.5, true},    // 0-9 move
-      {5, 0.0, true},     // 10-14 stopped: a waypoint, superseded by the close at 15
-      {10, 0.0, false},   // 15-24 gripper closing, arm still
-      {10, -0.4, false},  // 25-34 move (negative speeds count too)
-      {3, 0.005, false},  // 35-37 stopped: keyframe at 35
-      {10, 0.3, false},   // 38-47 move, ends moving: the last step
-  });
-  const std::vector<KeyframeIndex> keyframes = ExtractKeyframes(trajectory);
-  EXPECT_EQ(Steps(keyframes), (std::vector<int>{15, 35, 47}));
-  ASSERT_EQ(keyframes.size(), 3u);
-  EXPECT_EQ(keyframes[0].reason, KeyframeReason::kGripper);
-  EXPECT_EQ(keyframes[1].reason, KeyframeReason::kStopped);
-  EXPECT_EQ(keyframes[2].reason, KeyframeReason::kLast);
-}
-
-TEST(KeyframesTest, StandingStillGivesOnlyTheLastStep) {
-  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory({{50, 0.0, true}}))), (std::vector<int>{49}));
-  // Creeping below the moving threshold is not a motion either.
-  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory({{20, 0.05, true}, {20, 0.0, true}}))),
-            (std::vector<int>{39}));
-  EXPECT_TRUE(ExtractKeyframes({}).empty());
-  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory({{1, 0.0, true}}))), (std::vector<int>{0}));
-}
-
-TEST(KeyframesTest, AStopRightBeforeTheEndIsTheEnd) {
-  // The arm stops at 10 and nothing moves after: one keyframe, the last step.
-  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory({{10, 0.5, true}, {8, 0.0, true}}))),
-            (std::vector<int>{17}));
-  // A gripper change on the step before the last: PerAct keeps only the last.
-  EXPECT_EQ(Steps(ExtractKeyframes(MakeTrajectory(
-                {{10, 0.5, true}, {1, 0.5, true}, {1, 0.5, false}, {1, 0.5, false}}))),
-            (std::vector<int>{12}));
-}
-
-TEST(KeyframesTest, TwoGripperChangesAtOnePoseAreBothKept) {
-  const auto keyframes = ExtractKeyframes(
-      MakeTrajectory({{10, 0.5, true}, {5, 0.0, false}, {5, 0.0, true}, {10, 0.5, true}}));
-  EXPECT_EQ(Steps(keyframes), (std::vector<int>{10, 15, 29}));
-}
-
-TEST(KeyframesTest, OneStopPerWaypointDespiteJitterBelowTheMovingThreshold) {
-  // After stopping the arm jitters (0.03 rad/s: above "stopped", below "moving").
-  const auto keyframes = ExtractKeyframes(MakeTrajectory({{10, 0.5, true},
-                                                          {2, 0.0, true},
-                                                          {2, 0.03, true},
-                                                          {2, 0.0, true},
-                                                          {2, 0.03, true},
-                                                          {10, 0.5, true}}));
-  EXPECT_EQ(Steps(keyframes), (std::vector<int>{10, 27}));
-}
 
 // ------------------------------------------------------------------------------------------
 // The episode format.
@@ -340,10 +257,18 @@ TEST(DatasetTest, RecordReadBackAndReplay) {
   EXPECT_EQ(episode.dir, dir.path() / kLift / "canonical" / "episode_4");
   EXPECT_FALSE(fs::exists(dir.path() / kLift / "canonical" / "episode_4.partial"));
 
-  // Waypoints: pre-grasp (stop), grasp closed (the close replaces the arrival stop), and the
-  // lift (the end). Possibly a stop at the grasp if the settle shows motion.
-  ASSERT_GE(episode.keyframes.size(), 3u);
-  ASSERT_LE(episode.keyframes.size(), 4u);
+  // One keyframe per expert action (none dropped, none added), each labelled with that
+  // action and observed where the executor finished it.
+  ASSERT_EQ(episode.keyframes.size(), 4u);
+  const std::vector<KeyframeAction> plan = [&] {
+    TaskScene scene = MakeTaskScene(kLift, Variant::kCanonical, 4, options.scene);
+    return PlanExpertWithDetours(scene);
+  }();
+  ASSERT_EQ(plan.size(), episode.keyframes.size());
+  for (size_t k = 0; k < plan.size(); ++k) {
+    EXPECT_LT((episode.keyframes[k].tcp_position - plan[k].X_WorldTcp.translation()).norm(), 1e-9);
+    EXPECT_EQ(episode.keyframes[k].gripper_open, plan[k].gripper_open) << k;
+  }
   const DemoKeyframe& pre_grasp = episode.keyframes.front();
   const DemoKeyframe& last = episode.keyframes.back();
   EXPECT_TRUE(pre_grasp.gripper_open);

@@ -140,10 +140,16 @@ TEST(OvenTasksTest, OpenOvenFailsWhileTheHandleIsGrasped) {
   TaskScene task_scene = MakeTaskScene("open_oven", Variant::kCanonical, 0);
   Scene& scene = *task_scene.scene;
   MotionExecutor executor(&scene.panda(), [&] { scene.Step(); });
-  // Run the expert up to the end of the pull, before it lets go.
-  for (const KeyframeAction& action : PlanExpertWithDetours(task_scene)) {
-    if (action.gripper_open && scene.panda().grasped()) break;
-    ASSERT_TRUE(executor.Execute(action).reached);
+  // Run the expert up to the end of the pull, holding on instead of letting go there.
+  for (KeyframeAction action : PlanExpertWithDetours(task_scene)) {
+    const bool pull = action.gripper_open && scene.panda().grasped();
+    if (pull) action.gripper_open = false;
+    const MotionResult result = executor.Execute(action);
+    ASSERT_TRUE(result.reached) << result.failure;
+    if (pull) {
+      EXPECT_TRUE(result.followed_held_joint);
+      break;
+    }
   }
   ASSERT_TRUE(scene.panda().grasped().has_value());
   const double angle = Joint(task_scene, oven::kDoorJoint);

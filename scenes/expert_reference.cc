@@ -1,0 +1,68 @@
+#include "scenes/expert_reference.h"
+
+#include "engine/held_joint_path.h"
+#include "scenes/expert.h"
+
+namespace gos {
+
+bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda) {
+  if (panda.gripper_commanded_open() != action.gripper_open) return false;
+  const Eigen::Isometry3d X_WorldTcp = panda.X_WorldTcp();
+  if ((X_WorldTcp.translation() - action.X_WorldTcp.translation()).norm() > kAchievedPositionM) {
+    return false;
+  }
+  return GripperSymmetricAngle(X_WorldTcp.linear(), action.X_WorldTcp.linear()) <=
+         kAchievedRotationRad;
+}
+
+ExpertReference::ExpertReference(const TaskScene& task_scene)
+    : plan_(PlanExpertWithDetours(task_scene)) {}
+
+int ExpertReference::LatestAchieved(const std::vector<KeyframeAction>& plan, int from,
+                                    const TaskScene& task_scene) {
+  for (int i = static_cast<int>(plan.size()) - 1; i >= from; --i) {
+    if (ActionAchieved(plan[i], task_scene.scene->panda())) return i;
+  }
+  return -1;
+}
+
+bool ExpertReference::StateFitsProgress(const TaskScene& task_scene) const {
+  const PandaRobot& panda = task_scene.scene->panda();
+  // Before any action the hand is open and free; after action k it is as k left it.
+  const bool expect_open = progress_ == 0 || plan_[progress_ - 1].gripper_open;
+  if (panda.gripper_commanded_open() != expect_open) return false;
+  // A closed hand that the plan has closed on a part must hold it; an open one holds nothing.
+  return expect_open ? !panda.grasped().has_value() : panda.grasped().has_value();
+}
+
+ExpertAnswer ExpertReference::Next(const TaskScene& task_scene) {
+  ExpertAnswer answer;
+  // Along the plan: the latest achieved action moves the progress on.
+  const int achieved = LatestAchieved(plan_, progress_, task_scene);
+  if (achieved >= 0) progress_ = achieved + 1;
+  if (progress_ < static_cast<int>(plan_.size()) && StateFitsProgress(task_scene)) {
+    answer.action = plan_[progress_];
+    answer.plan_index = progress_;
+    answer.phase = "plan";
+    return answer;
+  }
+  // Off the plan or past its end: done if the task is, else plan again from here.
+  if (!task_scene.scene->panda().grasped() && CheckEpisode(task_scene).success) {
+    answer.phase = "done";
+    return answer;
+  }
+  plan_ = PlanExpertWithDetours(task_scene);
+  progress_ = LatestAchieved(plan_, 0, task_scene) + 1;
+  answer.replanned = true;
+  answer.phase = "replan";
+  if (progress_ >= static_cast<int>(plan_.size())) {
+    // Everything of the fresh plan is where the hand already is: its last action again.
+    progress_ = static_cast<int>(plan_.size()) - 1;
+  }
+  if (progress_ < 0) return answer;  // an empty plan
+  answer.action = plan_[progress_];
+  answer.plan_index = progress_;
+  return answer;
+}
+
+}  // namespace gos

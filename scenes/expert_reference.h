@@ -1,0 +1,64 @@
+// The scripted expert's next keyframe from any state of an episode: the ground truth that
+// `gos diagnose` compares a policy with, and the label of off-path training states.
+//
+// Along the expert's own path the answer is its scripted plan, action by action. Elsewhere it
+// comes from the plan's progress, read from the state:
+//   - an action counts as achieved when the TCP is within kAchievedPositionM and
+//     kAchievedRotationRad of its pose (the gripper's half-turn symmetry counted) and the
+//     gripper is commanded as the action leaves it;
+//   - the answer is the action after the latest achieved one at or after the current
+//     progress (so a policy that skips a via pose moves on), else the next one in order;
+//   - when the state contradicts the plan (the hand holds nothing where the plan expects a
+//     grasp, or holds something it should not, or the gripper is commanded otherwise), the
+//     expert plans afresh from the current state (PlanExpertWithDetours: every task plans
+//     from its objects' current joint values and poses) and the same rule picks the action;
+//   - off the plan (or past its end), once the task's check succeeds with nothing held, the
+//     expert has nothing left to do.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/motion_executor.h"
+#include "scenes/task_scene.h"
+
+namespace gos {
+
+inline constexpr double kAchievedPositionM = 0.02;
+inline constexpr double kAchievedRotationRad = 0.2;
+
+struct ExpertAnswer {
+  std::optional<KeyframeAction> action;  // nullopt: done (the check succeeds, nothing held)
+  int plan_index = -1;                   // into the plan in use
+  bool replanned = false;                // this answer needed a fresh plan
+  // "plan" (along the plan), "replan" (from the current state), "done".
+  std::string phase;
+};
+
+class ExpertReference {
+ public:
+  // Plans from the scene's current state (call it after MakeTaskScene, before any action).
+  explicit ExpertReference(const TaskScene& task_scene);
+
+  // The expert's next keyframe action from the scene's current state. Advances the progress.
+  ExpertAnswer Next(const TaskScene& task_scene);
+
+  const std::vector<KeyframeAction>& plan() const { return plan_; }
+  int progress() const { return progress_; }  // actions of plan() done
+
+ private:
+  // The latest achieved action index in [from, plan.size()), or -1.
+  static int LatestAchieved(const std::vector<KeyframeAction>& plan, int from,
+                            const TaskScene& task_scene);
+  bool StateFitsProgress(const TaskScene& task_scene) const;
+
+  std::vector<KeyframeAction> plan_;
+  int progress_ = 0;
+};
+
+// True when the TCP is at `action`'s pose (within the tolerances above) and the gripper is
+// commanded as the action leaves it.
+bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda);
+
+}  // namespace gos
