@@ -1,5 +1,6 @@
 #include "policy/backproject.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -102,6 +103,80 @@ BackProjection BackProjectHeatmapsSlab(const std::vector<Camera>& cameras,
     }
   }
   best.target_W = WorkspaceGridPoint(box, grid, best.cell[0], best.cell[1], best.cell[2]);
+  return best;
+}
+
+double SampleHeatmapBicubic(const std::vector<float>& heatmap, int size, double x, double y) {
+  const double fx = x - 0.5, fy = y - 0.5;  // in cell-centre units
+  if (!(fx >= 0 && fy >= 0 && fx <= size - 1 && fy <= size - 1)) return 0;
+  const int x0 = std::min(static_cast<int>(fx), size - 1);
+  const int y0 = std::min(static_cast<int>(fy), size - 1);
+  const double tx = fx - x0, ty = fy - y0;
+  // Catmull-Rom weights of the taps at -1, 0, 1, 2.
+  const auto weights = [](double t, double w[4]) {
+    const double t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5 * (-t3 + 2 * t2 - t);
+    w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
+    w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
+    w[3] = 0.5 * (t3 - t2);
+  };
+  double wx[4], wy[4];
+  weights(tx, wx);
+  weights(ty, wy);
+  const auto clamp = [size](int i) { return std::clamp(i, 0, size - 1); };
+  double value = 0;
+  for (int j = 0; j < 4; ++j) {
+    const int row = clamp(y0 - 1 + j);
+    double along = 0;
+    for (int i = 0; i < 4; ++i) along += wx[i] * heatmap[row * size + clamp(x0 - 1 + i)];
+    value += wy[j] * along;
+  }
+  return value;
+}
+
+namespace {
+
+double BicubicScore(const std::vector<Camera>& cameras,
+                    const std::vector<std::vector<float>>& heatmaps, int size,
+                    const Eigen::Vector3d& p_W) {
+  double score = 0;
+  for (size_t view = 0; view < cameras.size(); ++view) {
+    double x = 0, y = 0;
+    if (ProjectToHeatmap(cameras[view], size, p_W, &x, &y)) {
+      score += SampleHeatmapBicubic(heatmaps[view], size, x, y);
+    }
+  }
+  return score;
+}
+
+}  // namespace
+
+BackProjection RefineBackProjection(const std::vector<Camera>& cameras,
+                                    const std::vector<std::vector<float>>& heatmaps, int size,
+                                    const WorkspaceBox& box, int grid,
+                                    const BackProjection& coarse) {
+  GOS_CHECK(cameras.size() == heatmaps.size() && grid > 0 && size > 0);
+  const Eigen::Vector3d cell = (box.max_W - box.min_W) / grid;
+  BackProjection best = coarse;
+  best.score = BicubicScore(cameras, heatmaps, size, coarse.target_W);
+  Eigen::Vector3d spacing = cell / 4;  // 9 points span +-1 cell
+  for (int level = 0; level < 2; ++level, spacing /= 4) {
+    const Eigen::Vector3d centre = best.target_W;
+    for (int i = -4; i <= 4; ++i) {
+      for (int j = -4; j <= 4; ++j) {
+        for (int k = -4; k <= 4; ++k) {
+          const Eigen::Vector3d p_W = (centre + Eigen::Vector3d(i, j, k).cwiseProduct(spacing))
+                                          .cwiseMax(box.min_W)
+                                          .cwiseMin(box.max_W);
+          const double score = BicubicScore(cameras, heatmaps, size, p_W);
+          if (score > best.score) {
+            best.score = score;
+            best.target_W = p_W;
+          }
+        }
+      }
+    }
+  }
   return best;
 }
 

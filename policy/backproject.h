@@ -58,4 +58,19 @@ BackProjection BackProjectHeatmapsSlab(const std::vector<Camera>& cameras,
                                        const std::vector<std::vector<float>>& heatmaps, int size,
                                        const WorkspaceBox& box, int grid, int ix_begin, int ix_end);
 
+// Sub-cell refinement of a grid answer (coarse-to-fine, after RVT-2): around `coarse`, a
+// 9 x 9 x 9 lattice spanning +-1 coarse cell is scored with the views' heatmaps interpolated
+// bicubically (Catmull-Rom: unlike bilinear sampling its maximum is not tied to the cell
+// centres, so a Gaussian-shaped peak is found between them), then a second lattice at a
+// quarter of that spacing around the best point: 1/16 cell at the end (1.8 mm of the
+// default 32-cell grid). The result stays inside `box`.
+BackProjection RefineBackProjection(const std::vector<Camera>& cameras,
+                                    const std::vector<std::vector<float>>& heatmaps, int size,
+                                    const WorkspaceBox& box, int grid,
+                                    const BackProjection& coarse);
+
+// Catmull-Rom sample of a heatmap at continuous coordinates (x, y) (cell centres at +0.5),
+// clamped at the border; 0 when the point lies outside the cell centres' span.
+double SampleHeatmapBicubic(const std::vector<float>& heatmap, int size, double x, double y);
+
 }  // namespace gos

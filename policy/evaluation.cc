@@ -14,8 +14,11 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "engine/held_joint_path.h"
 #include "policy/observation.h"
+#include "policy/rotation_decode.h"
 #include "scenes/expert.h"
+#include "scenes/expert_reference.h"
 #include "scenes/variants.h"
 
 namespace gos {
@@ -37,6 +40,36 @@ KeyframeAction KeyframeActionFromPolicy(const PolicyAction& action) {
   keyframe.gripper_open = action.gripper_open;
   keyframe.ignore_collisions = action.ignore_collisions;
   return keyframe;
+}
+
+void DecodeReachableRotationInPlace(const PandaRobot& panda, int rotation_bins,
+                                    PolicySampleOutput* output) {
+  const std::vector<RotationCandidate> candidates =
+      TopRotationCandidates(output->rotation_logits, rotation_bins, /*per_axis=*/2);
+  const Eigen::Isometry3d X_BaseWorld = panda.X_WorldBase().inverse();
+  const Eigen::VectorXd q_now = panda.arm_positions();
+  const Eigen::Vector3d target_W = output->action.target_W;
+  // A held part moves the hand along its joint's path (engine/held_joint_path.h): there the
+  // target's own reachability is not the question, so the best combination is taken.
+  const bool holding = panda.grasped().has_value();
+  const DecodedRotation decoded =
+      DecodeReachableRotation(candidates, [&](const Eigen::Quaterniond& rotation_W) {
+        if (holding) return true;
+        Eigen::Isometry3d X_WorldTcp = Eigen::Isometry3d::Identity();
+        X_WorldTcp.linear() = rotation_W.toRotationMatrix();
+        X_WorldTcp.translation() = target_W;
+        return panda.arm().SolveIk(X_BaseWorld * X_WorldTcp, q_now).success;
+      });
+  PolicyAction& action = output->action;
+  const RotationCandidate& chosen = candidates[std::max(decoded.candidate, 0)];
+  action.rotation_bins = chosen.bins;
+  for (int axis = 0; axis < 3; ++axis) {
+    action.euler_xyz_deg[axis] = chosen.bins[axis] * 360.0 / rotation_bins - 180.0;
+  }
+  const Eigen::Quaterniond& q = decoded.rotation_W;
+  action.quaternion_xyzw = Eigen::Vector4d(q.x(), q.y(), q.z(), q.w());
+  action.rotation_twin = decoded.twin;
+  action.rotation_candidate = decoded.candidate;
 }
 
 PolicyActionSource::PolicyActionSource(const Policy& policy, PolicySourceOptions options)
@@ -63,7 +96,7 @@ std::optional<ProposedAction> PolicyActionSource::NextAction(const TaskScene& ta
   segment_options.max_segments = policy_.config().max_segments;
   batch_.resize(1);
   batch_[0] = MakePolicySample(*task_scene.scene, task_scene, policy_.variant(), segment_source_,
-                               *renderer_, segment_options);
+                               *renderer_, segment_options, policy_.config().image_size_px);
   PolicyForwardOptions forward;
   forward.record_blocks = options_.record_blocks;
   output_ = policy_.Infer(batch_, forward);
@@ -72,6 +105,8 @@ std::optional<ProposedAction> PolicyActionSource::NextAction(const TaskScene& ta
       warnings_.push_back(warning);
     }
   }
+  DecodeReachableRotationInPlace(task_scene.scene->panda(), policy_.config().rotation_bins,
+                                 &output_.samples[0]);
   ProposedAction proposed;
   proposed.action = KeyframeActionFromPolicy(output_.samples[0].action);
   proposed.sample = &batch_[0];
@@ -121,6 +156,66 @@ std::string FormatTarget(const Eigen::Vector3d& p_W) {
   return text;
 }
 
+// What "nothing moved" compares: the TCP, and every other body's root position and joints.
+struct SceneState {
+  Eigen::Vector3d p_WorldTcp = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> roots;
+  std::vector<Eigen::VectorXd> joints;
+};
+
+SceneState CaptureSceneState(const Scene& scene) {
+  SceneState state;
+  state.p_WorldTcp = scene.panda().X_WorldTcp().translation();
+  const PhysicsWorld& world = scene.world();
+  for (BodyId body = 0; body < world.num_bodies(); ++body) {
+    if (body == scene.panda().body()) continue;
+    state.roots.push_back(world.GetRootPose(body).translation());
+    state.joints.push_back(world.GetJointPositions(body));
+  }
+  return state;
+}
+
+bool NothingMoved(const SceneState& a, const SceneState& b) {
+  if ((a.p_WorldTcp - b.p_WorldTcp).norm() > 0.005) return false;
+  for (size_t i = 0; i < a.roots.size() && i < b.roots.size(); ++i) {
+    if ((a.roots[i] - b.roots[i]).norm() > 0.005) return false;
+    if (a.joints[i].size() == b.joints[i].size() && a.joints[i].size() > 0 &&
+        (a.joints[i] - b.joints[i]).cwiseAbs().maxCoeff() > 0.01) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool SameAction(const KeyframeAction& a, const KeyframeAction& b) {
+  return (a.X_WorldTcp.translation() - b.X_WorldTcp.translation()).norm() <= 0.005 &&
+         GripperSymmetricAngle(a.X_WorldTcp.linear(), b.X_WorldTcp.linear()) <= 0.05 &&
+         a.gripper_open == b.gripper_open;
+}
+
+void CompareWithReference(const ExpertAnswer& answer, const KeyframeAction& proposed,
+                          StepDiagnosis* diagnosis) {
+  diagnosis->reference_phase = answer.phase;
+  diagnosis->reference_plan_index = answer.plan_index;
+  if (!answer.action) return;
+  diagnosis->has_reference = true;
+  diagnosis->reference = *answer.action;
+  const KeyframeAction& reference = *answer.action;
+  diagnosis->translation_error_m =
+      (proposed.X_WorldTcp.translation() - reference.X_WorldTcp.translation()).norm();
+  diagnosis->rotation_error_rad =
+      GripperSymmetricAngle(proposed.X_WorldTcp.linear(), reference.X_WorldTcp.linear());
+  diagnosis->gripper_agrees = proposed.gripper_open == reference.gripper_open;
+  diagnosis->collision_agrees = proposed.ignore_collisions == reference.ignore_collisions;
+}
+
+std::string ExecutorOutcome(const MotionResult& motion) {
+  if (motion.failure == "unreachable pose") return "unreachable";
+  if (motion.failure == "non-finite target pose") return "non-finite";
+  if (motion.reached) return "reached";
+  return "off by " + std::to_string(static_cast<int>(motion.position_error_m * 1000 + 0.5)) + " mm";
+}
+
 }  // namespace
 
 EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& source,
@@ -142,12 +237,18 @@ EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& sour
       },
       options.motion);
   source.BeginEpisode(task_scene);
+  std::optional<ExpertReference> reference;
+  if (options.reference) reference.emplace(task_scene);
+  std::optional<KeyframeAction> previous_action;
 
   // Stages per step: observation => action (the source); action => joint targets, physics
   // (the executor); scene => check.
   bool ended = false;
   SuccessCheck check;
   for (int step = 0; step < options.max_steps && !ended; ++step) {
+    std::optional<ExpertAnswer> answer;
+    if (reference) answer = reference->Next(task_scene);
+    const SceneState state_before = CaptureSceneState(scene);
     const auto before_action = std::chrono::steady_clock::now();
     std::optional<ProposedAction> proposed = source.NextAction(task_scene, step);
     const auto before_execute = std::chrono::steady_clock::now();
@@ -167,6 +268,15 @@ EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& sour
     ++result.steps;
     executed.check = CheckEpisode(task_scene);
     check = executed.check;
+    StepDiagnosis& diagnosis = executed.diagnosis;
+    if (answer) CompareWithReference(*answer, proposed->action, &diagnosis);
+    diagnosis.executor = ExecutorOutcome(executed.motion);
+    diagnosis.executor_error_m = executed.motion.position_error_m;
+    const SuccessCheck undisturbed = CheckConstraintsUndisturbed(scene, task_scene.episode);
+    if (!undisturbed.success) diagnosis.executor = undisturbed.reason;
+    diagnosis.stuck = previous_action && SameAction(*previous_action, proposed->action) &&
+                      NothingMoved(state_before, CaptureSceneState(scene));
+    previous_action = proposed->action;
     if (options.on_step) options.on_step(task_scene, executed);
     const std::string& failure = executed.motion.failure;
     if (failure == "unreachable pose") {
@@ -180,7 +290,7 @@ EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& sour
       result.success = true;
       result.reason = check.reason;
       ended = true;
-    } else if (!CheckConstraintsUndisturbed(scene, task_scene.episode).success) {
+    } else if (!undisturbed.success) {
       // Knocked: the episode has failed whatever comes next (check.reason says what moved).
       result.reason = "step " + std::to_string(step) + ": " + check.reason;
       ended = true;

@@ -59,6 +59,12 @@ class ActionSource {
 // (normalised), gripper and collision flag.
 KeyframeAction KeyframeActionFromPolicy(const PolicyAction& action);
 
+// Replaces the decoded rotation of `output` (per-axis argmaxes) by the first of the most
+// probable bin combinations, each with its half-turned twin, that the arm can reach at the
+// target from its current joints (policy/rotation_decode.h); the best one if none can.
+void DecodeReachableRotationInPlace(const PandaRobot& panda, int rotation_bins,
+                                    PolicySampleOutput* output);
+
 struct PolicySourceOptions {
   std::string segments = "parts";  // parts | auto (vlm always filters parts; default/clip: grid)
   bool record_blocks = false;      // PolicyForwardOptions::record_blocks (for traces)
@@ -143,16 +149,40 @@ struct EvalEpisodeResult {
   bool operator==(const EvalEpisodeResult&) const = default;
 };
 
+// How a step's proposed action compares with the scripted expert's reference from the same
+// state (scenes/expert_reference.h), and what the executor made of it: `gos diagnose`.
+struct StepDiagnosis {
+  bool has_reference = false;   // false: the expert had nothing left to do (phase "done")
+  KeyframeAction reference;     // the expert's next keyframe from the step's state
+  std::string reference_phase;  // "plan", "replan" or "done"
+  int reference_plan_index = -1;
+  double translation_error_m = 0;  // |proposed - reference| target positions
+  double rotation_error_rad = 0;   // counting the gripper's half-turn symmetry
+  bool gripper_agrees = true;
+  bool collision_agrees = true;
+  // What the executor did with the proposed action: "reached", "off by N mm", "unreachable",
+  // "non-finite", "knocked 'NAME'"; with a held part "reached" means the nearest pose on its
+  // joint's path (MotionResult::off_path_m says how far the target was from it).
+  std::string executor;
+  double executor_error_m = 0;  // the TCP's distance from the move's goal at the end
+  // The same action as the step before (5 mm, 0.05 rad, same gripper) and nothing in the scene
+  // moved (TCP and every object joint or free body: 5 mm, 0.01 rad): the policy repeats itself.
+  bool stuck = false;
+};
+
 // One executed keyframe step, for traces and recordings (`gos record`).
 struct EvalStep {
   int step = 0;  // 0-based
   ProposedAction proposed;
   MotionResult motion;
-  SuccessCheck check;  // after the step
+  SuccessCheck check;       // after the step
+  StepDiagnosis diagnosis;  // the reference only with EvalOptions::reference
 };
 
 struct EvalOptions {
   int max_steps = 25;  // keyframe steps per episode
+  // Ask the scripted expert for its next keyframe before every step (EvalStep::diagnosis).
+  bool reference = false;
   SceneOptions scene;  // camera_size_px: the observation size (192: the demos' default)
   MotionOptions motion;
   // Called after every executed step (the scene as the step left it).

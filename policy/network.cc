@@ -191,8 +191,9 @@ PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
       cameras.push_back(samples[b].views[v].camera);
       sample.argmax_px.push_back(HeatmapArgmaxPixel(sample.heatmaps.back(), H, cameras.back()));
     }
-    const BackProjection target =
-        BackProjectInParallel(cameras, sample.heatmaps, H, workspace, config_.workspace_grid);
+    const BackProjection target = RefineBackProjection(
+        cameras, sample.heatmaps, H, workspace, config_.workspace_grid,
+        BackProjectInParallel(cameras, sample.heatmaps, H, workspace, config_.workspace_grid));
     sample.action.target_W = target.target_W;
     sample.translation_score = target.score;
 

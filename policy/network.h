@@ -85,12 +85,18 @@ struct PolicySample {
 };
 
 struct PolicyAction {
-  Eigen::Vector3d target_W = Eigen::Vector3d::Zero();             // TCP translation, world, m
-  std::array<int, 3> rotation_bins{0, 0, 0};                      // argmax per Euler angle
-  Eigen::Vector3d euler_xyz_deg = Eigen::Vector3d::Zero();        // bin * 360 / bins - 180
-  Eigen::Vector4d quaternion_xyzw = Eigen::Vector4d(0, 0, 0, 1);  // extrinsic xyz Euler
+  Eigen::Vector3d target_W = Eigen::Vector3d::Zero();  // TCP translation, world, m
+  // Infer: the argmax per Euler angle; after the reachable decoding: the combination taken.
+  std::array<int, 3> rotation_bins{0, 0, 0};
+  Eigen::Vector3d euler_xyz_deg = Eigen::Vector3d::Zero();  // bin * 360 / bins - 180
+  // Extrinsic xyz Euler of the bins, or its half-turned twin (rotation_twin).
+  Eigen::Vector4d quaternion_xyzw = Eigen::Vector4d(0, 0, 0, 1);
   bool gripper_open = true;
   bool ignore_collisions = false;
+  // Set by the reachable decoding (policy/evaluation.h): the combination taken (0 = the best,
+  // -1 = none reachable) and whether its half-turned twin was.
+  int rotation_candidate = 0;
+  bool rotation_twin = false;
 };
 
 struct PolicySampleOutput {

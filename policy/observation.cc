@@ -28,7 +28,7 @@ std::string SegmentSourceFor(ModelVariant variant, const std::string& requested)
 
 PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
                               const std::string& segment_source, Renderer& renderer,
-                              const SegmentOptions& segment_options) {
+                              const SegmentOptions& segment_options, int network_image_px) {
   RenderPose pose;
   scene.CalcRenderPose(&pose);
   const std::vector<Camera> cameras = scene.Cameras();
@@ -47,6 +47,8 @@ PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, M
     view.camera = cameras[v];
     view.frame = std::move(frames[v]);
     view.segments = std::move(segments[v]);
+    DownsampleView(DownsampleFactor(view.frame.width, network_image_px), &view.camera, &view.frame,
+                   &view.segments);
     sample.views.push_back(std::move(view));
   }
   const Eigen::VectorXd arm = scene.panda().arm_positions();

@@ -22,9 +22,12 @@ std::string SegmentSourceFor(ModelVariant variant, const std::string& requested)
 // (which must have been created for scene.render_model()), in kCameraNames order (the wrist
 // last); segments from `segment_source` ("grid": none; "vlm" keeps the task's GoalPartNames());
 // proprio = 7 arm joints (rad) + 2 finger positions (m); the episode's language goal. Frames
-// keep their part ids. Throws InputError for an unknown segment source.
+// keep their part ids. Segments are found at the rendered size; with network_image_px > 0 the
+// views are then shrunk to it (DownsampleView) when it divides the rendered size, as training
+// samples are (SampleOptions::network_image_px). Throws InputError for an unknown segment
+// source.
 PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
                               const std::string& segment_source, Renderer& renderer,
-                              const SegmentOptions& segment_options = {});
+                              const SegmentOptions& segment_options = {}, int network_image_px = 0);
 
 }  // namespace gos

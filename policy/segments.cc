@@ -67,8 +67,9 @@ void CheckOptions(const SegmentOptions& options) {
 
 int MinAreaPx(const SegmentOptions& options, int width, int height) {
   if (options.min_area_px > 0) return options.min_area_px;
+  // 0.03% of the image: 11 px at 192 px, so a goal part of 16 px (a cup's handle) is kept.
   const double pixels = static_cast<double>(width) * height;
-  return std::max(4, static_cast<int>(std::ceil(0.0005 * pixels)));
+  return std::max(4, static_cast<int>(std::ceil(0.0003 * pixels)));
 }
 
 bool HasDepth(float depth_m) { return depth_m > 0 && std::isfinite(depth_m); }
@@ -155,12 +156,33 @@ std::vector<Segment> RankRegions(const Camera& camera, const RgbdFrame& frame,
   for (int label = 0; label < regions.count; ++label) {
     if (stats[label].area_px >= min_area_px) order.push_back(label);
   }
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
+  const auto by_area = [&](int a, int b) {
     const RegionStats &sa = stats[a], &sb = stats[b];
     if (sa.area_px != sb.area_px) return sa.area_px > sb.area_px;
     if (sa.part_id != sb.part_id) return sa.part_id < sb.part_id;
     return sa.first_pixel < sb.first_pixel;
-  });
+  };
+  std::sort(order.begin(), order.end(), by_area);
+  if (names != nullptr && static_cast<int>(order.size()) > max_segments) {
+    // Which regions get the slots (parts only): walls, floor and table top fill the image's
+    // border and come in several pieces, and ranked by area alone they crowd out a handle or a
+    // knob. So: first the largest region of every part that stays clear of the image border
+    // (objects in view), then the largest region of the other parts, then further regions of
+    // a part; by area within each tier. The kept ones are ranked by area as before.
+    std::vector<int> tier(regions.count, 2);
+    std::unordered_map<uint32_t, bool> part_seen;
+    for (const int label : order) {  // largest first
+      const RegionStats& r = stats[label];
+      if (part_seen[r.part_id]) continue;
+      part_seen[r.part_id] = true;
+      const bool touches_border =
+          r.u_min <= 0 || r.v_min <= 0 || r.u_max >= frame.width || r.v_max >= frame.height;
+      tier[label] = touches_border ? 1 : 0;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return tier[a] < tier[b]; });
+    order.resize(max_segments);
+    std::sort(order.begin(), order.end(), by_area);
+  }
   if (static_cast<int>(order.size()) > max_segments) order.resize(max_segments);
 
   std::vector<int> segment_of_label(regions.count, -1);
@@ -556,6 +578,88 @@ std::vector<std::vector<Segment>> ExtractSegments(SegmentSource source,
     }
   }
   return views;
+}
+
+int DownsampleFactor(int frame_px, int network_px) {
+  if (network_px <= 0 || frame_px <= network_px || frame_px % network_px != 0) return 1;
+  return frame_px / network_px;
+}
+
+void DownsampleView(int factor, Camera* camera, RgbdFrame* frame, std::vector<Segment>* segments) {
+  GOS_CHECK(camera != nullptr && frame != nullptr && segments != nullptr && factor >= 1);
+  if (factor == 1) return;
+  const int w = frame->width, h = frame->height;
+  if (w % factor != 0 || h % factor != 0 || camera->width != w || camera->height != h) {
+    throw InputError("camera '" + camera->name + "': a " + std::to_string(w) + "x" +
+                     std::to_string(h) + " frame cannot be shrunk by " + std::to_string(factor));
+  }
+  const int W = w / factor, H = h / factor;
+  const size_t pixels = static_cast<size_t>(W) * H;
+  RgbdFrame small;
+  small.width = W;
+  small.height = H;
+  if (!frame->rgb.empty()) small.rgb.assign(pixels * 3, 0);
+  if (!frame->depth_m.empty()) small.depth_m.assign(pixels, 0.0f);
+  if (!frame->part_id.empty()) small.part_id.assign(pixels, 0);
+  for (int V = 0; V < H; ++V) {
+    for (int U = 0; U < W; ++U) {
+      const size_t out = static_cast<size_t>(V) * W + U;
+      int rgb_sum[3] = {0, 0, 0};
+      double depth_sum = 0;
+      int depth_hits = 0;
+      for (int dv = 0; dv < factor; ++dv) {
+        for (int du = 0; du < factor; ++du) {
+          const size_t in = static_cast<size_t>(V * factor + dv) * w + (U * factor + du);
+          if (!frame->rgb.empty()) {
+            for (int c = 0; c < 3; ++c) rgb_sum[c] += frame->rgb[in * 3 + c];
+          }
+          if (!frame->depth_m.empty() && HasDepth(frame->depth_m[in])) {
+            depth_sum += frame->depth_m[in];
+            ++depth_hits;
+          }
+        }
+      }
+      const int block = factor * factor;
+      if (!small.rgb.empty()) {
+        for (int c = 0; c < 3; ++c) {
+          small.rgb[out * 3 + c] = static_cast<uint8_t>((rgb_sum[c] + block / 2) / block);
+        }
+      }
+      if (!small.depth_m.empty() && depth_hits > 0) {
+        small.depth_m[out] = static_cast<float>(depth_sum / depth_hits);
+      }
+      if (!small.part_id.empty()) {
+        small.part_id[out] = frame->part_id[static_cast<size_t>(V * factor) * w + U * factor];
+      }
+    }
+  }
+  for (Segment& segment : *segments) {
+    std::vector<uint8_t> mask(pixels, 0);
+    int area = 0, x0 = W, y0 = H, x1 = 0, y1 = 0;
+    for (int v = segment.bbox_px[1]; v < segment.bbox_px[3]; ++v) {
+      for (int u = segment.bbox_px[0]; u < segment.bbox_px[2]; ++u) {
+        if (!segment.mask[static_cast<size_t>(v) * w + u]) continue;
+        uint8_t& m = mask[static_cast<size_t>(v / factor) * W + u / factor];
+        if (m) continue;
+        m = 1;
+        ++area;
+        x0 = std::min(x0, u / factor);
+        y0 = std::min(y0, v / factor);
+        x1 = std::max(x1, u / factor + 1);
+        y1 = std::max(y1, v / factor + 1);
+      }
+    }
+    segment.mask = std::move(mask);
+    segment.area_px = area;
+    segment.bbox_px = {x0, y0, x1, y1};
+  }
+  *frame = std::move(small);
+  camera->width = W;
+  camera->height = H;
+  camera->fx /= factor;
+  camera->fy /= factor;
+  camera->cx /= factor;
+  camera->cy /= factor;
 }
 
 }  // namespace gos

@@ -36,12 +36,15 @@ struct Segment {
 };
 
 struct SegmentOptions {
-  int max_segments = 20;  // per view; the largest are kept
-  int min_area_px = 0;    // 0: a default that scales with the image (0.05% of it, at least 4)
+  int max_segments = 20;  // per view
+  int min_area_px = 0;    // 0: a default that scales with the image (0.03% of it, at least 4)
 };
 
 // `parts`: each part id's connected regions (8-connected) become segments; regions smaller
-// than the minimum area are dropped; the largest max_segments are kept. Names come from
+// than the minimum area are dropped. When there are more than max_segments, the slots go
+// first to the largest region of each part clear of the image border, then to the largest
+// region of each other part, then to further regions, by area within each tier (so walls and
+// floor do not crowd out a handle); the kept segments are ranked by area. Names come from
 // `parts` (segments.json); an id missing there is named "part_<id>".
 std::vector<Segment> ExtractPartSegments(const Camera& camera, const RgbdFrame& frame,
                                          const std::vector<SegmentInfo>& parts,
@@ -50,7 +53,7 @@ std::vector<Segment> ExtractPartSegments(const Camera& camera, const RgbdFrame& 
 // `auto`: image-only segmentation of RGB + depth with OpenCV (no part ids are read; the frame's
 // part_id may be empty). Graph segmentation (Felzenszwalb) of colour and depth normals; regions
 // are split at depth discontinuities, similar neighbours and regions under the minimum area
-// are merged, then ranked and limited as for `parts`. Deterministic.
+// are merged, then the largest max_segments are kept, ranked by area. Deterministic.
 std::vector<Segment> ExtractAutoSegments(const Camera& camera, const RgbdFrame& frame,
                                          const SegmentOptions& options = {});
 
@@ -70,5 +73,19 @@ std::vector<std::vector<Segment>> ExtractSegments(SegmentSource source,
                                                   const std::vector<SegmentInfo>& parts,
                                                   const std::vector<std::string>& goal_part_names,
                                                   const SegmentOptions& options = {});
+
+// Shrinks a view by an integer `factor` once its segments were found at full resolution (so
+// that a part of 16 px at 192 px still owns a segment at the network's 96 px): RGB and depth by
+// the mean of each factor x factor block (depth over the pixels that hit), part ids by the
+// block's top-left pixel, each mask by "any pixel of the block" (a small part keeps at least
+// one pixel; masks may then share a pixel), areas and boxes recomputed from the masks; the
+// camera's size and intrinsics scaled (u' = u / factor). Segment ids, order and centroids are
+// kept. InputError when the frame's size is not a multiple of `factor` or does not fit the
+// camera; factor 1 changes nothing.
+void DownsampleView(int factor, Camera* camera, RgbdFrame* frame, std::vector<Segment>* segments);
+
+// The factor that brings a frame of `frame_px` to at most `network_px` (1 when it is already
+// that small, or when network_px <= 0 or does not divide it).
+int DownsampleFactor(int frame_px, int network_px);
 
 }  // namespace gos

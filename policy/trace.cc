@@ -147,6 +147,7 @@ class Node {
     if (!value_.is_number()) Fail("expected a number, got " + Describe());
     return value_.get<double>();
   }
+  bool is_null() const { return value_.is_null(); }
   bool Bool() const {
     if (!value_.is_boolean()) Fail("expected true or false, got " + Describe());
     return value_.get<bool>();
@@ -634,6 +635,16 @@ double RoundHeatmapValue(double value) {
 
 namespace {
 
+Json ActionJson(const TraceAction& trace_action) {
+  Json action;
+  action["target_W"] = NumberArray(trace_action.target_W);
+  action["euler_xyz_deg"] = NumberArray(trace_action.euler_xyz_deg);
+  action["quaternion_xyzw"] = NumberArray(trace_action.quaternion_xyzw);
+  action["gripper_open"] = trace_action.gripper_open;
+  action["ignore_collisions"] = trace_action.ignore_collisions;
+  return action;
+}
+
 Json StepJson(const Trace& trace) {
   Json json;
   json["model"] = trace.model;
@@ -647,13 +658,24 @@ Json StepJson(const Trace& trace) {
   json["step"] = trace.step;
   json["views"] = Json::array();
   for (const TraceView& view : trace.views) json["views"].push_back(ViewJson(view));
-  Json action;
-  action["target_W"] = NumberArray(trace.action.target_W);
-  action["euler_xyz_deg"] = NumberArray(trace.action.euler_xyz_deg);
-  action["quaternion_xyzw"] = NumberArray(trace.action.quaternion_xyzw);
-  action["gripper_open"] = trace.action.gripper_open;
-  action["ignore_collisions"] = trace.action.ignore_collisions;
-  json["action"] = std::move(action);
+  json["action"] = ActionJson(trace.action);
+  if (trace.result) {
+    const TraceStepResult& r = *trace.result;
+    Json result;
+    result["reference"] = r.reference ? ActionJson(*r.reference) : Json();
+    result["reference_phase"] = r.reference_phase;
+    result["translation_error_mm"] = r.translation_error_mm;
+    result["rotation_error_deg"] = r.rotation_error_deg;
+    result["gripper_agrees"] = r.gripper_agrees;
+    result["collision_agrees"] = r.collision_agrees;
+    result["executor"] = r.executor;
+    result["executor_error_mm"] = r.executor_error_mm;
+    result["stuck"] = r.stuck;
+    result["check"] = r.check;
+    json["result"] = std::move(result);
+  } else {
+    json["result"] = nullptr;
+  }
   return json;
 }
 
@@ -669,9 +691,34 @@ Json ParseJsonText(const std::string& text, const std::string& source_name) {
   }
 }
 
-Trace ParseStep(const Node& node) {
-  node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant", "language",
-                     "seed", "step", "views", "action"});
+TraceStepResult ParseStepResult(const Node& node) {
+  node.ExpectFields({"reference", "reference_phase", "translation_error_mm", "rotation_error_deg",
+                     "gripper_agrees", "collision_agrees", "executor", "executor_error_mm", "stuck",
+                     "check"});
+  TraceStepResult result;
+  const Node reference = node.Field("reference");
+  if (!reference.is_null()) result.reference = ParseAction(reference);
+  result.reference_phase = node.Field("reference_phase").String();
+  result.translation_error_mm = node.Field("translation_error_mm").Number();
+  result.rotation_error_deg = node.Field("rotation_error_deg").Number();
+  result.gripper_agrees = node.Field("gripper_agrees").Bool();
+  result.collision_agrees = node.Field("collision_agrees").Bool();
+  result.executor = node.Field("executor").String();
+  result.executor_error_mm = node.Field("executor_error_mm").Number();
+  result.stuck = node.Field("stuck").Bool();
+  result.check = node.Field("check").String();
+  return result;
+}
+
+// Schema 2 steps have no "result".
+Trace ParseStep(const Node& node, int schema = kTraceSchema) {
+  if (schema == 2) {
+    node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant",
+                       "language", "seed", "step", "views", "action"});
+  } else {
+    node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant",
+                       "language", "seed", "step", "views", "action", "result"});
+  }
   Trace trace;
   trace.model = node.Field("model").String();
   trace.config = node.Field("config").String();
@@ -684,6 +731,9 @@ Trace ParseStep(const Node& node) {
   trace.step = node.Field("step").Int();
   for (const Node& item : node.Field("views").Items()) trace.views.push_back(ParseView(item));
   trace.action = ParseAction(node.Field("action"));
+  if (schema != 2 && !node.Field("result").is_null()) {
+    trace.result = ParseStepResult(node.Field("result"));
+  }
   return trace;
 }
 
@@ -718,6 +768,16 @@ void ValidateStep(const Checker& check, const Trace& trace, const std::string& p
                 "camera '" + trace.views[v].camera + "' appears twice");
   }
   ValidateAction(check, trace.action, prefix);
+  if (trace.result) {
+    const TraceStepResult& r = *trace.result;
+    if (r.reference) ValidateAction(check, *r.reference, prefix + "result.reference.");
+    for (const auto& [value, name] : {std::pair{r.translation_error_mm, "translation_error_mm"},
+                                      std::pair{r.rotation_error_deg, "rotation_error_deg"},
+                                      std::pair{r.executor_error_mm, "executor_error_mm"}}) {
+      check.Finite(value, prefix + "result." + name);
+      check.Check(value >= 0, prefix + "result." + name, "negative");
+    }
+  }
 }
 
 }  // namespace
@@ -760,13 +820,15 @@ EpisodeTrace ParseEpisodeTraceJson(const std::string& text, const std::string& s
   // The version first: a newer trace fails on its schema, not on a field it added.
   if (!json.contains("schema")) root.Fail("missing field 'schema'");
   const int schema = root.Field("schema").Int();
-  if (schema != kTraceSchema) {
+  if (schema != kTraceSchema && schema != 2) {
     root.Fail("trace schema " + std::to_string(schema) + " is not supported (expected " +
               std::to_string(kTraceSchema) + ")");
   }
   root.ExpectFields({"schema", "steps", "outcome"});
   EpisodeTrace trace;
-  for (const Node& item : root.Field("steps").Items()) trace.steps.push_back(ParseStep(item));
+  for (const Node& item : root.Field("steps").Items()) {
+    trace.steps.push_back(ParseStep(item, schema));
+  }
   if (!json.at("outcome").is_null()) {
     const Node outcome = root.Field("outcome");
     outcome.ExpectFields({"success", "reason", "steps"});

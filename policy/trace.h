@@ -18,8 +18,10 @@
 namespace gos {
 
 // Bumped on any incompatible change; readers refuse other versions. Schema 2: a file holds an
-// episode (steps plus outcome), views carry label maps and their images.
-inline constexpr int kTraceSchema = 2;
+// episode (steps plus outcome), views carry label maps and their images. Schema 3: a closed-
+// loop step carries its result (the expert's reference, errors, what the executor did);
+// schema 2 files still read (their steps have no result).
+inline constexpr int kTraceSchema = 3;
 
 struct TraceSegment {
   int id = 0;
@@ -91,6 +93,22 @@ struct TraceAction {
   bool operator==(const TraceAction&) const = default;
 };
 
+// A closed-loop step's result (policy/evaluation.h StepDiagnosis): the scripted expert's
+// next keyframe from the same state, how far the action was from it, what the executor did.
+struct TraceStepResult {
+  std::optional<TraceAction> reference;  // none: the expert had nothing left, or not asked
+  std::string reference_phase;           // "plan", "replan", "done" or "" (not asked)
+  double translation_error_mm = 0;
+  double rotation_error_deg = 0;  // the gripper's half-turn counted as the same grasp
+  bool gripper_agrees = true;
+  bool collision_agrees = true;
+  std::string executor;  // "reached", "off by N mm", "unreachable", "knocked 'NAME' ..."
+  double executor_error_mm = 0;
+  bool stuck = false;  // the same action as the step before, and nothing moved
+  std::string check;   // the task's check after the step
+  bool operator==(const TraceStepResult&) const = default;
+};
+
 // The model name of a scripted expert's steps.
 inline constexpr const char kExpertTraceModel[] = "expert";
 
@@ -106,6 +124,7 @@ struct Trace {
   int step = 0;  // the episode step (keyframe) this pass predicted
   std::vector<TraceView> views;
   TraceAction action;
+  std::optional<TraceStepResult> result;  // closed-loop steps (gos record); none for gos infer
   bool operator==(const Trace&) const = default;
 };
 
@@ -118,7 +137,7 @@ struct TraceOutcome {
 };
 
 // What a trace file holds: the steps of one episode in order (one for `gos infer`) and, for a
-// finished episode, its outcome. JSON {"schema": 2, "steps": [...], "outcome": {...} | null}.
+// finished episode, its outcome. JSON {"schema": 3, "steps": [...], "outcome": {...} | null}.
 struct EpisodeTrace {
   std::vector<Trace> steps;
   std::optional<TraceOutcome> outcome;
@@ -142,8 +161,11 @@ std::vector<int> RunLengthPairs(const std::vector<int>& values);
 // missing, unknown or mistyped field, or content that breaks ValidateTrace's rules.
 Trace ParseTraceJson(const std::string& text, const std::string& source_name);
 
-// The file format. Parsing also refuses a schema other than kTraceSchema ("<source_name>:
-// trace schema 1 is not supported (expected 2)"); the paths are "steps[3].views[2]...".
+// The file format. Parsing also refuses a schema other than 2 and kTraceSchema ("<source_name>:
+// trace schema 1 is not supported (expected 3)"); the paths are "steps[3].views[2]...". A
+// step's "result" is null or {"reference": A | null, "reference_phase", "translation_error_mm",
+// "rotation_error_deg", "gripper_agrees", "collision_agrees", "executor", "executor_error_mm",
+// "stuck", "check"}, A an action object like "action".
 std::string EpisodeTraceToJson(const EpisodeTrace& trace);
 EpisodeTrace ParseEpisodeTraceJson(const std::string& text, const std::string& source_name);
 
@@ -165,7 +187,8 @@ EpisodeTrace ParseEpisodeTraceJson(const std::string& text, const std::string& s
 // - labels are empty or width * height values in [-1, segments); the pixels labelled i lie in
 //   segment i's bbox and number at most its area; images are empty or PNGs of the view's size
 //   (RGB 8-bit; depth 16-bit gray);
-// - all numbers finite; the quaternion has norm 1 within 1e-3.
+// - all numbers finite; the quaternion has norm 1 within 1e-3 (the reference's too); errors
+//   are >= 0.
 // model "expert": config and schedule "", no blocks, no heatmap.
 void ValidateTrace(const Trace& trace, const std::string& source_name);
 

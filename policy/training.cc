@@ -203,6 +203,7 @@ std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgr
   json["gradient_clip_norm"] = options.gradient_clip_norm;
   json["seed"] = options.seed;
   json["augment"] = options.augment;
+  json["balance_tasks"] = options.balance_tasks;
   const nlohmann::ordered_json extra = nlohmann::ordered_json::parse(extra_json, nullptr, false);
   GOS_CHECK(extra.is_object());
   for (const auto& [key, value] : extra.items()) json[key] = value;
@@ -251,6 +252,10 @@ TrainingProgress ParseTrainingState(const std::string& training_json,
     throw InputError(source_name + ": checkpoint training.augment is not a boolean");
   }
   options->augment = field("augment").get<bool>();
+  // Checkpoints from before task balancing visited the samples uniformly.
+  options->balance_tasks = json.contains("balance_tasks") && json.at("balance_tasks").is_boolean()
+                               ? json.at("balance_tasks").get<bool>()
+                               : false;
   return progress;
 }
 
@@ -286,6 +291,19 @@ struct Trainer::Impl {
 
   Impl(Policy policy_in, TrainerOptions options_in)
       : policy(std::move(policy_in)), options(std::move(options_in)) {}
+
+  // The task of every sample, as a group number (for task-balanced epochs).
+  std::vector<int> SampleTasks() const {
+    std::vector<std::string> names;
+    std::vector<int> groups;
+    for (size_t i = 0; i < size(); ++i) {
+      const std::string& task = set ? set->episodes()[set->entry(i).episode].task : memory[i].task;
+      auto it = std::find(names.begin(), names.end(), task);
+      if (it == names.end()) it = names.insert(names.end(), task);
+      groups.push_back(static_cast<int>(it - names.begin()));
+    }
+    return groups;
+  }
 
   int rank() const { return options.parallel ? options.parallel->rank() : 0; }
   int world_size() const { return options.parallel ? options.parallel->world_size() : 1; }
@@ -472,7 +490,9 @@ struct Trainer::Impl {
   EpochStats RunEpoch() {
     const int epoch = progress.epoch;  // 0-based: the one being run
     const auto start = Clock::now();
-    const std::vector<size_t> order = ShuffledIndices(size(), MixSeed(options.seed, epoch));
+    const std::vector<size_t> order =
+        options.balance_tasks ? BalancedIndices(SampleTasks(), MixSeed(options.seed, epoch))
+                              : ShuffledIndices(size(), MixSeed(options.seed, epoch));
     const int64_t steps = steps_per_epoch();
     const auto global_batch = [&](int64_t s) {
       const size_t first = static_cast<size_t>(s) * options.batch_size;

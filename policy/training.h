@@ -21,8 +21,9 @@
 // divides by the global count: the gradient is that of one process on the whole batch.
 //
 // Determinism: the same options (seed included), data and thread count give the same
-// parameters after every epoch. Epoch e visits the samples in ShuffledIndices(N, MixSeed(seed,
-// e)) order in batches of batch_size (the last one may be smaller); sample i of epoch e is
+// parameters after every epoch. Epoch e visits N samples in BalancedIndices(tasks, MixSeed(seed,
+// e)) order (with balance_tasks; else ShuffledIndices(N, ...)) in batches of batch_size (the
+// last one may be smaller); sample i of epoch e is
 // augmented with MixSeed(MixSeed(seed ^ kAugmentationStream, e), i), whoever loads it.
 #pragma once
 
@@ -96,14 +97,17 @@ struct TrainerOptions {
   int batch_size = 8;           // samples per optimizer step, all ranks together
   double learning_rate = 5e-4;  // the peak of the schedule
   double weight_decay = 0.01;   // AdamW's decoupled decay; not applied to biases and norms
-  int64_t warmup_steps = 200;  // at most a tenth of all steps (epochs x steps per epoch)
+  int64_t warmup_steps = 200;   // at most a tenth of all steps (epochs x steps per epoch)
   double final_lr_fraction = 0.01;
   double gradient_clip_norm = 1.0;  // global L2 norm; <= 0: no clipping
   uint64_t seed = 0;                // shuffling and augmentation (the caller seeds the network)
   bool augment = true;
   AugmentationOptions augmentation;  // training_data.h documents what it does
-  int threads = 2;                   // at::set_num_threads for the whole process
-  bool prefetch = true;              // load the next batch on a second thread while this one trains
+  // Every task gets the same share of an epoch's sample visits (BalancedIndices), instead of
+  // its share of the samples (the grills have 3x the fridge's keyframes).
+  bool balance_tasks = true;
+  int threads = 2;       // at::set_num_threads for the whole process
+  bool prefetch = true;  // load the next batch on a second thread while this one trains
 
   // Written at the end of every epoch (rank 0 only), atomically; empty: no checkpoints.
   std::filesystem::path checkpoint;

@@ -10,6 +10,7 @@
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"
+#include "policy/rotation_decode.h"
 #include "scenes/camera_rig.h"
 #include "scenes/scene.h"
 #include "scenes/task.h"
@@ -85,6 +86,36 @@ std::vector<size_t> ShuffledIndices(size_t count, uint64_t seed) {
   return order;
 }
 
+std::vector<size_t> BalancedIndices(const std::vector<int>& groups, uint64_t seed) {
+  int count = 0;
+  for (int g : groups) {
+    GOS_CHECK(g >= 0);
+    count = std::max(count, g + 1);
+  }
+  std::vector<std::vector<size_t>> members(count);
+  for (size_t i = 0; i < groups.size(); ++i) members[groups[i]].push_back(i);
+  members.erase(std::remove_if(members.begin(), members.end(),
+                               [](const std::vector<size_t>& m) { return m.empty(); }),
+                members.end());
+  std::vector<size_t> order;
+  if (members.empty()) return order;
+  const size_t n = groups.size(), g = members.size();
+  for (size_t k = 0; k < g; ++k) {
+    const size_t visits = n / g + (k < n % g ? 1 : 0);
+    for (size_t cycle = 0; order.size() < n && cycle * members[k].size() < visits; ++cycle) {
+      const std::vector<size_t> shuffled =
+          ShuffledIndices(members[k].size(), MixSeed(seed, k * 1000003 + cycle));
+      for (size_t j = 0; j < shuffled.size() && cycle * members[k].size() + j < visits; ++j) {
+        order.push_back(members[k][shuffled[j]]);
+      }
+    }
+  }
+  const std::vector<size_t> final_order = ShuffledIndices(order.size(), MixSeed(seed, 0xba1a));
+  std::vector<size_t> result(order.size());
+  for (size_t i = 0; i < order.size(); ++i) result[i] = order[final_order[i]];
+  return result;
+}
+
 // ---- Rotation bins ------------------------------------------------------------------------------
 
 Eigen::Vector3d EulerXyzDegFromQuaternion(const Eigen::Quaterniond& q) {
@@ -132,7 +163,8 @@ Eigen::Quaterniond QuaternionFromRotationBins(const std::array<int, 3>& bins, in
 PolicyTarget TargetFromKeyframe(const DemoKeyframe& keyframe, int keyframe_index, int num_bins) {
   PolicyTarget target;
   target.target_W = keyframe.tcp_position;
-  target.rotation_W = Canonical(keyframe.tcp_quaternion);
+  // One of the two equal grasps (half a turn about the approach): policy/rotation_decode.h.
+  target.rotation_W = CanonicalGripperRotation(keyframe.tcp_quaternion);
   target.rotation_bins = RotationBinsFromQuaternion(target.rotation_W, num_bins);
   target.gripper_open = keyframe.gripper_open;
   target.ignore_collisions = keyframe.ignore_collisions;
@@ -272,6 +304,7 @@ SampleOptions SampleOptionsFor(ModelVariant variant, const ModelConfig& config) 
   options.variant = variant;
   options.segments.max_segments = config.max_segments;
   options.rotation_bins = config.rotation_bins;
+  options.network_image_px = config.image_size_px;
   return options;
 }
 
@@ -325,8 +358,14 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
     PolicyView view;
     view.camera = std::move(cameras[v]);
     view.frame = std::move(frames[v]);
-    if (!options.keep_part_ids) std::vector<uint32_t>().swap(view.frame.part_id);
     view.segments = std::move(segments[v]);
+    try {
+      DownsampleView(DownsampleFactor(view.frame.width, options.network_image_px), &view.camera,
+                     &view.frame, &view.segments);
+    } catch (const InputError& error) {
+      throw InputError(where + error.what());
+    }
+    if (!options.keep_part_ids) std::vector<uint32_t>().swap(view.frame.part_id);
     sample.input.views.push_back(std::move(view));
   }
   // The wrist camera is the last view (kCameraNames).
@@ -453,7 +492,8 @@ AugmentationDraw Augment(const AugmentationOptions& options, uint64_t seed,
     const Eigen::Isometry3d& T = draw.X_NewOld;
     PolicyTarget& target = sample->target;
     target.target_W = T * target.target_W;
-    target.rotation_W = Canonical(Eigen::Quaterniond(T.linear()) * target.rotation_W);
+    target.rotation_W =
+        CanonicalGripperRotation(Eigen::Quaterniond(T.linear()) * target.rotation_W);
     // Bins only change with a rotation (recomputing them could move a label sitting exactly on
     // a bin edge).
     if (!T.linear().isIdentity(0)) {

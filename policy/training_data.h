@@ -131,12 +131,15 @@ struct SampleOptions {
   // RgbdFrame::part_id is not a network input; dropped after segment extraction unless kept
   // (a third of a frame's bytes).
   bool keep_part_ids = false;
+  // Views larger than this (by an integer factor) are shrunk to it after their segments were
+  // found at full size (DownsampleView); 0: kept as recorded. The config's image_size_px.
+  int network_image_px = 0;
 };
 
 // The segments a variant reads: none (nullopt) for default and clip (grid tokens), vlm for vlm,
 // parts (the fine-grained oracle) for sam, merge, prune and gos.
 std::optional<SegmentSource> SegmentSourceForVariant(ModelVariant variant);
-// SampleOptions for a network: its variant, max_segments and rotation_bins.
+// SampleOptions for a network: its variant, max_segments, rotation_bins and image size.
 SampleOptions SampleOptionsFor(ModelVariant variant, const ModelConfig& config);
 
 // Builds the sample of `pair` from its already read observation: views in kCameraNames order,
@@ -167,8 +170,8 @@ size_t TrainingSampleBytes(const TrainingSample& sample);
 // boxes, proprio and language; extrinsics enter only RVT's back-projection), so the translation
 // part leaves everything it sees, and every heatmap label, unchanged: it is consistent but
 // inert. A yaw would change the rotation label while the images, proprio and language stay the
-// same, i.e. label noise; max_yaw_deg is therefore 0 by default (set it for a network that
-// reads the camera poses or a point cloud).
+// same, i.e. label noise. Both are therefore 0 by default (set them for a network that reads
+// the camera poses or a point cloud); the perturbations below are what this network sees.
 //
 // The perturbations that do change the inputs, each label-preserving:
 //   - a random shift of each view's image by up to max_shift_px pixels (DrQ's random shift,
@@ -179,10 +182,10 @@ size_t TrainingSampleBytes(const TrainingSample& sample);
 //     (about each pixel's grey), each a factor in [1 - x, 1 + x];
 //   - Gaussian depth noise (depth_noise_m) on pixels that have depth (0 stays "no hit").
 struct AugmentationOptions {
-  double max_translation_m = 0.125;  // per world axis, uniform
-  double max_yaw_deg = 0;            // about the vertical axis through the workspace centre
-  WorkspaceBox workspace;            // where the moved target must stay
-  int max_shift_px = 4;              // per view, per image axis, uniform integer
+  double max_translation_m = 0;  // per world axis, uniform (PerAct/RVT: 0.125)
+  double max_yaw_deg = 0;        // about the vertical axis through the workspace centre
+  WorkspaceBox workspace;        // where the moved target must stay
+  int max_shift_px = 4;          // per view, per image axis, uniform integer
   double brightness = 0.1;
   double contrast = 0.1;
   double saturation = 0.1;
@@ -201,6 +204,12 @@ AugmentationDraw Augment(const AugmentationOptions& options, uint64_t seed, Trai
 // A permutation of 0..count-1, deterministic in `seed` on every platform (SplitMix64 and
 // Fisher-Yates; std::shuffle's result differs between standard libraries).
 std::vector<size_t> ShuffledIndices(size_t count, uint64_t seed);
+
+// An epoch's visit order of groups.size() samples where every group (a task) gets the same
+// share: N / G visits each (the remainder to the first groups), drawn from the group's samples
+// as shuffled cycles (each sample once before any twice), the whole order shuffled again.
+// Deterministic in `seed`. groups[i] is sample i's group, 0 .. G - 1.
+std::vector<size_t> BalancedIndices(const std::vector<int>& groups, uint64_t seed);
 
 // ---- Training set -----------------------------------------------------------------------------
 

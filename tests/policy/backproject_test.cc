@@ -80,6 +80,40 @@ TEST(BackProjectTest, PeakedHeatmapsReturnTheirPointWithinOneGridCell) {
   }
 }
 
+TEST(BackProjectTest, RefinementRecoversAKnownTargetWithin5mmFromLabelShapedHeatmaps) {
+  // Heatmaps shaped like the training label (sigma 1.5 cells) at each view's projection: the
+  // grid alone is off by up to a cell (2.8 x 3.4 x 2.5 cm), the refinement within 5 mm.
+  const std::vector<Camera> rig = TestRig(96);
+  const std::vector<Camera> cameras(rig.begin(), rig.begin() + 5);
+  const WorkspaceBox box;
+  const int size = 48, grid = 32;
+  for (const Eigen::Vector3d& p_W :
+       {Eigen::Vector3d(0.313, -0.127, 0.971), Eigen::Vector3d(0.052, 0.301, 0.803),
+        Eigen::Vector3d(0.604, -0.397, 1.288), Eigen::Vector3d(0.25, 0.02, 1.1)}) {
+    std::vector<std::vector<float>> heatmaps;
+    for (const Camera& camera : cameras) {
+      double x = 0, y = 0;
+      ASSERT_TRUE(ProjectToHeatmap(camera, size, p_W, &x, &y));
+      heatmaps.push_back(PeakedHeatmap(size, x, y, 1.5));
+    }
+    const BackProjection coarse = BackProjectHeatmaps(cameras, heatmaps, size, box, grid);
+    const BackProjection fine = RefineBackProjection(cameras, heatmaps, size, box, grid, coarse);
+    EXPECT_LT((fine.target_W - p_W).norm(), 0.005)
+        << "point " << p_W.transpose() << " coarse " << coarse.target_W.transpose() << " fine "
+        << fine.target_W.transpose();
+    EXPECT_LE((fine.target_W - p_W).norm(), (coarse.target_W - p_W).norm() + 1e-9);
+  }
+}
+
+TEST(BackProjectTest, BicubicSampleInterpolatesAndIsZeroOutside) {
+  std::vector<float> heatmap(16);
+  for (int i = 0; i < 16; ++i) heatmap[i] = static_cast<float>(i % 4 + 4 * (i / 4));  // linear
+  // Catmull-Rom reproduces a linear ramp exactly away from the border.
+  EXPECT_NEAR(SampleHeatmapBicubic(heatmap, 4, 2.0, 2.0), 7.5, 1e-9);
+  EXPECT_NEAR(SampleHeatmapBicubic(heatmap, 4, 1.5, 2.5), 9.0, 1e-9);
+  EXPECT_EQ(SampleHeatmapBicubic(heatmap, 4, 0.2, 2.0), 0.0);
+}
+
 TEST(BackProjectTest, ArgmaxPixelIsTheHighestCellsCentre) {
   const Camera camera = TestRig(96)[0];
   std::vector<float> heatmap(48 * 48, 0.0f);

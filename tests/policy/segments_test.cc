@@ -364,7 +364,7 @@ TEST_F(SegmentsRenderedTest, GoalPartsOfTheOvenAreNamedPartSegments) {
   for (const Segment& segment : segments) {
     names.insert(segment.name);
     EXPECT_EQ(segment.name.rfind("part_", 0), std::string::npos) << segment.name;
-    EXPECT_GE(segment.area_px, 9);  // 0.05% of 128 x 128, rounded up
+    EXPECT_GE(segment.area_px, 5);  // 0.03% of 128 x 128, rounded up
     EXPECT_FALSE(segment.centroid_W.array().isNaN().any()) << segment.name;
   }
   for (size_t i = 1; i < segments.size(); ++i) {

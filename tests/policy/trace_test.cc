@@ -161,7 +161,7 @@ TEST(TraceTest, SameTraceGivesTheSameBytesInAFixedKeyOrder) {
   WriteTrace(dir.path() / "a.json", EpisodeTrace{{MakeTrace()}, std::nullopt});
   WriteTrace(dir.path() / "b.json", EpisodeTrace{{MakeTrace()}, std::nullopt});
   const std::string file =
-      R"({"schema":2,"steps":[)" + json.substr(0, json.size() - 1) + R"(],"outcome":null})" + "\n";
+      R"({"schema":3,"steps":[)" + json.substr(0, json.size() - 1) + R"(],"outcome":null})" + "\n";
   EXPECT_EQ(testing::ReadFile(dir.path() / "a.json"), file);
   EXPECT_EQ(testing::ReadFile(dir.path() / "b.json"), file);
   // One line; keys in the order of the structs, every key present.
@@ -197,16 +197,16 @@ void ExpectEpisodeRefused(const std::function<void(Json&)>& edit, const std::str
 
 TEST(TraceTest, RefusesOtherSchemaVersions) {
   ExpectEpisodeRefused([](Json& json) { json["schema"] = 1; },
-                       "trace.json: trace schema 1 is not supported (expected 2)");
+                       "trace.json: trace schema 1 is not supported (expected 3)");
   // The version is checked before anything else: a future trace with new fields still
   // fails on its schema.
   ExpectEpisodeRefused(
       [](Json& json) {
-        json["schema"] = 3;
+        json["schema"] = 4;
         json["new_field"] = true;
         json.erase("steps");
       },
-      "trace.json: trace schema 3 is not supported (expected 2)");
+      "trace.json: trace schema 4 is not supported (expected 3)");
   ExpectEpisodeRefused([](Json& json) { json.erase("schema"); },
                        "trace.json: missing field 'schema'");
   ExpectEpisodeRefused([](Json& json) { json["schema"] = "2"; },
@@ -218,8 +218,61 @@ TEST(TraceTest, RefusesOtherSchemaVersions) {
     ParseEpisodeTraceJson(old.dump(), "old.json");
     ADD_FAILURE() << "accepted a schema-1 trace";
   } catch (const InputError& error) {
-    EXPECT_STREQ(error.what(), "old.json: trace schema 1 is not supported (expected 2)");
+    EXPECT_STREQ(error.what(), "old.json: trace schema 1 is not supported (expected 3)");
   }
+}
+
+TEST(TraceTest, Schema2FilesStillReadAndHaveNoStepResults) {
+  Json json = Json::parse(EpisodeTraceToJson(EpisodeTrace{{MakeTrace()}, std::nullopt}));
+  json["schema"] = 2;
+  json["steps"][0].erase("result");
+  const EpisodeTrace read = ParseEpisodeTraceJson(json.dump(), "old.json");
+  ASSERT_EQ(read.steps.size(), 1u);
+  EXPECT_FALSE(read.steps[0].result.has_value());
+  // A schema-3 step must say "result" (null or an object); a schema-2 one must not.
+  ExpectEpisodeRefused([](Json& json) { json["steps"][0].erase("result"); },
+                       "trace.json: steps[0]: missing field 'result'");
+  json["steps"][0]["result"] = nullptr;
+  try {
+    ParseEpisodeTraceJson(json.dump(), "old.json");
+    ADD_FAILURE() << "a schema-2 step with a result";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "old.json: steps[0]: unknown field 'result'");
+  }
+}
+
+TEST(TraceTest, AStepResultRoundTripsAndIsValidated) {
+  Trace trace = MakeTrace();
+  TraceStepResult result;
+  TraceAction reference = trace.action;
+  reference.target_W += Eigen::Vector3d(0.01, -0.02, 0.0);
+  reference.gripper_open = false;
+  result.reference = reference;
+  result.reference_phase = "plan";
+  result.translation_error_mm = 22.4;
+  result.rotation_error_deg = 3.5;
+  result.gripper_agrees = false;
+  result.executor = "off by 14 mm";
+  result.executor_error_mm = 14.2;
+  result.stuck = true;
+  result.check = "door at 0.20 rad, needs >= 1.00";
+  trace.result = result;
+  const EpisodeTrace episode{{trace}, TraceOutcome{false, "no success after 25 steps", 25}};
+  const EpisodeTrace read = ParseEpisodeTraceJson(EpisodeTraceToJson(episode), "trace.json");
+  EXPECT_EQ(read, episode);
+  // No reference (the expert had nothing left) is null.
+  trace.result->reference.reset();
+  trace.result->reference_phase = "done";
+  EXPECT_EQ(ParseEpisodeTraceJson(EpisodeTraceToJson({{trace}, std::nullopt}), "t.json").steps[0],
+            trace);
+  ExpectEpisodeRefused(
+      [](Json& json) {
+        json["steps"][0]["result"] =
+            Json::parse(R"({"reference":null,"reference_phase":"done","translation_error_mm":-1,)"
+                        R"("rotation_error_deg":0,"gripper_agrees":true,"collision_agrees":true,)"
+                        R"("executor":"reached","executor_error_mm":0,"stuck":false,"check":""})");
+      },
+      "trace.json: steps[0].result.translation_error_mm: negative");
 }
 
 TEST(TraceTest, RefusesInconsistentEpisodes) {
@@ -502,7 +555,7 @@ TEST(TraceTest, ReadNamesTheFile) {
     ReadTrace(path);
     ADD_FAILURE() << "read schema 1";
   } catch (const InputError& error) {
-    EXPECT_EQ(error.what(), path.string() + ": trace schema 1 is not supported (expected 2)");
+    EXPECT_EQ(error.what(), path.string() + ": trace schema 1 is not supported (expected 3)");
   }
 }
 

@@ -33,14 +33,14 @@ TEST(RecordCliTest, ExpertEpisodeWritesFramesVideoTraceAndSnapshot) {
   gos::testing::TempDir dir;
   const fs::path out = dir.path() / "rec";
   const RunResult result =
-      RunGos("record --expert --task open_oven --variant canonical --seed 0 --max-steps 3 --out " +
+      RunGos("record --expert --task open_grill --variant canonical --seed 0 --max-steps 3 --out " +
              out.string());
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   EXPECT_NE(result.stderr_text.find("gos record: step 3:"), std::string::npos)
       << result.stderr_text;
 
   // The trace: 3 expert steps with label maps and images, and the outcome (3 steps are too few
-  // to open the door).
+  // to open the lid: the expert takes 10).
   const EpisodeTrace trace = ReadTrace(out / "trace.json");
   ASSERT_EQ(trace.steps.size(), 3u);
   ASSERT_TRUE(trace.outcome.has_value());
