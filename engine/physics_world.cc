@@ -571,7 +571,9 @@ void PhysicsWorld::Step(int steps) {
       finite = std::isfinite(body.multibody->getJointPos(body.bullet_link_of_position[p]));
     }
     if (!finite) {
-      // Numerical blow-up is a counted warning: restore the last good joint state.
+      // Numerical blow-up is a counted warning, not an error: the joints go back, at rest, to
+      // the positions last given to SetJointPositions (zero if never), not to the state of
+      // the last finite step. Checked once per Step() call, after all its steps.
       ++impl_->counters.non_finite_state_resets;
       SetJointPositions(static_cast<BodyId>(&body - impl_->bodies.data()), body.last_finite_q);
     }

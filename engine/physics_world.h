@@ -47,7 +47,7 @@ struct BodyOptions {
   bool self_collision = false;
 };
 
-// A contact point between two links (link -1 is the base/root link), from Bullet's manifolds.
+// A contact point between two links, from Bullet's manifolds.
 struct ContactPoint {
   BodyId body_a = -1, body_b = -1;
   int link_a = -1, link_b = -1;  // RobotModel link index (root = 0)

@@ -2,7 +2,7 @@
 // randomises, its language goals, its success check and its scripted expert.
 //
 // A TaskSpec is immutable and shared; everything about one episode lives in TaskEpisode and
-// the Scene. Tasks register themselves in task_registry.cc.
+// the Scene. AllTasks() (task.cc) lists the five, made by the factories in scenes/tasks/tasks.h.
 #pragma once
 
 #include <cstdint>
