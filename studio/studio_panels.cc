@@ -1,0 +1,376 @@
+// The ImGui studio's panels, one StudioApp::Impl method each, laid out by studio_app.cc and
+// drawn from its caches (studio_app_impl.h).
+//
+// Sections: toolbar | big view | camera grid | block stepper | token table | heatmaps |
+// timeline. The 3D scene is in studio_scene_panel.cc.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "policy/backproject.h"
+#include "policy/model_config.h"
+#include "studio/studio_app_impl.h"
+
+namespace gos {
+
+void StudioApp::Impl::DrawToolbar(const PanelRect& rect) {
+  // Left alone, ImGui focuses the topmost window after the first frame (its title bar would
+  // light up); the toolbar, which has none, takes the focus instead.
+  if (first_frame) ImGui::SetNextWindowFocus();
+  first_frame = false;
+  BeginPanel("GoS Studio###toolbar", rect, ImGuiWindowFlags_NoTitleBar);
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted("trace");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(rect.size.x * 0.35f);
+  if (ImGui::InputText("##trace", trace_path, sizeof(trace_path),
+                       ImGuiInputTextFlags_EnterReturnsTrue)) {
+    LoadTypedPath();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Load")) LoadTypedPath();
+  ImGui::SameLine(0, 24);
+  ImGui::TextUnformatted("overlay");
+  for (const OverlayKind kind :
+       {OverlayKind::kGroups, OverlayKind::kHeatmap, OverlayKind::kRgb, OverlayKind::kDepth}) {
+    ImGui::SameLine();
+    if (ImGui::RadioButton(OverlayKindName(kind), selection.overlay == kind)) {
+      selection.overlay = kind;
+    }
+  }
+  if (!load_error.empty()) {
+    ImGui::SameLine(0, 24);
+    ImGui::TextColored(kFailureText, "%s", load_error.c_str());
+  }
+  if (selection.trace) {
+    const Trace& s = step();
+    const std::string model =
+        s.config.empty() ? s.model : s.model + " " + s.config;  // expert: none
+    ImGui::Text("%s %s seed %llu | %s, %s segments | \"%s\"", s.task.c_str(), s.variant.c_str(),
+                static_cast<unsigned long long>(s.seed), model.c_str(), s.segment_source.c_str(),
+                s.language.c_str());
+  } else {
+    ImGui::TextDisabled(
+        "no trace loaded: type a trace's path (gos infer --trace, gos record) "
+        "and Load");
+  }
+  ImGui::End();
+}
+
+void StudioApp::Impl::DrawBigView(const PanelRect& rect) {
+  if (!HasView()) {
+    BeginPanel("View###view", rect);
+    ImGui::TextDisabled("no trace loaded");
+    ImGui::End();
+    return;
+  }
+  const TraceView& trace_view = view(selection.view);
+  const int block = BlockOf(trace_view);
+  const std::string title = trace_view.camera + ": " + OverlayKindName(selection.overlay) +
+                            " after block " + std::to_string(block) + "/" +
+                            std::to_string(trace_view.blocks.size()) + "###view";
+  BeginPanel(title, rect);
+  const ImVec2 available = ImGui::GetContentRegionAvail();
+  const float text_height = 2 * ImGui::GetTextLineHeightWithSpacing();
+  const int longest = std::max(trace_view.width, trace_view.height);
+  // Whole multiples of the view's size keep its pixels square.
+  const int scale = std::max(
+      1, static_cast<int>(std::min(available.x, available.y - text_height)) / std::max(1, longest));
+  const DrawnView& drawn = Drawn(selection.view, scale);
+  if (!drawn.error.empty()) {
+    ImGui::TextColored(kFailureText, "%s", drawn.error.c_str());
+  } else {
+    const ImVec2 size(static_cast<float>(drawn.texture.width),
+                      static_cast<float>(drawn.texture.height));
+    ImGui::SetCursorPosX(ImGui::GetCursorPosX() + std::max(0.0f, (available.x - size.x) / 2));
+    ImGui::Image(drawn.texture.imgui_id(), size);
+  }
+  const SegmentGroups groups = GroupsAfterBlock(trace_view, block);
+  const int pruned = static_cast<int>(std::count_if(
+      groups.pruned_in_block.begin(), groups.pruned_in_block.end(), [](int b) { return b > 0; }));
+  ImGui::Text("%zu segments -> %d tokens after block %d, %d segments pruned",
+              trace_view.segments.size(), TokensAfterBlock(trace_view, block), block, pruned);
+  if (trace_view.heatmap_size > 0) {
+    ImGui::Text("predicted target at (%.1f, %.1f) px", trace_view.argmax_px[0],
+                trace_view.argmax_px[1]);
+  } else {
+    ImGui::TextDisabled("no heatmap for this view");
+  }
+  ImGui::End();
+}
+
+void StudioApp::Impl::DrawCameraGrid(const PanelRect& rect) {
+  BeginPanel("Cameras###cameras", rect);
+  if (selection.trace) {
+    const int num_views = static_cast<int>(step().views.size());
+    const SquareGrid grid = LayOutSquareGrid(num_views);
+    const float side = grid.side;
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    for (int v = 0; v < num_views; ++v) {
+      const ImVec2 cell = grid.Cell(v);
+      ImGui::SetCursorScreenPos(cell);
+      ImGui::PushID(v);
+      if (ImGui::InvisibleButton("##camera", ImVec2(side, side))) {
+        Apply(StudioCommandKind::kView, 0, view(v).camera);
+      }
+      ImGui::PopID();
+      const DrawnView& drawn = Drawn(v, 1);
+      const ImVec2 end(cell.x + side, cell.y + side);
+      if (drawn.texture.id != 0) {
+        draw->AddImage(drawn.texture.imgui_id(), cell, end);
+      } else {
+        draw->AddRectFilled(cell, end, IM_COL32(60, 20, 20, 255));
+      }
+      if (v == selection.view) draw->AddRect(cell, end, kSelectedColour, 0, 0, 2);
+      // The caption stays inside its cell when the panel is narrow.
+      ImGui::SetCursorScreenPos(ImVec2(cell.x, cell.y + side + 2));
+      const TraceView& trace_view = view(v);
+      ImGui::PushClipRect(cell, ImVec2(cell.x + grid.cell_width - 4, cell.y + grid.cell_height),
+                          true);
+      ImGui::Text("%s: %d tokens", trace_view.camera.c_str(),
+                  TokensAfterBlock(trace_view, BlockOf(trace_view)));
+      ImGui::PopClipRect();
+    }
+  }
+  ImGui::End();
+}
+
+void StudioApp::Impl::DrawBlockStepper(const PanelRect& rect) {
+  BeginPanel("Blocks###blocks", rect);
+  if (HasView()) {
+    const int blocks = NumBlocks(selection);
+    int block = std::clamp(selection.block, 0, blocks);
+    const ImGuiIO& io = ImGui::GetIO();
+    if (ImGui::Button("|<")) block = 0;
+    ImGui::SameLine();
+    if (ImGui::Button("<")) block -= 1;
+    ImGui::SameLine();
+    const float buttons_width = ImGui::CalcTextSize("> >|").x +
+                                4 * ImGui::GetStyle().FramePadding.x +
+                                2 * ImGui::GetStyle().ItemSpacing.x;
+    ImGui::SetNextItemWidth(std::max(40.0f, ImGui::GetContentRegionAvail().x - buttons_width));
+    ImGui::SliderInt("##block", &block, 0, blocks, "block %d");
+    ImGui::SameLine();
+    if (ImGui::Button(">")) block += 1;
+    ImGui::SameLine();
+    if (ImGui::Button(">|")) block = blocks;
+    // Arrow keys step the blocks too (a window only; a headless frame has no keys).
+    if (!io.WantTextInput) {
+      if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow))) block -= 1;
+      if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow))) block += 1;
+    }
+
+    const TraceView& trace_view = view(selection.view);
+    ImGui::Text("schedule %s",
+                step().schedule.empty() ? "(none: an expert step)" : step().schedule.c_str());
+    // One chip per block: its kind (A plain, B merge, C prune) and the tokens after it.
+    const float right_edge = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    for (int k = 0; k <= blocks; ++k) {
+      char label[32];
+      if (k == 0 || k > static_cast<int>(trace_view.blocks.size())) {
+        std::snprintf(label, sizeof(label), "in %zu##%d", trace_view.segments.size(), k);
+      } else {
+        std::snprintf(label, sizeof(label), "%c%d %d",
+                      BlockKindLetter(trace_view.blocks[k - 1].kind), k,
+                      TokensAfterBlock(trace_view, k));
+      }
+      const float width =
+          ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x;
+      if (k > 0) {
+        ImGui::SameLine();
+        if (ImGui::GetCursorScreenPos().x + width > right_edge) ImGui::NewLine();
+      }
+      const bool selected = k == block;
+      if (selected) ImGui::PushStyleColor(ImGuiCol_Button, kSelectedButton);
+      if (ImGui::Button(label)) block = k;
+      if (selected) ImGui::PopStyleColor();
+    }
+    const int shown = BlockOf(trace_view);
+    if (shown == 0) {
+      ImGui::TextWrapped("before the first block: every segment is its own token (%zu)",
+                         trace_view.segments.size());
+    } else {
+      const TraceBlock& b = trace_view.blocks[shown - 1];
+      ImGui::TextWrapped("block %d (%s): %d -> %d tokens in %s, %zu merge groups, %zu pruned",
+                         shown, BlockKindName(b.kind), TokensAfterBlock(trace_view, shown - 1),
+                         TokensAfterBlock(trace_view, shown), trace_view.camera.c_str(),
+                         b.groups.size(), b.pruned.size());
+    }
+    block = std::clamp(block, 0, blocks);
+    if (block != selection.block) Apply(StudioCommandKind::kBlock, block);
+  }
+  ImGui::End();
+}
+
+void StudioApp::Impl::DrawTokenTable(const PanelRect& rect) {
+  if (!HasView()) {
+    BeginPanel("Tokens###tokens", rect);
+    ImGui::End();
+    return;
+  }
+  const TraceView& trace_view = view(selection.view);
+  const int block = BlockOf(trace_view);
+  BeginPanel("Tokens: " + trace_view.camera + " after block " + std::to_string(block) + "###tokens",
+             rect);
+  const SegmentGroups groups = GroupsAfterBlock(trace_view, block);
+  int num_tokens = static_cast<int>(groups.token_attention.size());
+  for (const int token : groups.token_of_segment) num_tokens = std::max(num_tokens, token + 1);
+  std::vector<std::vector<int>> members(num_tokens);
+  for (int s = 0; s < static_cast<int>(groups.token_of_segment.size()); ++s) {
+    if (groups.token_of_segment[s] >= 0) members[groups.token_of_segment[s]].push_back(s);
+  }
+
+  const ImGuiTableFlags flags = ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg |
+                                ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit;
+  if (ImGui::BeginTable("##tokens", 4, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableSetupColumn("token", ImGuiTableColumnFlags_WidthFixed, 44);
+    ImGui::TableSetupColumn("members (part names)", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("goal attn", ImGuiTableColumnFlags_WidthFixed, 64);
+    ImGui::TableSetupColumn("status", ImGuiTableColumnFlags_WidthFixed, 84);
+    ImGui::TableHeadersRow();
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const float swatch = ImGui::GetTextLineHeight();
+    const auto swatch_cell = [&](ImU32 colour, const char* text) {
+      const ImVec2 p = ImGui::GetCursorScreenPos();
+      draw->AddRectFilled(p, ImVec2(p.x + swatch, p.y + swatch), colour);
+      ImGui::SetCursorScreenPos(ImVec2(p.x + swatch + 4, p.y));
+      ImGui::TextUnformatted(text);
+    };
+    for (int t = 0; t < num_tokens; ++t) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      swatch_cell(ToImColour(TokenColour(t)), std::to_string(t).c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextWrapped("%s", JoinSegmentLabels(trace_view, members[t]).c_str());
+      ImGui::TableNextColumn();
+      if (block == 0 || t >= static_cast<int>(groups.token_attention.size())) {
+        ImGui::TextDisabled("-");  // no attention before the first block
+      } else {
+        char text[16];
+        std::snprintf(text, sizeof(text), "%.3f", groups.token_attention[t]);
+        ImGui::ProgressBar(static_cast<float>(groups.token_attention[t]), ImVec2(-FLT_MIN, 0),
+                           text);
+      }
+      ImGui::TableNextColumn();
+      if (members[t].size() > 1) {
+        ImGui::Text("merged (%zu)", members[t].size());
+      } else {
+        ImGui::TextUnformatted("kept");
+      }
+    }
+    // What the prune blocks so far dropped, with the goal attention they were dropped at.
+    for (int b = 0; b < block; ++b) {
+      for (const TracePrunedToken& pruned : trace_view.blocks[b].pruned) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        swatch_cell(IM_COL32(90, 90, 90, 255), "-");
+        ImGui::TableNextColumn();
+        std::vector<int> segments;
+        for (const int id : pruned.members) {
+          for (int s = 0; s < static_cast<int>(trace_view.segments.size()); ++s) {
+            if (trace_view.segments[s].id == id) segments.push_back(s);
+          }
+        }
+        ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+        ImGui::TextWrapped("%s", JoinSegmentLabels(trace_view, segments).c_str());
+        ImGui::TableNextColumn();
+        ImGui::Text("%.3f", pruned.score);
+        ImGui::TableNextColumn();
+        ImGui::Text("pruned @%d", b + 1);
+        ImGui::PopStyleColor();
+      }
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+void StudioApp::Impl::DrawHeatmaps(const PanelRect& rect) {
+  BeginPanel("Heatmaps (the step's output, each min..max)###heatmaps", rect);
+  if (selection.trace) {
+    std::vector<int> with_heatmap;
+    for (int v = 0; v < static_cast<int>(step().views.size()); ++v) {
+      if (view(v).heatmap_size > 0) with_heatmap.push_back(v);
+    }
+    if (with_heatmap.empty()) {
+      ImGui::TextDisabled("no heatmaps in this step (expert steps have none)");
+    }
+    const SquareGrid grid = LayOutSquareGrid(static_cast<int>(with_heatmap.size()));
+    const float side = grid.side;
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    for (size_t i = 0; i < with_heatmap.size(); ++i) {
+      const int v = with_heatmap[i];
+      const TraceView& trace_view = view(v);
+      const ImVec2 cell = grid.Cell(static_cast<int>(i));
+      const ImVec2 end(cell.x + side, cell.y + side);
+      draw->AddImage(Heatmap(v).imgui_id(), cell, end);
+      // The predicted target (argmax, image pixels) on the heatmap's square.
+      const ImVec2 target(
+          cell.x + static_cast<float>(trace_view.argmax_px[0] / trace_view.width) * side,
+          cell.y + static_cast<float>(trace_view.argmax_px[1] / trace_view.height) * side);
+      draw->AddCircle(target, 5, IM_COL32(80, 220, 255, 255), 12, 2);
+      if (v == selection.view) draw->AddRect(cell, end, kSelectedColour, 0, 0, 2);
+      ImGui::SetCursorScreenPos(ImVec2(cell.x, cell.y + side + 2));
+      ImGui::TextUnformatted(trace_view.camera.c_str());
+      ImGui::SetCursorScreenPos(cell);
+      ImGui::PushID(v);
+      ImGui::InvisibleButton("##heatmap", ImVec2(side, side));
+      ImGui::PopID();
+      if (ImGui::IsItemHovered()) {
+        const auto [low, high] =
+            std::minmax_element(trace_view.heatmap.begin(), trace_view.heatmap.end());
+        ImGui::SetTooltip("%s: %dx%d, p from %.3g to %.3g, argmax (%.1f, %.1f) px",
+                          trace_view.camera.c_str(), trace_view.heatmap_size,
+                          trace_view.heatmap_size, *low, *high, trace_view.argmax_px[0],
+                          trace_view.argmax_px[1]);
+      }
+    }
+  }
+  ImGui::End();
+}
+
+void StudioApp::Impl::DrawTimeline(const PanelRect& rect) {
+  BeginPanel("Timeline###timeline", rect);
+  if (selection.trace) {
+    const EpisodeTrace& trace = *selection.trace;
+    const float right_edge = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    for (int s = 0; s < static_cast<int>(trace.steps.size()); ++s) {
+      char label[32];
+      std::snprintf(label, sizeof(label), "step %d##%d", trace.steps[s].step, s);
+      const float width =
+          ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x;
+      if (s > 0) {
+        ImGui::SameLine();
+        if (ImGui::GetCursorScreenPos().x + width > right_edge) ImGui::NewLine();
+      }
+      const bool selected = s == selection.step;
+      if (selected) ImGui::PushStyleColor(ImGuiCol_Button, kSelectedButton);
+      if (ImGui::Button(label) && !selected) Apply(StudioCommandKind::kStep, s);
+      if (selected) ImGui::PopStyleColor();
+    }
+    if (trace.outcome) {
+      ImGui::PushStyleColor(ImGuiCol_Text, trace.outcome->success ? kSuccessText : kFailureText);
+      ImGui::TextWrapped("%s: %s (%d steps)", trace.outcome->success ? "success" : "failed",
+                         trace.outcome->reason.c_str(), trace.outcome->steps);
+      ImGui::PopStyleColor();
+    } else {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+      ImGui::TextWrapped("no outcome: one inference (gos infer), not a closed-loop episode");
+      ImGui::PopStyleColor();
+    }
+    const TraceAction& action = step().action;
+    ImGui::TextWrapped(
+        "step %d action: target (%.3f, %.3f, %.3f) m, euler (%.0f, %.0f, %.0f) deg, gripper %s, "
+        "collisions %s",
+        step().step, action.target_W.x(), action.target_W.y(), action.target_W.z(),
+        action.euler_xyz_deg.x(), action.euler_xyz_deg.y(), action.euler_xyz_deg.z(),
+        action.gripper_open ? "open" : "closed", action.ignore_collisions ? "ignored" : "avoided");
+  }
+  ImGui::End();
+}
+
+}  // namespace gos
