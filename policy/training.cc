@@ -1,6 +1,7 @@
 // Training by imitation (design: policy/training.h). Sections:
 //   1. heatmap labels  2. targets and the loss on tensors  3. learning rate  4. training state
 //   5. the Trainer: sample sources, batches, one step, epochs, checkpoints, resume
+//   6. resuming: the options a resumed run keeps
 #include "policy/training.h"
 
 #include <algorithm>
@@ -645,6 +646,35 @@ std::vector<float> Trainer::BatchGradientForTesting(const std::vector<size_t>& i
   }
   for (at::Tensor& parameter : impl_->parameters) parameter.mutable_grad() = at::Tensor();
   return gradient;
+}
+
+// ---- 6. Resuming
+// -----------------------------------------------------------------------------------------------
+
+TrainingResumePlan PlanTrainingResume(const LoadedCheckpoint& checkpoint, const ModelConfig& config,
+                                      const TrainerOptions& requested,
+                                      const ExplicitTrainerOptions& given,
+                                      const std::string& source_name) {
+  if (ModelConfigToJson(checkpoint.policy.config()) != ModelConfigToJson(config)) {
+    throw InputError(source_name + ": holds a network of config '" +
+                     checkpoint.policy.config().name + "', not '" + config.name +
+                     "' (the sizes differ)");
+  }
+  TrainerOptions stored = requested;
+  TrainingResumePlan plan;
+  plan.progress = ParseTrainingState(checkpoint.meta.training_json, source_name, &stored);
+  plan.options = requested;
+  TrainerOptions& options = plan.options;
+  if (!given.epochs) options.epochs = stored.epochs;
+  if (!given.batch_size) options.batch_size = stored.batch_size;
+  if (!given.learning_rate) options.learning_rate = stored.learning_rate;
+  if (!given.weight_decay) options.weight_decay = stored.weight_decay;
+  if (!given.warmup_steps) options.warmup_steps = stored.warmup_steps;
+  if (!given.seed) options.seed = stored.seed;
+  if (!given.augment) options.augment = stored.augment;
+  options.final_lr_fraction = stored.final_lr_fraction;
+  options.gradient_clip_norm = stored.gradient_clip_norm;
+  return plan;
 }
 
 }  // namespace gos

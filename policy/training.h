@@ -4,6 +4,7 @@
 //   3. The learning-rate schedule: linear warm-up, then cosine decay.
 //   4. Trainer options, the training state a checkpoint stores, and per-epoch statistics.
 //   5. The Trainer: AdamW, gradient clipping, per-epoch checkpoints, --resume, data-parallel.
+//   6. Resuming: which options a resumed run keeps from its checkpoint.
 //
 // The loss (DESIGN.md, "The network", item 5), per sample, summed over the heads:
 //   heatmap   = mean over the translation views the target projects into (in front of the
@@ -188,5 +189,43 @@ class Trainer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// ---- 6. Resuming --------------------------------------------------------------------------------
+
+// Which schedule options the caller set explicitly (gos train: the flag was on the command line);
+// on a resume the others come from the checkpoint.
+struct ExplicitTrainerOptions {
+  bool epochs = false;
+  bool batch_size = false;
+  bool learning_rate = false;
+  bool weight_decay = false;
+  bool warmup_steps = false;
+  bool seed = false;
+  bool augment = false;
+};
+
+struct TrainingResumePlan {
+  TrainerOptions options;     // to construct the Trainer with, then Trainer::Resume
+  TrainingProgress progress;  // where the checkpoint's run stands
+  // The checkpoint has trained options.epochs epochs (or more) already: nothing to do.
+  bool finished() const { return progress.epoch >= options.epochs; }
+};
+
+// The options that continue `checkpoint`'s run (LoadCheckpoint of the file named source_name),
+// starting from `requested` (the caller's options, defaults included):
+//   - the network must be the one the checkpoint holds: a config other than `config` is refused
+//     (InputError "<source_name>: holds a network of config 'A', not 'B' (the sizes differ)");
+//   - each schedule option (epochs, batch size, learning rate, weight decay, warm-up, seed,
+//     augmentation) is the checkpoint's unless `given` marks it; a given one keeps its requested
+//     value, and Trainer::Resume then refuses it if it contradicts the checkpoint, except
+//     epochs, which may differ (a larger total stretches the cosine; see finished());
+//   - final_lr_fraction and gradient_clip_norm are always the checkpoint's (nothing sets them);
+//   - everything else (threads, prefetch, checkpoint path, info, progress, parallel) is
+//     `requested`'s.
+// Throws InputError as ParseTrainingState does for a checkpoint without training state.
+TrainingResumePlan PlanTrainingResume(const LoadedCheckpoint& checkpoint, const ModelConfig& config,
+                                      const TrainerOptions& requested,
+                                      const ExplicitTrainerOptions& given,
+                                      const std::string& source_name);
 
 }  // namespace gos

@@ -5,60 +5,34 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
-#include "engine/renderer.h"
 #include "policy/checkpoint.h"
 #include "policy/flops.h"
 #include "policy/network.h"
-#include "policy/observation.h"
-#include "policy/segments.h"
+#include "policy/scene_inference.h"
 #include "policy/trace.h"
-#include "scenes/task_scene.h"
+#include "scenes/task.h"
 #include "studio/commands.h"
 
 namespace gos {
 
 EpisodeTrace InferEpisodeTrace(const InferArgs& args) {
   // A checkpoint brings its own variant and config; otherwise an untrained network.
-  std::unique_ptr<Policy> policy_storage;
-  if (!args.checkpoint.empty()) {
-    policy_storage = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
-  } else {
-    policy_storage = std::make_unique<Policy>(ParseModelVariant(args.model),
-                                              ParseModelConfig(args.config), args.init_seed);
-  }
-  const Policy& policy = *policy_storage;
-  const ModelVariant variant = policy.variant();
-  const ModelConfig& config = policy.config();
+  const Policy policy =
+      args.checkpoint.empty()
+          ? Policy(ParseModelVariant(args.model), ParseModelConfig(args.config), args.init_seed)
+          : std::move(LoadCheckpoint(args.checkpoint).policy);
   if (args.segments != "parts" && args.segments != "auto") {
     throw InputError("--segments: unknown source '" + args.segments + "' (known: parts, auto)");
   }
-  const Variant scene_variant = ParseVariant(args.variant);
-  SceneOptions options;
-  options.camera_size_px = args.size_px > 0 ? args.size_px : config.image_size_px;
-  const TaskScene task_scene = MakeTaskScene(args.task, scene_variant, args.seed, options);
-  const std::string source = SegmentSourceFor(variant, args.segments);
-  const std::unique_ptr<Renderer> renderer = Renderer::Create(task_scene.scene->render_model());
-  SegmentOptions segment_options;
-  segment_options.max_segments = config.max_segments;
-  const PolicySample sample =
-      MakePolicySample(*task_scene.scene, task_scene, variant, source, *renderer, segment_options);
-
-  PolicyForwardOptions forward;
-  forward.record_blocks = true;
-  const PolicyOutput output = policy.Infer({sample}, forward);
-  for (const std::string& warning : output.warnings) {
+  SceneInferenceOptions options;
+  options.task = args.task;
+  options.variant = ParseVariant(args.variant);
+  options.seed = args.seed;
+  options.segments = args.segments;
+  options.camera_size_px = args.size_px;
+  return InferFirstObservationTrace(policy, options, [](const std::string& warning) {
     std::fprintf(stderr, "gos infer: warning: %s\n", warning.c_str());
-  }
-  Trace trace;
-  FillTrace(policy, sample, output.samples[0], &trace);
-  trace.task = args.task;
-  trace.variant = VariantName(scene_variant);
-  trace.seed = args.seed;
-  trace.step = 0;
-  trace.segment_source = source;
-  EpisodeTrace episode{{std::move(trace)}, std::nullopt};
-  ValidateEpisodeTrace(episode, "gos infer");
-  return episode;
+  });
 }
 
 int RunInfer(const InferArgs& args) {

@@ -59,12 +59,8 @@ std::vector<std::string> SplitTasks(const std::string& csv) {
   return tasks;
 }
 
-}  // namespace
-
-int RunTrain(const TrainArgs& args) {
-  // 1. Flags and the network's description.
-  const ModelVariant variant = ParseModelVariant(args.model);
-  const ModelConfig config = LoadModelConfig(args.config);
+// 1. The flags of data parallelism: refused before any rank waits for the others.
+DataParallelOptions CheckParallelFlags(const TrainArgs& args) {
   if (args.rank >= args.world_size) {
     throw InputError("--rank " + std::to_string(args.rank) + " is not below --world-size " +
                      std::to_string(args.world_size));
@@ -82,18 +78,13 @@ int RunTrain(const TrainArgs& args) {
         "--world-size " + std::to_string(args.world_size) +
         ": this gos was built without the Gloo headers (install libgloo-dev and rebuild)");
   }
-  const std::vector<std::string> tasks = SplitTasks(args.tasks);
-  const bool talk = args.rank == 0;
+  return parallel_options;
+}
 
-  // 2. The dataset.
-  if (!fs::is_directory(args.data)) {
-    throw InputError("--data " + args.data.string() + ": no such dataset folder");
-  }
-  TrainingSetOptions set_options;
-  set_options.sample = SampleOptionsFor(variant, config);
-  set_options.tasks = tasks;
-  set_options.cache_bytes = static_cast<size_t>(args.cache_mb) << 20;
-  TrainingSet set(args.data, set_options);
+// 2. The dataset: warns about broken episodes; refuses one without the asked tasks or without
+// samples. Returns the usable episodes per task.
+std::map<std::string, int> CheckTrainingSet(const TrainArgs& args, const TrainingSet& set,
+                                            const std::vector<std::string>& tasks, bool talk) {
   for (const std::string& error : set.errors()) {
     if (talk) std::fprintf(stderr, "gos train: warning: skipped %s\n", error.c_str());
   }
@@ -110,8 +101,12 @@ int RunTrain(const TrainArgs& args) {
                      std::to_string(set.filtered_out()) + " left out by --tasks or as failed, " +
                      std::to_string(set.errors().size()) + " broken)");
   }
+  return episodes_per_task;
+}
 
-  // 3. The options, and the checkpoint to continue.
+// 3. The options the flags ask for (a resume replaces some: PlanTrainingResume).
+TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
+                                const std::map<std::string, int>& episodes_per_task) {
   TrainerOptions options;
   options.epochs = args.epochs;
   options.batch_size = args.batch;
@@ -129,44 +124,55 @@ int RunTrain(const TrainArgs& args) {
   for (const auto& [task, count] : episodes_per_task) info["tasks"].push_back(task);
   info["episodes"] = set.episodes().size();
   options.info_json = info.dump();
+  return options;
+}
 
-  const std::string out_name = args.out.string();
-  std::optional<LoadedCheckpoint> resumed;
-  if (args.resume) {
-    if (!fs::exists(args.out)) {
-      throw InputError(out_name + ": no checkpoint to resume (--resume continues --out)");
-    }
-    resumed.emplace(LoadCheckpoint(args.out, variant));
-    if (ModelConfigToJson(resumed->policy.config()) != ModelConfigToJson(config)) {
-      throw InputError(out_name + ": holds a network of config '" + resumed->policy.config().name +
-                       "', not '" + config.name + "' (the sizes differ)");
-    }
-    // The stored schedule, unless a flag says otherwise (Trainer::Resume refuses a change).
-    TrainerOptions stored = options;
-    const TrainingProgress progress =
-        ParseTrainingState(resumed->meta.training_json, out_name, &stored);
-    const auto keep = [&](const char* flag) { return args.given.count(flag) == 0; };
-    if (keep("--epochs")) options.epochs = stored.epochs;
-    if (keep("--batch")) options.batch_size = stored.batch_size;
-    if (keep("--lr")) options.learning_rate = stored.learning_rate;
-    if (keep("--weight-decay")) options.weight_decay = stored.weight_decay;
-    if (keep("--warmup")) options.warmup_steps = stored.warmup_steps;
-    if (keep("--seed")) options.seed = stored.seed;
-    if (keep("--no-augment")) options.augment = stored.augment;
-    options.final_lr_fraction = stored.final_lr_fraction;
-    options.gradient_clip_norm = stored.gradient_clip_norm;
-    if (progress.epoch >= options.epochs) {
-      if (talk) {
-        std::fprintf(stderr, "gos train: %s has trained %d of %d epochs already; nothing to do\n",
-                     out_name.c_str(), progress.epoch, options.epochs);
-      }
-      return 0;
-    }
-  } else if (fs::exists(args.out)) {
-    throw InputError(out_name + ": exists (pass --resume to continue it, or choose another --out)");
+// The schedule options whose flags were given, which a resume keeps.
+ExplicitTrainerOptions GivenOptions(const std::set<std::string>& flags) {
+  const auto given = [&](const char* flag) { return flags.count(flag) > 0; };
+  ExplicitTrainerOptions options;
+  options.epochs = given("--epochs");
+  options.batch_size = given("--batch");
+  options.learning_rate = given("--lr");
+  options.weight_decay = given("--weight-decay");
+  options.warmup_steps = given("--warmup");
+  options.seed = given("--seed");
+  options.augment = given("--no-augment");
+  return options;
+}
+
+void PrintRunStart(const TrainArgs& args, ModelVariant variant, const ModelConfig& config,
+                   const TrainingSet& set, const std::map<std::string, int>& episodes_per_task,
+                   bool resumed, const Trainer& trainer) {
+  const TrainerOptions& options = trainer.options();
+  std::string per_task;
+  for (const auto& [task, count] : episodes_per_task) {
+    per_task += (per_task.empty() ? "" : ", ") + task + " " + std::to_string(count);
   }
+  std::fprintf(stderr, "gos train: %s: %zu episodes (%s), %zu samples\n",
+               args.data.string().c_str(), set.episodes().size(), per_task.c_str(), set.size());
+  if (resumed) {
+    std::fprintf(stderr, "gos train: resuming %s at epoch %d, step %lld\n",
+                 args.out.string().c_str(), trainer.progress().epoch,
+                 static_cast<long long>(trainer.progress().step));
+  }
+  std::fprintf(
+      stderr,
+      "gos train: %s (%s, %s), %lld parameters; %d epochs x %lld steps of %d; "
+      "lr %.2e, warm-up %lld, %d threads%s\n",
+      ModelVariantName(variant), config.name.c_str(), trainer.policy().schedule().c_str(),
+      static_cast<long long>(trainer.policy().num_parameters()), options.epochs,
+      static_cast<long long>(trainer.steps_per_epoch()), options.batch_size, options.learning_rate,
+      static_cast<long long>(options.warmup_steps), options.threads,
+      args.world_size > 1 ? (", rank 0 of " + std::to_string(args.world_size)).c_str() : "");
+}
 
-  // 4. The group, the trainer, the epochs.
+// 4. The group, the trainer, the epochs.
+int Train(const TrainArgs& args, ModelVariant variant, const ModelConfig& config,
+          const DataParallelOptions& parallel_options, Policy policy,
+          const std::optional<LoadedCheckpoint>& resumed, TrainerOptions options, TrainingSet* set,
+          const std::map<std::string, int>& episodes_per_task) {
+  const bool talk = args.rank == 0;
   std::unique_ptr<DataParallel> parallel;
   if (args.world_size > 1) {
     if (talk) {
@@ -176,31 +182,10 @@ int RunTrain(const TrainArgs& args) {
     parallel = std::make_unique<DataParallel>(parallel_options);
     options.parallel = parallel.get();
   }
-  Policy policy = resumed ? std::move(resumed->policy) : Policy(variant, config, args.seed);
-  Trainer trainer(std::move(policy), &set, options);
-  if (resumed) trainer.Resume(resumed->meta, out_name);  // refuses changed options
+  Trainer trainer(std::move(policy), set, options);
+  if (resumed) trainer.Resume(resumed->meta, args.out.string());  // refuses changed options
   if (talk) {
-    std::string per_task;
-    for (const auto& [task, count] : episodes_per_task) {
-      per_task += (per_task.empty() ? "" : ", ") + task + " " + std::to_string(count);
-    }
-    std::fprintf(stderr, "gos train: %s: %zu episodes (%s), %zu samples\n",
-                 args.data.string().c_str(), set.episodes().size(), per_task.c_str(), set.size());
-  }
-  if (resumed && talk) {
-    std::fprintf(stderr, "gos train: resuming %s at epoch %d, step %lld\n", out_name.c_str(),
-                 trainer.progress().epoch, static_cast<long long>(trainer.progress().step));
-  }
-  if (talk) {
-    std::fprintf(
-        stderr,
-        "gos train: %s (%s, %s), %lld parameters; %d epochs x %lld steps of %d; "
-        "lr %.2e, warm-up %lld, %d threads%s\n",
-        ModelVariantName(variant), config.name.c_str(), trainer.policy().schedule().c_str(),
-        static_cast<long long>(trainer.policy().num_parameters()), options.epochs,
-        static_cast<long long>(trainer.steps_per_epoch()), options.batch_size,
-        options.learning_rate, static_cast<long long>(options.warmup_steps), options.threads,
-        args.world_size > 1 ? (", rank 0 of " + std::to_string(args.world_size)).c_str() : "");
+    PrintRunStart(args, variant, config, *set, episodes_per_task, resumed.has_value(), trainer);
   }
   const std::vector<EpochStats> epochs = trainer.Run();
   if (talk && !epochs.empty()) {
@@ -208,10 +193,55 @@ int RunTrain(const TrainArgs& args) {
     std::printf(
         "gos train: %s after epoch %d: loss %.4f (heatmap %.4f rotation %.4f gripper %.4f "
         "collision %.4f), %.1f samples/s\n",
-        out_name.c_str(), last.epoch, last.mean.total, last.mean.heatmap, last.mean.rotation,
-        last.mean.gripper, last.mean.collision, last.samples_per_s);
+        args.out.string().c_str(), last.epoch, last.mean.total, last.mean.heatmap,
+        last.mean.rotation, last.mean.gripper, last.mean.collision, last.samples_per_s);
   }
   return 0;
+}
+
+}  // namespace
+
+int RunTrain(const TrainArgs& args) {
+  const ModelVariant variant = ParseModelVariant(args.model);
+  const ModelConfig config = LoadModelConfig(args.config);
+  const DataParallelOptions parallel_options = CheckParallelFlags(args);
+  const std::vector<std::string> tasks = SplitTasks(args.tasks);
+  const bool talk = args.rank == 0;
+  if (!fs::is_directory(args.data)) {
+    throw InputError("--data " + args.data.string() + ": no such dataset folder");
+  }
+  TrainingSetOptions set_options;
+  set_options.sample = SampleOptionsFor(variant, config);
+  set_options.tasks = tasks;
+  set_options.cache_bytes = static_cast<size_t>(args.cache_mb) << 20;
+  TrainingSet set(args.data, set_options);
+  const std::map<std::string, int> episodes_per_task = CheckTrainingSet(args, set, tasks, talk);
+  TrainerOptions options = RequestedOptions(args, set, episodes_per_task);
+
+  // The checkpoint at --out: continued with --resume, never overwritten without it.
+  const std::string out_name = args.out.string();
+  std::optional<LoadedCheckpoint> resumed;
+  if (args.resume) {
+    if (!fs::exists(args.out)) {
+      throw InputError(out_name + ": no checkpoint to resume (--resume continues --out)");
+    }
+    resumed.emplace(LoadCheckpoint(args.out, variant));
+    const TrainingResumePlan plan =
+        PlanTrainingResume(*resumed, config, options, GivenOptions(args.given), out_name);
+    options = plan.options;
+    if (plan.finished()) {
+      if (talk) {
+        std::fprintf(stderr, "gos train: %s has trained %d of %d epochs already; nothing to do\n",
+                     out_name.c_str(), plan.progress.epoch, options.epochs);
+      }
+      return 0;
+    }
+  } else if (fs::exists(args.out)) {
+    throw InputError(out_name + ": exists (pass --resume to continue it, or choose another --out)");
+  }
+  Policy policy = resumed ? std::move(resumed->policy) : Policy(variant, config, args.seed);
+  return Train(args, variant, config, parallel_options, std::move(policy), resumed, options, &set,
+               episodes_per_task);
 }
 
 }  // namespace gos

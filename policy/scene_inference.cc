@@ -1,0 +1,48 @@
+#include "policy/scene_inference.h"
+
+#include <memory>
+#include <optional>
+#include <utility>
+
+#include "engine/renderer.h"
+#include "policy/observation.h"
+#include "policy/segments.h"
+#include "scenes/task_scene.h"
+
+namespace gos {
+
+EpisodeTrace InferFirstObservationTrace(const Policy& policy, const SceneInferenceOptions& options,
+                                        const std::function<void(const std::string&)>& on_warning) {
+  const ModelVariant variant = policy.variant();
+  const ModelConfig& config = policy.config();
+  SceneOptions scene_options;
+  scene_options.camera_size_px =
+      options.camera_size_px > 0 ? options.camera_size_px : config.image_size_px;
+  const TaskScene task_scene =
+      MakeTaskScene(options.task, options.variant, options.seed, scene_options);
+  const std::string source = SegmentSourceFor(variant, options.segments);
+  const std::unique_ptr<Renderer> renderer = Renderer::Create(task_scene.scene->render_model());
+  SegmentOptions segment_options;
+  segment_options.max_segments = config.max_segments;
+  const PolicySample sample =
+      MakePolicySample(*task_scene.scene, task_scene, variant, source, *renderer, segment_options);
+
+  PolicyForwardOptions forward;
+  forward.record_blocks = true;
+  const PolicyOutput output = policy.Infer({sample}, forward);
+  if (on_warning) {
+    for (const std::string& warning : output.warnings) on_warning(warning);
+  }
+  Trace trace;
+  FillTrace(policy, sample, output.samples[0], &trace);
+  trace.task = options.task;
+  trace.variant = VariantName(options.variant);
+  trace.seed = options.seed;
+  trace.step = 0;
+  trace.segment_source = source;
+  EpisodeTrace episode{{std::move(trace)}, std::nullopt};
+  ValidateEpisodeTrace(episode, "gos infer");
+  return episode;
+}
+
+}  // namespace gos

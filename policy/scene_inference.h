@@ -1,0 +1,32 @@
+// One forward pass of a policy on a task scene's first observation, recorded as a one-step
+// trace: what `gos infer --trace` writes and what `gos studio --checkpoint` opens.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "policy/network.h"
+#include "policy/trace.h"
+#include "scenes/task.h"
+
+namespace gos {
+
+struct SceneInferenceOptions {
+  std::string task;
+  Variant variant = Variant::kCanonical;
+  uint64_t seed = 0;
+  std::string segments = "parts";  // the requested source, parts | auto (SegmentSourceFor)
+  int camera_size_px = 0;          // 0: the policy config's image size
+};
+
+// The task scene (task, variant, seed) rendered, segmented and run through `policy` with its
+// blocks recorded: a trace of one step (step 0, no outcome) naming the task, variant, seed and
+// the segment source used, checked with ValidateEpisodeTrace. The forward pass's warnings go
+// to on_warning (when set) before the trace is built. Throws InputError for an unknown task or
+// segment source.
+EpisodeTrace InferFirstObservationTrace(
+    const Policy& policy, const SceneInferenceOptions& options,
+    const std::function<void(const std::string&)>& on_warning = {});
+
+}  // namespace gos
