@@ -1,4 +1,5 @@
-// gos bench: rendering and physics speed on this machine, one JSON object on stdout.
+// gos bench: rendering and physics speed on this machine (scenes/scene_bench.h), optionally the
+// policy's forward pass and gos record, as one JSON object on stdout.
 #include <stdlib.h>
 
 #include <algorithm>
@@ -11,11 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "base/bench_support.h"
-#include "engine/panda.h"
-#include "engine/renderer.h"
 #include "policy/flops.h"
 #include "policy/network.h"
-#include "scenes/scene.h"
+#include "scenes/scene_bench.h"
 #include "studio/commands.h"
 
 namespace gos {
@@ -31,66 +30,22 @@ double MillisecondsSince(Clock::time_point start) {
 }  // namespace
 
 int RunBench(const BenchArgs& args) {
-  SceneOptions options;
-  options.camera_size_px = args.size_px;
-  std::unique_ptr<Scene> scene = MakePandaTableScene(0, options);
-  const std::unique_ptr<Renderer> renderer = Renderer::Create(scene->render_model());
-
-  // Rendering: the arm sweeps between observations so that every frame differs; only
-  // Render() (six cameras, three targets, read back to host memory) is timed.
-  RenderPose pose;
-  std::vector<RgbdFrame> frames;
-  std::vector<double> render_ms;
-  const Eigen::VectorXd ready = PandaReadyPose();
-  for (int i = -3; i < args.observations; ++i) {  // three warm-up frames, not counted
-    Eigen::VectorXd q = ready;
-    q[0] = 0.6 * std::sin(0.1 * i);
-    q[3] = ready[3] + 0.3 * std::sin(0.07 * i);
-    scene->panda().Reset(q, i % 2 == 0);
-    scene->CalcRenderPose(&pose);
-    const std::vector<Camera> cameras = scene->Cameras();
-    const Clock::time_point start = Clock::now();
-    renderer->Render(pose, cameras, &frames);
-    if (i >= 0) render_ms.push_back(MillisecondsSince(start));
-  }
-
-  // Physics: the closed gripper presses on the cube, which rests on the table; the other
-  // objects rest on the table too, so contacts are active every step.
-  scene = MakePandaTableScene(0, options);
-  PandaRobot& panda = scene->panda();
-  const BodyId cube = scene->world().FindBody("cube");
-  const Eigen::Vector3d p_WorldCube = scene->world().GetRootPose(cube).translation();
-  Eigen::Isometry3d X_WorldTcp = panda.X_WorldTcp();
-  X_WorldTcp.translation() = p_WorldCube + Eigen::Vector3d(0, 0, 0.01);
-  const Eigen::Isometry3d X_BaseTcp = panda.X_WorldBase().inverse() * X_WorldTcp;
-  const IkResult ik = panda.arm().SolveIk(X_BaseTcp, panda.arm_positions());
-  panda.SetArmTargets(ik.q);
-  panda.SetGripperOpen(false);
-  scene->Step(240);  // reach the cube before timing
-  int64_t contact_samples = 0;
-  const Clock::time_point physics_start = Clock::now();
-  for (int s = 0; s < args.physics_steps; ++s) {
-    scene->Step(1);
-    if (s % 240 == 0) contact_samples += scene->world().Contacts().size();
-  }
-  const double physics_s = MillisecondsSince(physics_start) / 1000.0;
-  const double steps_per_s = args.physics_steps / physics_s;
-  const double samples = std::max(1, args.physics_steps / 240);
-
+  const RenderBenchResult render = BenchSceneRendering(args.observations, args.size_px);
+  const PhysicsBenchResult physics = BenchScenePhysics(args.physics_steps, args.size_px);
   nlohmann::ordered_json json;
-  json["render_ms_per_observation"] = Median(render_ms);
-  json["render_ms_min"] = *std::min_element(render_ms.begin(), render_ms.end());
-  json["render_ms_max"] = *std::max_element(render_ms.begin(), render_ms.end());
+  json["render_ms_per_observation"] = Median(render.render_ms);
+  json["render_ms_min"] = *std::min_element(render.render_ms.begin(), render.render_ms.end());
+  json["render_ms_max"] = *std::max_element(render.render_ms.begin(), render.render_ms.end());
   json["observations"] = args.observations;
-  json["cameras"] = frames.size();
+  json["cameras"] = render.cameras;
   json["camera_size_px"] = args.size_px;
-  json["physics_steps_per_s"] = steps_per_s;
-  json["physics_real_time_factor"] = steps_per_s * scene->world().time_step_s();
+  json["physics_steps_per_s"] = physics.steps_per_s;
+  json["physics_real_time_factor"] = physics.real_time_factor;
   json["physics_steps"] = args.physics_steps;
-  json["mean_contacts"] = contact_samples / samples;
-  json["grasped"] = panda.grasped().has_value();
-  json["triangles"] = renderer->num_triangles();
-  json["parts"] = scene->render_model()->parts.size();
+  json["mean_contacts"] = physics.mean_contacts;
+  json["grasped"] = physics.grasped;
+  json["triangles"] = render.triangles;
+  json["parts"] = render.parts;
   if (args.policy) {
     // One sample of 6 views x 20 segments, two threads (the CI machine's cores).
     const ModelConfig config = SmallConfig();
@@ -133,8 +88,8 @@ int RunBench(const BenchArgs& args) {
     json["record_trace_bytes"] = std::filesystem::file_size(record.out / "trace.json");
     std::filesystem::remove_all(dir);
   }
-  json["gl_renderer"] = renderer->gl_renderer();
-  json["gl_version"] = renderer->gl_version();
+  json["gl_renderer"] = render.gl_renderer;
+  json["gl_version"] = render.gl_version;
   json["cpu"] = CpuModelName();
   json["cpu_threads"] = std::thread::hardware_concurrency();
   std::printf("%s\n", json.dump(2).c_str());
