@@ -1,5 +1,5 @@
 // The ImGui studio's UI: one function of the selection (studio/studio_script.h), redrawn every
-// frame, the same in a GLFW window and in the headless EGL framebuffer (studio_command.cc
+// frame, the same in a GLFW window and in the headless EGL framebuffer (studio_session.h
 // drives both). Panels, laid out at fixed places from the display size (no imgui.ini): a
 // toolbar, the 3D scene, the selected view big, the camera grid, the block stepper, the token
 // table, the heatmaps and the timeline of steps.

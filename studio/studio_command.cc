@@ -1,273 +1,25 @@
-// gos studio: the ImGui studio (studio/studio_app.h) in a GLFW window, or headless: an EGL
-// context and a framebuffer object, driven by a script (studio/studio_script.h), each
-// `capture` read back into a PNG.
-//
-// Sections: ImGui session (context and backends, both modes) | headless (framebuffer, frames,
-// captures) | window (GLFW) | RunStudio.
-#define GL_GLEXT_PROTOTYPES
-#include <GL/glcorearb.h>
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-#include <imgui.h>
-#include <imgui_impl_glfw.h>
-#include <imgui_impl_opengl3.h>
-
-#include <cfloat>
+// gos studio: the ImGui studio (studio/studio_session.h) in a window, or --headless driven by
+// a script. The script is read and checked whole, its traces loaded, before a GL context
+// exists or a file is written.
 #include <cstdio>
-#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
-#include <vector>
 
-#include "engine/egl_context.h"
 #include "base/error.h"
-#include "base/file_io.h"
-#include "engine/image_io.h"
 #include "policy/trace.h"
 #include "studio/commands.h"
-#include "studio/studio_app.h"
 #include "studio/studio_script.h"
+#include "studio/studio_session.h"
 
 namespace gos {
 namespace {
-
-// ---------------------------------------------------------------------------------------------
-// ImGui session
-
-// An ImGui context configured for the studio, with the OpenGL3 backend (and GLFW's in a
-// window) once Init* is called; torn down in the reverse order.
-class ImGuiSession {
- public:
-  ImGuiSession() {
-    IMGUI_CHECKVERSION();
-    context_ = ImGui::CreateContext();
-    ConfigureStudioImGui();
-  }
-  ~ImGuiSession() {
-    if (renderer_) ImGui_ImplOpenGL3_Shutdown();
-    if (glfw_) ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext(context_);
-  }
-  ImGuiSession(const ImGuiSession&) = delete;
-  ImGuiSession& operator=(const ImGuiSession&) = delete;
-
-  void InitGlfw(GLFWwindow* window) {
-    if (!ImGui_ImplGlfw_InitForOpenGL(window, /*install_callbacks=*/true)) {
-      throw RenderSystemError("ImGui: the GLFW backend did not initialise");
-    }
-    glfw_ = true;
-  }
-  void InitOpenGl3() {
-    if (!ImGui_ImplOpenGL3_Init("#version 330 core")) {
-      throw RenderSystemError("ImGui: the OpenGL3 backend did not initialise");
-    }
-    renderer_ = true;
-  }
-
- private:
-  ImGuiContext* context_ = nullptr;
-  bool glfw_ = false, renderer_ = false;
-};
-
-std::string GlString(GLenum name) {
-  const GLubyte* value = glGetString(name);
-  return value ? reinterpret_cast<const char*>(value) : "";
-}
-
-void RequireGl33() {
-  GLint major = 0, minor = 0;
-  glGetIntegerv(GL_MAJOR_VERSION, &major);
-  glGetIntegerv(GL_MINOR_VERSION, &minor);
-  if (major * 10 + minor < 33) {
-    throw RenderSystemError("GL: OpenGL 3.3 core is required, got '" + GlString(GL_VERSION) + "'");
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Headless
-
-// An RGBA8 colour buffer of width x height px that frames are drawn into and read back from.
-class OffscreenFramebuffer {
- public:
-  OffscreenFramebuffer(int width, int height) : width_(width), height_(height) {
-    glGenFramebuffers(1, &framebuffer_);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    glGenRenderbuffers(1, &colour_);
-    glBindRenderbuffer(GL_RENDERBUFFER, colour_);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
-    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-      char code[16];
-      std::snprintf(code, sizeof(code), "0x%04x", status);
-      throw RenderSystemError("GL: the studio's " + std::to_string(width) + "x" +
-                              std::to_string(height) + " framebuffer is incomplete (status " +
-                              code + ")");
-    }
-  }
-  ~OffscreenFramebuffer() {
-    glDeleteFramebuffers(1, &framebuffer_);
-    glDeleteRenderbuffers(1, &colour_);
-  }
-  OffscreenFramebuffer(const OffscreenFramebuffer&) = delete;
-  OffscreenFramebuffer& operator=(const OffscreenFramebuffer&) = delete;
-
-  // Draws ImGui's last frame (ImGui::Render()) over a cleared buffer.
-  void DrawImGui() const {
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    glViewport(0, 0, width_, height_);
-    glDisable(GL_SCISSOR_TEST);
-    glDisable(GL_DITHER);
-    glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-  }
-
-  // 8-bit RGB, row 0 at the top (GL's row 0 is the bottom).
-  std::vector<uint8_t> ReadRgb() const {
-    std::vector<uint8_t> rgba(static_cast<size_t>(width_) * height_ * 4);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    std::vector<uint8_t> rgb(static_cast<size_t>(width_) * height_ * 3);
-    for (int y = 0; y < height_; ++y) {
-      const uint8_t* source = &rgba[static_cast<size_t>(height_ - 1 - y) * width_ * 4];
-      uint8_t* target = &rgb[static_cast<size_t>(y) * width_ * 3];
-      for (int x = 0; x < width_; ++x) {
-        target[3 * x + 0] = source[4 * x + 0];
-        target[3 * x + 1] = source[4 * x + 1];
-        target[3 * x + 2] = source[4 * x + 2];
-      }
-    }
-    return rgb;
-  }
-
- private:
-  int width_, height_;
-  GLuint framebuffer_ = 0, colour_ = 0;
-};
-
-// Frames built before each capture. ImGui sizes some things (table columns, text wrapping in
-// cells) from the previous frame, so a capture is the third frame of an unchanged selection:
-// the same selection then gives the same pixels whatever came before.
-constexpr int kFramesPerCapture = 3;
-// A fixed clock: nothing in a headless frame depends on wall time.
-constexpr float kHeadlessFrameSeconds = 1.0f / 60.0f;
-
-int RunHeadless(const StudioArgs& args, const StudioScript& script,
-                const StudioSelection& initial) {
-  CreateOutputDirectory(args.out);
-  const std::shared_ptr<EglContext> context = EglContext::Create();
-  RequireGl33();
-  const OffscreenFramebuffer framebuffer(args.width, args.height);
-  ImGuiSession imgui;
-  imgui.InitOpenGl3();
-  ImGuiIO& io = ImGui::GetIO();
-  io.DisplaySize = ImVec2(static_cast<float>(args.width), static_cast<float>(args.height));
-  io.DisplayFramebufferScale = ImVec2(1, 1);
-  io.DeltaTime = kHeadlessFrameSeconds;
-  io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);  // no mouse: nothing hovered
-
-  int captures = 0;
-  {
-    StudioApp app(initial);  // its textures go before the backend and the context
-    for (const StudioCommand& command : script.commands) {
-      ApplyStudioCommand(command, &app.selection());
-      if (command.kind != StudioCommandKind::kCapture) continue;
-      for (int frame = 0; frame < kFramesPerCapture; ++frame) {
-        ImGui_ImplOpenGL3_NewFrame();
-        ImGui::NewFrame();
-        app.DrawFrame();
-        ImGui::Render();
-      }
-      framebuffer.DrawImGui();
-      const std::filesystem::path path = args.out / (command.argument + ".png");
-      WritePng8Rgb(path, args.width, args.height, framebuffer.ReadRgb().data());
-      ++captures;
-      std::fprintf(stderr, "gos studio: %s:%d: wrote %s\n", script.source_name.c_str(),
-                   command.line, path.c_str());
-    }
-  }
-  std::printf("gos studio: %d capture%s of %dx%d px in %s (%s)\n", captures,
-              captures == 1 ? "" : "s", args.width, args.height, args.out.c_str(),
-              GlString(GL_RENDERER).c_str());
-  return 0;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Window
-
-std::string g_glfw_error;  // GLFW's last error, for the messages below
-
-constexpr const char kUseHeadless[] = "use --headless --script FILE --out DIR";
-
-int RunWindow(const StudioArgs& args, const StudioSelection& initial) {
-  const char* x_display = std::getenv("DISPLAY");
-  const char* wayland_display = std::getenv("WAYLAND_DISPLAY");
-  if ((x_display == nullptr || *x_display == '\0') &&
-      (wayland_display == nullptr || *wayland_display == '\0')) {
-    throw RenderSystemError(std::string("studio: no display ($DISPLAY and $WAYLAND_DISPLAY are "
-                                        "unset); ") +
-                            kUseHeadless);
-  }
-  glfwSetErrorCallback([](int, const char* description) { g_glfw_error = description; });
-  if (glfwInit() != GLFW_TRUE) {
-    throw RenderSystemError("studio: cannot open the display (GLFW: " + g_glfw_error + "); " +
-                            kUseHeadless);
-  }
-  struct GlfwTerminator {
-    ~GlfwTerminator() { glfwTerminate(); }
-  } terminator;
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  const std::string title =
-      "GoS Studio" + (initial.trace_name.empty() ? "" : " - " + initial.trace_name);
-  GLFWwindow* window = glfwCreateWindow(args.width, args.height, title.c_str(), nullptr, nullptr);
-  if (window == nullptr) {
-    throw RenderSystemError("studio: cannot open an OpenGL 3.3 core window (GLFW: " + g_glfw_error +
-                            "); " + kUseHeadless);
-  }
-  struct WindowDestroyer {
-    GLFWwindow* window;
-    ~WindowDestroyer() { glfwDestroyWindow(window); }
-  } destroyer{window};
-  glfwMakeContextCurrent(window);
-  glfwSwapInterval(1);
-  RequireGl33();
-
-  ImGuiSession imgui;
-  imgui.InitGlfw(window);
-  imgui.InitOpenGl3();
-  StudioApp app(initial);
-  while (!glfwWindowShouldClose(window)) {
-    glfwPollEvents();
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
-    app.DrawFrame();
-    ImGui::Render();
-    int width = 0, height = 0;
-    glfwGetFramebufferSize(window, &width, &height);
-    glViewport(0, 0, width, height);
-    glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    glfwSwapBuffers(window);
-  }
-  return 0;
-}
 
 std::shared_ptr<const EpisodeTrace> LoadTrace(const std::filesystem::path& path) {
   return std::make_shared<const EpisodeTrace>(ReadTrace(path));
 }
 
 }  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// RunStudio
 
 int RunStudio(const StudioArgs& args) {
   if (args.headless && (args.script.empty() || args.out.empty())) {
@@ -291,9 +43,21 @@ int RunStudio(const StudioArgs& args) {
                              args.variant + " seed " + std::to_string(args.seed);
     SelectTrace(std::make_shared<const EpisodeTrace>(InferEpisodeTrace(infer)), name, &selection);
   }
-  if (!args.headless) return RunWindow(args, selection);
+  if (!args.headless) {
+    RunStudioWindow(selection, args.width, args.height);
+    return 0;
+  }
   CheckStudioScript(selection, LoadTrace, &script);
-  return RunHeadless(args, script, selection);
+  const HeadlessStudioRun run =
+      RunStudioHeadless(script, selection, args.width, args.height, args.out,
+                        [&](const StudioCommand& capture, const std::filesystem::path& png) {
+                          std::fprintf(stderr, "gos studio: %s:%d: wrote %s\n",
+                                       script.source_name.c_str(), capture.line, png.c_str());
+                        });
+  std::printf("gos studio: %d capture%s of %dx%d px in %s (%s)\n", run.captures,
+              run.captures == 1 ? "" : "s", args.width, args.height, args.out.c_str(),
+              run.gl_renderer.c_str());
+  return 0;
 }
 
 }  // namespace gos
