@@ -49,6 +49,7 @@ add_subdirectory(engine)
 add_subdirectory(scenes)
 add_subdirectory(policy)
 add_subdirectory(studio)
+add_subdirectory(cli)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

@@ -31,11 +31,12 @@ gos_add_test_folder(engine gos_engine)
 gos_add_test_folder(scenes gos_scenes)
 gos_add_test_folder(policy gos_policy)
 gos_add_test_folder(studio gos_studio)
+gos_add_test_folder(cli gos_cli)
 
 # The CLI tests run the real `gos` binary.
-if(TARGET gos_studio_tests)
-  add_dependencies(gos_studio_tests gos)
-  target_compile_definitions(gos_studio_tests PRIVATE GOS_BINARY="$<TARGET_FILE:gos>")
+if(TARGET gos_cli_tests)
+  add_dependencies(gos_cli_tests gos)
+  target_compile_definitions(gos_cli_tests PRIVATE GOS_BINARY="$<TARGET_FILE:gos>")
 endif()
 
 # A child process for the no-EGL test of the renderer.

@@ -1,11 +1,13 @@
-// The HTML snapshot (studio/snapshot.h, `gos snapshot`): escaping, size, bad input, and the
-// page itself in headless Chromium (Debian's `chromium`; scripts/install-deps.sh installs it).
+// The HTML snapshot (studio/snapshot.h): escaping, size, and the page itself in headless
+// Chromium (Debian's `chromium`; scripts/install-deps.sh installs it). `gos snapshot` as a user
+// runs it is tested in tests/cli/snapshot_cli_test.cc.
 //
 // The page tests use a frozen real trace, tests/studio/testdata/snapshot_open_oven.trace.json
 // (gos infer, open_oven challenging seed 0, gos small untrained, 96 px; depth images dropped),
 // so that the viewer's golden changes only when the viewer or Chromium does. After a trace
 // schema change, regenerate it with UPDATE_SNAPSHOT_TRACE=1 (SnapshotTest.FrozenTraceIsCurrent
-// runs `gos infer` and drops the depth images), then the screenshot with UPDATE_GOLDEN=1.
+// infers it as `gos infer` does and drops the depth images), then the screenshot with
+// UPDATE_GOLDEN=1.
 #include "studio/snapshot.h"
 
 #include <unistd.h>
@@ -23,9 +25,12 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/image_io.h"
+#include "policy/model_config.h"
+#include "policy/network.h"
+#include "policy/scene_inference.h"
 #include "policy/trace.h"
+#include "scenes/task.h"
 #include "studio/overlay.h"
-#include "tests/studio/run_gos.h"
 #include "tests/support/files.h"
 #include "tests/support/golden.h"
 #include "tests/support/subprocess.h"
@@ -35,10 +40,8 @@ namespace gos {
 namespace {
 
 namespace fs = std::filesystem;
-using gos::testing::ExpectOneLineError;
 using gos::testing::ReadFile;
 using gos::testing::RunCommand;
-using gos::testing::RunGos;
 using gos::testing::RunResult;
 using gos::testing::TempDir;
 
@@ -168,18 +171,19 @@ TEST(SnapshotTest, TenStepsOfSixViewsStayUnderThreeMegabytes) {
   EXPECT_LE(html.size(), 3'000'000u);
 }
 
-// Rewrites the frozen trace from a fresh `gos infer` when UPDATE_SNAPSHOT_TRACE=1; otherwise
-// checks that it still reads (the schema is current) and holds what the page tests need.
+// Rewrites the frozen trace from a fresh inference (what `gos infer` writes) when
+// UPDATE_SNAPSHOT_TRACE=1; otherwise checks that it still reads (the schema is current) and holds
+// what the page tests need.
 TEST(SnapshotTest, FrozenTraceIsCurrent) {
   if (std::getenv("UPDATE_SNAPSHOT_TRACE") != nullptr) {
-    TempDir dir;
-    const fs::path fresh = dir.path() / "t.json";
-    const RunResult result = RunGos(
-        "infer --task open_oven --variant challenging --seed 0 --model gos --config small "
-        "--trace " +
-        fresh.string());
-    ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
-    EpisodeTrace trace = ReadTrace(fresh);
+    // What `gos infer --task open_oven --variant challenging --seed 0 --model gos --config
+    // small` writes.
+    SceneInferenceOptions options;
+    options.task = "open_oven";
+    options.variant = Variant::kChallenging;
+    options.seed = 0;
+    EpisodeTrace trace =
+        InferFirstObservationTrace(Policy(ModelVariant::kGos, SmallConfig(), 0), options);
     for (Trace& step : trace.steps) {
       for (TraceView& view : step.views) view.depth_png.clear();
     }
@@ -192,83 +196,6 @@ TEST(SnapshotTest, FrozenTraceIsCurrent) {
     EXPECT_FALSE(view.labels.empty()) << view.camera;
     EXPECT_FALSE(view.rgb_png.empty()) << view.camera;
     EXPECT_FALSE(view.blocks.empty()) << view.camera;
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-// The command line.
-
-TEST(SnapshotCliTest, WritesAPageFromAnInferTrace) {
-  TempDir dir;
-  const fs::path trace = dir.path() / "trace.json";
-  const RunResult infer = RunGos(
-      "infer --task open_oven --variant challenging --seed 0 --model gos --config small --trace " +
-      trace.string());
-  ASSERT_EQ(infer.exit_code, 0) << infer.stderr_text;
-  const fs::path out = dir.path() / "snapshot.html";
-  const RunResult result = RunGos("snapshot --trace " + trace.string() + " --out " + out.string());
-  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
-  EXPECT_NE(result.stdout_text.find("gos snapshot: 1 steps, 6 views -> " + out.string()),
-            std::string::npos)
-      << result.stdout_text;
-  const std::string html = ReadFile(out);
-  EXPECT_EQ(html,
-            BuildSnapshotHtml(ReadTrace(trace), "GoS snapshot: open_oven (challenging, seed 0)"));
-  // Written atomically: nothing else is left in the folder.
-  int files = 0;
-  for (const auto& entry : fs::directory_iterator(dir.path())) files += entry.is_regular_file();
-  EXPECT_EQ(files, 2);
-}
-
-void ExpectBadInput(const std::string& args, const std::string& fragment) {
-  const RunResult result = RunGos("snapshot " + args);
-  EXPECT_EQ(result.exit_code, 2) << result.stderr_text;
-  ExpectOneLineError(result, fragment);
-}
-
-TEST(SnapshotCliTest, MissingTraceIsAOneLineError) {
-  TempDir dir;
-  const std::string missing = (dir.path() / "no_such_trace.json").string();
-  ExpectBadInput("--trace " + missing + " --out " + (dir.path() / "o.html").string(), missing);
-  EXPECT_FALSE(fs::exists(dir.path() / "o.html"));
-}
-
-TEST(SnapshotCliTest, MalformedTraceIsAOneLineError) {
-  TempDir dir;
-  const fs::path bad = dir.Write("bad.json", "{\"schema\": 2, \"steps\": [");
-  ExpectBadInput("--trace " + bad.string() + " --out " + (dir.path() / "o.html").string(),
-                 bad.string());
-  EXPECT_FALSE(fs::exists(dir.path() / "o.html"));
-}
-
-TEST(SnapshotCliTest, SchemaOneTraceIsAOneLineError) {
-  TempDir dir;
-  nlohmann::json json = nlohmann::json::parse(ReadFile(kFrozenTrace));
-  json["schema"] = 1;
-  const fs::path old = dir.Write("old.json", json.dump());
-  const RunResult result =
-      RunGos("snapshot --trace " + old.string() + " --out " + (dir.path() / "o.html").string());
-  EXPECT_EQ(result.exit_code, 2);
-  ExpectOneLineError(result, "trace schema 1 is not supported");
-  EXPECT_NE(result.stderr_text.find(old.string()), std::string::npos) << result.stderr_text;
-}
-
-TEST(SnapshotCliTest, UnwritableOutputIsAOneLineError) {
-  TempDir dir;
-  const std::string trace = kFrozenTrace.string();
-  // A folder that does not exist, a file where the folder should be, --out naming a folder.
-  const fs::path missing_folder = dir.path() / "no_such_folder" / "o.html";
-  ExpectBadInput("--trace " + trace + " --out " + missing_folder.string(), missing_folder.string());
-  const fs::path file = dir.Write("plain_file", "x");
-  ExpectBadInput("--trace " + trace + " --out " + (file / "o.html").string(), file.string());
-  ExpectBadInput("--trace " + trace + " --out " + dir.path().string(), dir.path().string());
-  // A read-only folder (root may write anywhere, so only checked for other users).
-  if (::geteuid() != 0) {
-    const fs::path locked = dir.path() / "locked";
-    fs::create_directories(locked);
-    fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
-    ExpectBadInput("--trace " + trace + " --out " + (locked / "o.html").string(), "not writable");
-    fs::permissions(locked, fs::perms::owner_all);
   }
 }
 

@@ -7,7 +7,7 @@
 
 #include "engine/image_io.h"
 #include "policy/trace.h"
-#include "tests/studio/run_gos.h"
+#include "tests/cli/run_gos.h"
 #include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"

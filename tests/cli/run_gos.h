@@ -1,4 +1,4 @@
-// Runs the real `gos` binary (GOS_BINARY, set for gos_studio_tests) as a user would.
+// Runs the real `gos` binary (GOS_BINARY, set for gos_cli_tests) as a user would.
 #pragma once
 
 #include <string>

@@ -9,7 +9,7 @@
 #include "policy/checkpoint.h"
 #include "policy/model_config.h"
 #include "policy/network.h"
-#include "tests/studio/run_gos.h"
+#include "tests/cli/run_gos.h"
 #include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"

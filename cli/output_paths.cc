@@ -1,4 +1,4 @@
-#include "studio/output_paths.h"
+#include "cli/output_paths.h"
 
 #include <unistd.h>
 

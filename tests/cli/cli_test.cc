@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/image_io.h"
-#include "tests/studio/run_gos.h"
+#include "tests/cli/run_gos.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
 

@@ -14,7 +14,7 @@
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
 #include "policy/training.h"
-#include "tests/studio/run_gos.h"
+#include "tests/cli/run_gos.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
 

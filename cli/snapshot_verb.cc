@@ -2,16 +2,24 @@
 // (studio/snapshot.h).
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <system_error>
 
-#include "base/error.h"
+#include <CLI/CLI.hpp>
+
+#include "cli/output_paths.h"
+#include "cli/verbs.h"
 #include "policy/trace.h"
-#include "studio/commands.h"
-#include "studio/output_paths.h"
 #include "studio/snapshot.h"
 
 namespace gos {
+namespace {
+
+struct SnapshotArgs {
+  std::filesystem::path trace;  // a trace file (gos infer --trace, gos record)
+  std::filesystem::path out;    // the HTML file
+};
 
 int RunSnapshot(const SnapshotArgs& args) {
   CheckWritableOutputFile(args.out);
@@ -23,6 +31,21 @@ int RunSnapshot(const SnapshotArgs& args) {
               trace.steps.front().views.size(), args.out.c_str(),
               error ? 0.0 : static_cast<double>(bytes) / 1e6);
   return 0;
+}
+
+VerbRunner AddSnapshotFlags(CLI::App* command) {
+  const auto args = std::make_shared<SnapshotArgs>();
+  command->add_option("--trace", args->trace, "trace JSON (gos infer, gos record)")->required();
+  command->add_option("--out", args->out, "HTML file to write")->required();
+  return [args] { return RunSnapshot(*args); };
+}
+
+}  // namespace
+
+Verb SnapshotVerb() {
+  return {"snapshot",
+          "write a self-contained HTML page that steps through a trace's blocks view by view",
+          AddSnapshotFlags};
 }
 
 }  // namespace gos

@@ -1,20 +1,31 @@
 // gos robot fk: TCP pose of the Panda for given joint positions, as JSON.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli/robot_flags.h"
+#include "cli/verbs.h"
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"
 #include "scenes/scene.h"
-#include "studio/commands.h"
 
 namespace gos {
-
 namespace {
+
+struct RobotFkArgs {
+  std::string q_csv;  // "Q1,...,Q7", rad
+  std::filesystem::path robot_urdf;
+  std::filesystem::path robot_root;
+};
 
 using Json = nlohmann::ordered_json;
 
@@ -51,8 +62,6 @@ Json Rows(const Eigen::Matrix4d& m) {
   return rows;
 }
 
-}  // namespace
-
 int RunRobotFk(const RobotFkArgs& args) {
   const Eigen::VectorXd q = ParseJointList(args.q_csv, kPandaArmJoints);
   const std::filesystem::path urdf =
@@ -69,5 +78,19 @@ int RunRobotFk(const RobotFkArgs& args) {
   std::printf("%s\n", json.dump(2).c_str());
   return 0;
 }
+
+VerbRunner AddRobotFlags(CLI::App* command) {
+  command->require_subcommand(1);
+  const auto fk = std::make_shared<RobotFkArgs>();
+  CLI::App* fk_command =
+      command->add_subcommand("fk", "forward kinematics of the Panda TCP, as JSON");
+  fk_command->add_option("--q", fk->q_csv, "seven joint positions Q1,...,Q7 in rad")->required();
+  AddRobotModelFlags(fk_command, &fk->robot_urdf, &fk->robot_root);
+  return [fk, fk_command] { return fk_command->parsed() ? RunRobotFk(*fk) : kExitBadInput; };
+}
+
+}  // namespace
+
+Verb RobotVerb() { return {"robot", "robot kinematics tools", AddRobotFlags}; }
 
 }  // namespace gos

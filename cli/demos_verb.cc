@@ -1,24 +1,36 @@
 // gos demos: records expert demonstrations into a dataset folder (scenes/dataset_recording.h:
-// resumable, in one process or in --jobs worker processes); and gos render --task: a task's
-// first observation.
+// resumable, in one process or in --jobs worker processes), one progress line per episode.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <string>
-#include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "base/duration_text.h"
 #include "base/error.h"
-#include "engine/renderer.h"
+#include "cli/flag_checks.h"
+#include "cli/verbs.h"
 #include "scenes/dataset_recording.h"
-#include "scenes/observation_io.h"
-#include "scenes/task_scene.h"
-#include "studio/commands.h"
+#include "scenes/task.h"
 
 namespace gos {
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+struct DemosArgs {
+  std::string task;  // a task name or "all"
+  std::string variant = "canonical";
+  int episodes = 0;  // per task, seeds seed .. seed + episodes - 1
+  uint64_t seed = 0;
+  std::filesystem::path out;
+  int every = 0;  // also an observation every K physics steps; 0 = keyframes only
+  int jobs = 1;   // worker processes
+  int size_px = 192;
+};
 
 // One stderr line per episode, with the elapsed time and an ETA from the episodes recorded so
 // far in this run (skipped ones cost nothing).
@@ -63,15 +75,9 @@ class Progress : public DatasetRecordingObserver {
   Clock::time_point start_ = Clock::now();
 };
 
-}  // namespace
-
 int RunDemos(const DemosArgs& args) {
   DatasetRecordingPlan plan;
-  if (args.task == "all") {
-    for (const auto& task : AllTasks()) plan.tasks.push_back(task->name());
-  } else {
-    plan.tasks.push_back(FindTask(args.task)->name());
-  }
+  plan.tasks = TaskNamesOf(args.task);
   plan.variant = ParseVariant(args.variant);
   if (args.episodes < 1) throw InputError("--episodes must be at least 1");
   plan.out = args.out;
@@ -88,26 +94,36 @@ int RunDemos(const DemosArgs& args) {
   return 0;
 }
 
-int RunRenderTask(const RenderArgs& args) {
-  SceneOptions options;
-  options.camera_size_px = args.size_px;
-  options.robot_urdf = args.robot_urdf;
-  options.robot_root = args.robot_root;
-  const TaskScene task_scene =
-      MakeTaskScene(args.task, ParseVariant(args.variant), args.seed, options);
-  const Scene& scene = *task_scene.scene;
-  const std::unique_ptr<Renderer> renderer = Renderer::Create(scene.render_model());
-  RenderPose pose;
-  scene.CalcRenderPose(&pose);
-  const std::vector<Camera> cameras = scene.Cameras();
-  std::vector<RgbdFrame> frames;
-  renderer->Render(pose, cameras, &frames);
-  WriteObservation(args.out, cameras, frames, *scene.render_model());
-  std::printf("gos render: %s %s seed %llu (\"%s\"), %zu cameras at %dx%d px -> %s\n",
-              args.task.c_str(), args.variant.c_str(), static_cast<unsigned long long>(args.seed),
-              task_scene.episode.language_goal.c_str(), cameras.size(), args.size_px, args.size_px,
-              args.out.c_str());
-  return 0;
+VerbRunner AddDemosFlags(CLI::App* command) {
+  const auto args = std::make_shared<DemosArgs>();
+  command->add_option("--task", args->task, "task name, or all")->required();
+  command->add_option("--variant", args->variant, "canonical, challenging or challenging_train")
+      ->capture_default_str();
+  command->add_option("--episodes", args->episodes, "episodes per task")
+      ->required()
+      ->check(CLI::Range(1, 1000000));
+  command->add_option("--seed", args->seed, "first seed (seeds S .. S+N-1)")->capture_default_str();
+  command->add_option("--out", args->out, "dataset folder")->required();
+  command
+      ->add_option("--every", args->every,
+                   "also an observation every K physics steps (240 Hz); 0 = keyframes only")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  command->add_option("--jobs", args->jobs, "worker processes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  command->add_option("--size", args->size_px, "camera width and height, px")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 4096));
+  return [args] { return RunDemos(*args); };
+}
+
+}  // namespace
+
+Verb DemosVerb() {
+  return {"demos",
+          "record scripted expert demonstrations (keyframes + observations) into a dataset",
+          AddDemosFlags};
 }
 
 }  // namespace gos

@@ -1,11 +1,14 @@
-// gos train: imitation learning on a dataset folder (policy/training.h), a checkpoint every
-// epoch, --resume, and data-parallel ranks (policy/distributed.h).
+// gos train: imitation learning on a dataset folder (policy/training.h), a checkpoint every epoch,
+// --resume (which options it keeps: PlanTrainingResume in policy/training.h), and data-parallel
+// ranks (policy/distributed.h).
 //
 // Checks, in order, so that bad input fails before any rank waits for the others: the flags,
 // the config, the dataset (a folder with samples of the asked tasks), the checkpoint at --out
 // (must exist with --resume and hold the same model and config; must not exist without it, so a
 // trained checkpoint is never overwritten by accident); then the group joins and training runs.
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -13,12 +16,16 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
 #include "policy/model_config.h"
@@ -26,13 +33,35 @@
 #include "policy/training.h"
 #include "policy/training_data.h"
 #include "scenes/task.h"
-#include "studio/commands.h"
 
 namespace gos {
-
 namespace {
 
 namespace fs = std::filesystem;
+
+struct TrainArgs {
+  std::filesystem::path data;    // a dataset folder (gos demos); every task in it
+  std::string model = "gos";     // default, clip, vlm, sam, merge, prune or gos
+  std::string config = "small";  // small, paper, or a JSON file of ModelConfig fields
+  std::filesystem::path out;     // the checkpoint, rewritten at the end of every epoch
+  bool resume = false;           // continue `out`
+  int epochs = 10;
+  int batch = 8;
+  double lr = 5e-4;
+  double weight_decay = 0.01;
+  int64_t warmup = 200;  // steps
+  uint64_t seed = 0;
+  int threads = 2;
+  std::string tasks;  // "a,b": only these; empty: all
+  bool no_augment = false;
+  bool no_prefetch = false;  // load batches on the training thread
+  int cache_mb = 1024;       // decoded samples kept in memory
+  int world_size = 1;
+  int rank = 0;
+  std::string master = "127.0.0.1:29500";  // HOST:PORT of rank 0's rendezvous
+  // The flags given on the command line ("--lr"), for --resume.
+  std::set<std::string> given;
+};
 
 // "small", "paper", or a JSON file of ModelConfig fields (missing fields: the small config's).
 ModelConfig LoadModelConfig(const std::string& text) {
@@ -199,8 +228,6 @@ int Train(const TrainArgs& args, ModelVariant variant, const ModelConfig& config
   return 0;
 }
 
-}  // namespace
-
 int RunTrain(const TrainArgs& args) {
   const ModelVariant variant = ParseModelVariant(args.model);
   const ModelConfig config = LoadModelConfig(args.config);
@@ -242,6 +269,69 @@ int RunTrain(const TrainArgs& args) {
   Policy policy = resumed ? std::move(resumed->policy) : Policy(variant, config, args.seed);
   return Train(args, variant, config, parallel_options, std::move(policy), resumed, options, &set,
                episodes_per_task);
+}
+
+VerbRunner AddTrainFlags(CLI::App* command) {
+  const auto args = std::make_shared<TrainArgs>();
+  command->add_option("--data", args->data, "dataset folder (gos demos)")->required();
+  command->add_option("--model", args->model, "default, clip, vlm, sam, merge, prune or gos")
+      ->capture_default_str();
+  command->add_option("--config", args->config, "small, paper, or a JSON file of config fields")
+      ->capture_default_str();
+  command->add_option("--out", args->out, "checkpoint to write (every epoch)")->required();
+  command->add_flag("--resume", args->resume, "continue the checkpoint at --out");
+  command->add_option("--epochs", args->epochs, "epochs in all (with --resume: the total)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  command->add_option("--batch", args->batch, "samples per step (all ranks together)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 65536));
+  command->add_option("--lr", args->lr, "peak learning rate (AdamW)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-9, 10.0));
+  command->add_option("--weight-decay", args->weight_decay, "AdamW weight decay")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  command
+      ->add_option("--warmup", args->warmup,
+                   "linear warm-up steps (at most a tenth of all steps), then cosine decay")
+      ->capture_default_str()
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  command->add_option("--seed", args->seed, "initialisation, shuffling, augmentation")
+      ->capture_default_str();
+  command->add_option("--threads", args->threads, "LibTorch threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  command->add_option("--tasks", args->tasks, "only these tasks, comma-separated");
+  command->add_flag("--no-augment", args->no_augment, "train without augmentation");
+  command->add_flag("--no-prefetch", args->no_prefetch,
+                    "load each batch on the training thread (no loader thread)");
+  command->add_option("--cache-mb", args->cache_mb, "decoded samples kept in memory, MiB")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 24));
+  command->add_option("--world-size", args->world_size, "data-parallel processes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  command->add_option("--rank", args->rank, "this process's rank, 0 .. world size - 1")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 4095));
+  command->add_option("--master", args->master, "HOST:PORT of rank 0's rendezvous")
+      ->capture_default_str();
+  return [args, command] {
+    for (const CLI::Option* option : command->get_options()) {
+      if (option->count() > 0) args->given.insert(option->get_name());
+    }
+    return RunTrain(*args);
+  };
+}
+
+}  // namespace
+
+Verb TrainVerb() {
+  return {"train",
+          "train a policy by imitation on a dataset folder (every task in it); a checkpoint "
+          "every epoch",
+          AddTrainFlags};
 }
 
 }  // namespace gos

@@ -2,13 +2,21 @@
 // variant and seed, and prints the check as JSON. A replay that fails the task is a result,
 // not an error: the exit code is 0 and "success" is false.
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli/verbs.h"
 #include "scenes/dataset.h"
-#include "studio/commands.h"
 
 namespace gos {
+namespace {
+
+struct ReplayArgs {
+  std::filesystem::path demo;  // an episode folder
+};
 
 int RunReplay(const ReplayArgs& args) {
   const DemoEpisode episode = DatasetReader::LoadMeta(args.demo);
@@ -28,6 +36,20 @@ int RunReplay(const ReplayArgs& args) {
   json["recorded_steps"] = episode.steps;
   std::printf("%s\n", json.dump(2).c_str());
   return 0;
+}
+
+VerbRunner AddReplayFlags(CLI::App* command) {
+  const auto args = std::make_shared<ReplayArgs>();
+  command->add_option("--demo", args->demo, "episode folder (DIR/TASK/VARIANT/episode_N)")
+      ->required();
+  return [args] { return RunReplay(*args); };
+}
+
+}  // namespace
+
+Verb ReplayVerb() {
+  return {"replay", "re-execute a recorded demo's keyframes; prints success and reason as JSON",
+          AddReplayFlags};
 }
 
 }  // namespace gos

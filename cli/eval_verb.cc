@@ -1,0 +1,182 @@
+// gos eval: closed-loop evaluation of a checkpoint, or of the scripted expert, in the
+// simulator; gos eval-merge (eval_merge_verb.cc) joins shards. The loop, the shards, the
+// aggregates and the results.json layout are in policy/evaluation.h.
+//
+// Episodes: for each task (--task all: the five, in the paper's order), seeds S .. S+N-1; in that
+// order, --shard I/N keeps the episodes at positions I, I+N, I+2N, ... (0-based), so the N
+// shards of a sweep hold every episode exactly once and each gets a mix of tasks. A failed
+// episode is a result (exit 0); only bad input and broken systems exit non-zero.
+//
+// A sweep as a Slurm job array (10 jobs, 30 episodes per task, held-out seeds from 1000):
+//
+//   #!/bin/bash
+//   #SBATCH --job-name=gos-eval
+//   #SBATCH --array=0-9
+//   #SBATCH --cpus-per-task=2
+//   #SBATCH --time=01:00:00
+//   export OMP_NUM_THREADS=$SLURM_CPUS_PER_TASK   # LibTorch's threads
+//   I=$SLURM_ARRAY_TASK_ID; N=$SLURM_ARRAY_TASK_COUNT
+//   CKPT=assets/policy/gos_small.ckpt   # the checkpoint to evaluate
+//   SWEEP="--task all --variant canonical --episodes 30 --seed 1000"
+//   gos eval --checkpoint $CKPT $SWEEP --shard $I/$N --out results/canonical_$I.json
+//
+// and once every job has finished (e.g. sbatch --dependency=afterok:<array job id>):
+//
+//   gos eval-merge results/canonical_*.json --out results/canonical.json
+//
+// Any other scheduler works the same way: run shard I/N anywhere, then merge the files.
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "base/duration_text.h"
+#include "cli/eval_summary.h"
+#include "cli/flag_checks.h"
+#include "cli/output_paths.h"
+#include "cli/verbs.h"
+#include "policy/checkpoint.h"
+#include "policy/evaluation.h"
+#include "scenes/task.h"
+
+namespace gos {
+namespace {
+
+struct EvalArgs {
+  std::filesystem::path checkpoint;  // the policy; or --expert
+  bool expert = false;               // the scripted expert's plan through the same loop
+  std::string task;                  // a task name or "all"
+  std::string variant = "canonical";
+  int episodes = 0;  // per task, seeds seed .. seed + episodes - 1
+  uint64_t seed = 0;
+  std::string shard = "0/1";       // I/N: every N-th episode from the I-th (policy/evaluation.h)
+  std::filesystem::path out;       // results.json
+  int size_px = 192;               // camera size (the demos' default)
+  int max_steps = 25;              // keyframe steps per episode
+  std::string segments = "parts";  // parts | auto
+};
+
+// The policy of --checkpoint (kept in *policy), or the scripted expert; names it in *results.
+std::unique_ptr<ActionSource> MakeActionSource(const EvalArgs& args,
+                                               std::unique_ptr<Policy>* policy,
+                                               EvalResults* results) {
+  if (args.expert) {
+    results->model = "expert";
+    return std::make_unique<ExpertActionSource>();
+  }
+  *policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
+  PolicySourceOptions source_options;
+  source_options.segments = args.segments;
+  results->model = ModelVariantName((*policy)->variant());
+  results->config = (*policy)->config().name;
+  return std::make_unique<PolicyActionSource>(**policy, source_options);
+}
+
+// The episodes in order, one progress line each, into results->episodes.
+void RunEpisodes(const std::vector<EvalEpisodeSpec>& episodes, ActionSource& source,
+                 const EvalOptions& options, EvalResults* results) {
+  const auto start = std::chrono::steady_clock::now();
+  int successes = 0;
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const EvalEpisodeSpec& spec = episodes[i];
+    results->episodes.push_back(RunEvalEpisode(spec, source, options));
+    const EvalEpisodeResult& episode = results->episodes.back();
+    if (episode.success) ++successes;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = elapsed / (i + 1) * (episodes.size() - i - 1);
+    std::fprintf(stderr,
+                 "gos eval: %zu/%zu %s %s seed %llu: %s in %d steps, %.2f s (%s); %d/%zu "
+                 "succeeded; ETA %s\n",
+                 i + 1, episodes.size(), spec.task.c_str(), VariantName(spec.variant),
+                 static_cast<unsigned long long>(spec.seed),
+                 episode.success ? "success" : "failure", episode.steps, episode.wall_s,
+                 episode.reason.c_str(), successes, i + 1, FormatDuration(eta).c_str());
+  }
+}
+
+int RunEval(const EvalArgs& args) {
+  // Everything that can be refused is refused before the first episode.
+  const Shard shard = ParseShard(args.shard);
+  const Variant variant = ParseVariant(args.variant);
+  const std::vector<std::string> tasks = TaskNamesOf(args.task);
+  CheckSegmentsFlag(args.segments);
+  CheckCheckpointOrExpert(args.checkpoint, args.expert);
+  CheckWritableOutputFile(args.out);
+
+  EvalResults results;
+  results.checkpoint = args.checkpoint.string();
+  results.shard = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  results.max_steps = args.max_steps;
+  results.camera_size_px = args.size_px;
+  std::unique_ptr<Policy> policy;
+  const std::unique_ptr<ActionSource> source = MakeActionSource(args, &policy, &results);
+
+  EvalOptions options;
+  options.max_steps = args.max_steps;
+  options.scene.camera_size_px = args.size_px;
+  const std::vector<EvalEpisodeSpec> episodes =
+      SelectShard(PlanEvalEpisodes(tasks, variant, args.episodes, args.seed), shard);
+  std::fprintf(stderr, "gos eval: %s on %zu episode(s) (shard %s), %s, up to %d steps each\n",
+               results.model.c_str(), episodes.size(), results.shard.c_str(), VariantName(variant),
+               args.max_steps);
+  RunEpisodes(episodes, *source, options, &results);
+  if (const auto* policy_source = dynamic_cast<const PolicyActionSource*>(source.get())) {
+    for (const std::string& warning : policy_source->warnings()) {
+      std::fprintf(stderr, "gos eval: warning: %s\n", warning.c_str());
+    }
+  }
+  WriteEvalResults(args.out, results);
+  PrintEvalSummary("eval", results, args.out);
+  return 0;
+}
+
+VerbRunner AddEvalFlags(CLI::App* command) {
+  const auto args = std::make_shared<EvalArgs>();
+  CLI::Option* checkpoint =
+      command->add_option("--checkpoint", args->checkpoint, "the policy (gos train)");
+  command
+      ->add_flag("--expert", args->expert,
+                 "instead of a policy: the scripted expert's plan through the same loop")
+      ->excludes(checkpoint);
+  command->add_option("--task", args->task, "task name, or all")->required();
+  command->add_option("--variant", args->variant, "canonical, challenging or challenging_train")
+      ->capture_default_str();
+  command->add_option("--episodes", args->episodes, "episodes per task")
+      ->required()
+      ->check(CLI::Range(1, 1000000));
+  command->add_option("--seed", args->seed, "first seed (seeds S .. S+N-1 per task)")
+      ->capture_default_str();
+  command
+      ->add_option("--shard", args->shard,
+                   "I/N: run only episodes I, I+N, I+2N, ... of the sweep (0 <= I < N); join "
+                   "the shards with gos eval-merge")
+      ->capture_default_str();
+  command->add_option("--out", args->out, "results JSON to write")->required();
+  command->add_option("--size", args->size_px, "camera width and height, px")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 4096));
+  command->add_option("--max-steps", args->max_steps, "keyframe steps per episode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  command->add_option("--segments", args->segments, "segment source: parts or auto")
+      ->capture_default_str();
+  return [args] { return RunEval(*args); };
+}
+
+}  // namespace
+
+Verb EvalVerb() {
+  return {"eval",
+          "closed-loop evaluation in the simulator (up to --max-steps keyframe steps per episode); "
+          "writes per-episode results and success rates with 95% Wilson intervals as JSON",
+          AddEvalFlags};
+}
+
+}  // namespace gos

@@ -1,0 +1,131 @@
+// gos record: one closed-loop episode (a policy, or the scripted expert) recorded for people
+// (studio/episode_recorder.h): DIR/frames/step_NNN.png, DIR/episode.mp4, DIR/trace.json and
+// DIR/snapshot.html, with a progress line per step.
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "base/duration_text.h"
+#include "base/error.h"
+#include "cli/flag_checks.h"
+#include "cli/output_paths.h"
+#include "cli/verbs.h"
+#include "policy/checkpoint.h"
+#include "scenes/task.h"
+#include "studio/episode_recorder.h"
+
+namespace gos {
+namespace {
+
+struct RecordArgs {
+  std::filesystem::path checkpoint;  // the policy; or --expert
+  bool expert = false;               // roll out the scripted expert instead
+  std::string task;
+  std::string variant = "canonical";
+  uint64_t seed = 0;
+  std::filesystem::path out;  // DIR/frames/*.png, episode.mp4, trace.json, snapshot.html
+  bool frames_only = false;   // skip the video and the HTML
+  int size_px = 0;            // camera size; 0: the checkpoint's image size (96 for expert)
+  int max_steps = 25;
+  int block = -1;  // block whose groups the frames show; -1: the last
+  int fps = 2;     // video frames per second (one frame per step)
+  std::string segments = "parts";
+};
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+int RunRecord(const RecordArgs& args) {
+  // Everything that can be refused is refused before the episode starts.
+  CheckCheckpointOrExpert(args.checkpoint, args.expert);
+  EpisodeRecordingOptions options;
+  options.variant = ParseVariant(args.variant);
+  options.task = FindTask(args.task)->name();
+  CheckSegmentsFlag(args.segments);
+  std::unique_ptr<Policy> policy;
+  if (!args.expert) {
+    policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
+  }
+  PrepareOutputFolder(args.out, "frames");
+  const Clock::time_point start = Clock::now();
+
+  options.seed = args.seed;
+  options.out = args.out;
+  options.frames_only = args.frames_only;
+  options.camera_size_px = args.size_px;
+  options.max_steps = args.max_steps;
+  options.block = args.block;
+  options.fps = args.fps;
+  options.segments = args.segments;
+  options.on_step = [&](int step, const std::string& status) {
+    std::fprintf(stderr, "gos record: step %d: %s; elapsed %s\n", step + 1, status.c_str(),
+                 FormatDuration(SecondsSince(start)).c_str());
+  };
+  std::fprintf(stderr, "gos record: %s on %s %s seed %llu, up to %d steps -> %s\n",
+               policy ? ModelVariantName(policy->variant()) : "expert", options.task.c_str(),
+               VariantName(options.variant), static_cast<unsigned long long>(args.seed),
+               args.max_steps, args.out.c_str());
+  const EpisodeRecording recording = RecordEpisode(policy.get(), options);
+  const EvalEpisodeResult& result = recording.result;
+  if (recording.frames == 0) {
+    throw InputError("gos record: the episode ended before its first step (" + result.reason + ")");
+  }
+  std::printf("gos record: %s after %d steps (%s): %zu frames%s in %.1f s -> %s\n",
+              result.success ? "success" : "failure", result.steps, result.reason.c_str(),
+              recording.frames, args.frames_only ? "" : ", episode.mp4, snapshot.html",
+              SecondsSince(start), args.out.c_str());
+  return 0;
+}
+
+VerbRunner AddRecordFlags(CLI::App* command) {
+  const auto args = std::make_shared<RecordArgs>();
+  CLI::Option* checkpoint =
+      command->add_option("--checkpoint", args->checkpoint, "the policy (gos train)");
+  command->add_flag("--expert", args->expert, "roll out the scripted expert instead of a policy")
+      ->excludes(checkpoint);
+  command->add_option("--task", args->task, "task name")->required();
+  command->add_option("--variant", args->variant, "canonical, challenging or challenging_train")
+      ->capture_default_str();
+  command->add_option("--seed", args->seed, "scene seed")->capture_default_str();
+  command->add_option("--out", args->out, "output folder")->required();
+  command->add_flag("--frames-only", args->frames_only,
+                    "write the frames and the trace only (no video, no HTML)");
+  command
+      ->add_option("--size", args->size_px,
+                   "camera width and height, px (default: the checkpoint's image size; 96 with "
+                   "--expert)")
+      ->check(CLI::Range(8, 4096));
+  command->add_option("--max-steps", args->max_steps, "keyframe steps at most")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  command
+      ->add_option("--block", args->block,
+                   "block whose token groups the frames show (0 = before the first block; "
+                   "default: the last)")
+      ->check(CLI::Range(0, 1000));
+  command->add_option("--fps", args->fps, "video frames per second (one frame per step)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 60));
+  command->add_option("--segments", args->segments, "segment source: parts or auto")
+      ->capture_default_str();
+  return [args] { return RunRecord(*args); };
+}
+
+}  // namespace
+
+Verb RecordVerb() {
+  return {"record",
+          "roll out a policy (or the scripted expert) in a task scene and write debug frames, an "
+          "H.264 video, the episode's trace and an HTML snapshot",
+          AddRecordFlags};
+}
+
+}  // namespace gos

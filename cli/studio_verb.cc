@@ -1,0 +1,136 @@
+// gos studio: the ImGui studio (studio/studio_session.h) in a window, or --headless driven by a
+// script. The script is read and checked whole, its traces loaded, before a GL context exists or a
+// file is written.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "base/error.h"
+#include "cli/verbs.h"
+#include "policy/checkpoint.h"
+#include "policy/network.h"
+#include "policy/scene_inference.h"
+#include "policy/trace.h"
+#include "scenes/task.h"
+#include "studio/studio_script.h"
+#include "studio/studio_session.h"
+
+namespace gos {
+namespace {
+
+struct StudioArgs {
+  std::filesystem::path trace;  // load this trace at start
+  // Or: one forward pass of this checkpoint on a task scene's first observation (gos infer).
+  std::filesystem::path checkpoint;
+  std::string task;
+  std::string variant = "canonical";
+  uint64_t seed = 0;
+  bool headless = false;  // draw offscreen (EGL); needs --script and --out
+  std::filesystem::path script;
+  std::filesystem::path out;
+  int width = 1280, height = 800;  // the UI's framebuffer, px
+};
+
+std::shared_ptr<const EpisodeTrace> LoadTrace(const std::filesystem::path& path) {
+  return std::make_shared<const EpisodeTrace>(ReadTrace(path));
+}
+
+// One forward pass of --checkpoint on the task scene (what gos infer writes), as the trace to open.
+std::shared_ptr<const EpisodeTrace> InferTrace(const StudioArgs& args) {
+  const Policy policy = std::move(LoadCheckpoint(args.checkpoint).policy);
+  SceneInferenceOptions options;
+  options.task = args.task;
+  options.variant = ParseVariant(args.variant);
+  options.seed = args.seed;
+  return std::make_shared<const EpisodeTrace>(
+      InferFirstObservationTrace(policy, options, [](const std::string& warning) {
+        std::fprintf(stderr, "gos infer: warning: %s\n", warning.c_str());
+      }));
+}
+
+int RunStudio(const StudioArgs& args) {
+  if (args.headless && (args.script.empty() || args.out.empty())) {
+    throw InputError("--headless needs --script FILE and --out DIR");
+  }
+  // The whole script is read and checked, its traces loaded, before a GL context exists or a
+  // file is written: a bad line fails fast and leaves nothing behind.
+  StudioScript script;
+  if (args.headless) script = ReadStudioScript(args.script);
+  StudioSelection selection;
+  if (!args.trace.empty()) SelectTrace(LoadTrace(args.trace), args.trace.string(), &selection);
+  if (!args.checkpoint.empty()) {
+    if (!args.trace.empty()) throw InputError("give --trace or --checkpoint, not both");
+    if (args.task.empty()) throw InputError("--checkpoint needs --task");
+    const std::string name = args.checkpoint.filename().string() + " on " + args.task + " " +
+                             args.variant + " seed " + std::to_string(args.seed);
+    SelectTrace(InferTrace(args), name, &selection);
+  }
+  if (!args.headless) {
+    RunStudioWindow(selection, args.width, args.height);
+    return 0;
+  }
+  CheckStudioScript(selection, LoadTrace, &script);
+  const HeadlessStudioRun run =
+      RunStudioHeadless(script, selection, args.width, args.height, args.out,
+                        [&](const StudioCommand& capture, const std::filesystem::path& png) {
+                          std::fprintf(stderr, "gos studio: %s:%d: wrote %s\n",
+                                       script.source_name.c_str(), capture.line, png.c_str());
+                        });
+  std::printf("gos studio: %d capture%s of %dx%d px in %s (%s)\n", run.captures,
+              run.captures == 1 ? "" : "s", args.width, args.height, args.out.c_str(),
+              run.gl_renderer.c_str());
+  return 0;
+}
+
+VerbRunner AddStudioFlags(CLI::App* command) {
+  const auto args = std::make_shared<StudioArgs>();
+  CLI::Option* trace = command->add_option("--trace", args->trace, "trace JSON to open");
+  CLI::Option* checkpoint =
+      command
+          ->add_option("--checkpoint", args->checkpoint,
+                       "instead of --trace: run this policy once on a task scene (gos infer)")
+          ->excludes(trace);
+  CLI::Option* task =
+      command->add_option("--task", args->task, "with --checkpoint: task name")->needs(checkpoint);
+  checkpoint->needs(task);
+  command
+      ->add_option("--variant", args->variant,
+                   "with --checkpoint: canonical, challenging or "
+                   "challenging_train")
+      ->capture_default_str()
+      ->needs(checkpoint);
+  command->add_option("--seed", args->seed, "with --checkpoint: scene seed")
+      ->capture_default_str()
+      ->needs(checkpoint);
+  CLI::Option* headless = command->add_flag(
+      "--headless", args->headless, "draw offscreen (EGL) and run --script; captures go to --out");
+  command
+      ->add_option("--script", args->script,
+                   "one command per line: load TRACE, step N, block K, view NAME, overlay "
+                   "groups|heatmap|rgb|depth, capture NAME")
+      ->needs(headless);
+  command->add_option("--out", args->out, "folder for captures")->needs(headless);
+  command->add_option("--width", args->width, "framebuffer width, px")
+      ->capture_default_str()
+      ->check(CLI::Range(320, 8192));
+  command->add_option("--height", args->height, "framebuffer height, px")
+      ->capture_default_str()
+      ->check(CLI::Range(240, 8192));
+  return [args] { return RunStudio(*args); };
+}
+
+}  // namespace
+
+Verb StudioVerb() {
+  return {
+      "studio",
+      "the interactive token studio (Dear ImGui): a window when a display exists, or --headless "
+      "driven by a script",
+      AddStudioFlags};
+}
+
+}  // namespace gos

@@ -1,0 +1,13 @@
+#include "cli/verbs.h"
+
+namespace gos {
+
+const std::vector<Verb>& AllVerbs() {
+  static const std::vector<Verb> verbs = {
+      RenderVerb(), RobotVerb(),    BenchVerb(), DemosVerb(), ReplayVerb(),
+      InferVerb(),  FlopsVerb(),    TrainVerb(), EvalVerb(),  EvalMergeVerb(),
+      RecordVerb(), SnapshotVerb(), StudioVerb()};
+  return verbs;
+}
+
+}  // namespace gos
