@@ -92,6 +92,20 @@ std::string JoinSegmentLabels(const TraceView& view, const std::vector<int>& seg
 int TokensAfterBlock(const TraceView& view, int block);
 char BlockKindLetter(BlockKind kind);
 
+// The 3D panel's drawing area: world points seen by the orbit camera, drawn into `draw`.
+struct SceneCanvas {
+  ImDrawList* draw;
+  ImVec2 origin, size;  // of the area on the display, px
+  const OrbitCamera& orbit;
+
+  // False when p_W is behind the orbit camera.
+  bool Project(const Eigen::Vector3d& p_W, ImVec2* pixel, double* depth_m) const;
+  // A world segment, when both ends project.
+  void Line(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, ImU32 colour,
+            float thickness = 1.0f) const;
+  void Label(const ImVec2& at, ImU32 colour, const char* text) const;
+};
+
 struct StudioApp::Impl {
   StudioSelection selection;
   OrbitCamera orbit;
@@ -138,6 +152,9 @@ struct StudioApp::Impl {
 
   void DrawToolbar(const PanelRect& rect);
   void DrawScene(const PanelRect& rect);
+  void DrawDepthPoints(const SceneCanvas& canvas);
+  void DrawCameraFrusta(const SceneCanvas& canvas);
+  void DrawTarget(const SceneCanvas& canvas);
   void DrawBigView(const PanelRect& rect);
   void DrawCameraGrid(const PanelRect& rect);
   void DrawBlockStepper(const PanelRect& rect);
