@@ -1,0 +1,129 @@
+// gos demos: records expert demonstrations into a dataset folder (scenes/dataset_recording.h:
+// resumable, in one process or in --jobs worker processes), one progress line per episode.
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "base/duration_text.h"
+#include "base/error.h"
+#include "cli/flag_checks.h"
+#include "cli/verbs.h"
+#include "scenes/dataset_recording.h"
+#include "scenes/task.h"
+
+namespace gos {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct DemosArgs {
+  std::string task;  // a task name or "all"
+  std::string variant = "canonical";
+  int episodes = 0;  // per task, seeds seed .. seed + episodes - 1
+  uint64_t seed = 0;
+  std::filesystem::path out;
+  int every = 0;  // also an observation every K physics steps; 0 = keyframes only
+  int jobs = 1;   // worker processes
+  int size_px = 192;
+};
+
+// One stderr line per episode, with the elapsed time and an ETA from the episodes recorded so
+// far in this run (skipped ones cost nothing).
+class Progress : public DatasetRecordingObserver {
+ public:
+  void Planned(int total, int to_record) override {
+    total_ = total;
+    to_record_ = to_record;
+    start_ = Clock::now();
+  }
+
+  void Skipped(const DemoEpisode& episode) override {
+    ++done_;
+    std::fprintf(stderr, "gos demos: [%d/%d] %s %s seed %llu: skipped (finished earlier, %s)\n",
+                 done_, total_, episode.task.c_str(), VariantName(episode.variant),
+                 static_cast<unsigned long long>(episode.seed),
+                 episode.success ? "success" : "failure");
+  }
+
+  void Recorded(const DemoEpisode& episode, double seconds) override {
+    ++done_;
+    ++recorded_;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double eta = elapsed / recorded_ * (to_record_ - recorded_);
+    const std::string outcome = episode.success ? "success" : "FAILURE (" + episode.reason + ")";
+    std::fprintf(stderr,
+                 "gos demos: [%d/%d] %s %s seed %llu: %s, %zu keyframes, %.1f s; elapsed %s, "
+                 "ETA %s\n",
+                 done_, total_, episode.task.c_str(), VariantName(episode.variant),
+                 static_cast<unsigned long long>(episode.seed), outcome.c_str(),
+                 episode.keyframes.size(), seconds, FormatDuration(elapsed).c_str(),
+                 FormatDuration(eta).c_str());
+  }
+
+  double elapsed_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  int total_ = 0;
+  int to_record_ = 0;
+  int done_ = 0;
+  int recorded_ = 0;
+  Clock::time_point start_ = Clock::now();
+};
+
+int RunDemos(const DemosArgs& args) {
+  DatasetRecordingPlan plan;
+  plan.tasks = TaskNamesOf(args.task);
+  plan.variant = ParseVariant(args.variant);
+  if (args.episodes < 1) throw InputError("--episodes must be at least 1");
+  plan.out = args.out;
+  plan.episodes = args.episodes;
+  plan.first_seed = args.seed;
+  plan.options.camera_size_px = args.size_px;
+  plan.options.every = args.every;
+  plan.jobs = args.jobs;
+  Progress progress;
+  const DatasetRecordingReport report = RecordDataset(plan, &progress);
+  std::printf("gos demos: %zu episodes (%zu recorded, %zu skipped), %d successful, in %s -> %s\n",
+              report.episodes, report.recorded, report.skipped, report.successes,
+              FormatDuration(progress.elapsed_s()).c_str(), args.out.c_str());
+  return 0;
+}
+
+VerbRunner AddDemosFlags(CLI::App* command) {
+  const auto args = std::make_shared<DemosArgs>();
+  command->add_option("--task", args->task, "task name, or all")->required();
+  command->add_option("--variant", args->variant, "canonical, challenging or challenging_train")
+      ->capture_default_str();
+  command->add_option("--episodes", args->episodes, "episodes per task")
+      ->required()
+      ->check(CLI::Range(1, 1000000));
+  command->add_option("--seed", args->seed, "first seed (seeds S .. S+N-1)")->capture_default_str();
+  command->add_option("--out", args->out, "dataset folder")->required();
+  command
+      ->add_option("--every", args->every,
+                   "also an observation every K physics steps (240 Hz); 0 = keyframes only")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  command->add_option("--jobs", args->jobs, "worker processes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  command->add_option("--size", args->size_px, "camera width and height, px")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 4096));
+  return [args] { return RunDemos(*args); };
+}
+
+}  // namespace
+
+Verb DemosVerb() {
+  return {"demos",
+          "record scripted expert demonstrations (keyframes + observations) into a dataset",
+          AddDemosFlags};
+}
+
+}  // namespace gos

@@ -1,0 +1,337 @@
+// gos train: imitation learning on a dataset folder (policy/training.h), a checkpoint every epoch,
+// --resume (which options it keeps: PlanTrainingResume in policy/training.h), and data-parallel
+// ranks (policy/distributed.h).
+//
+// Checks, in order, so that bad input fails before any rank waits for the others: the flags,
+// the config, the dataset (a folder with samples of the asked tasks), the checkpoint at --out
+// (must exist with --resume and hold the same model and config; must not exist without it, so a
+// trained checkpoint is never overwritten by accident); then the group joins and training runs.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "cli/verbs.h"
+#include "policy/checkpoint.h"
+#include "policy/distributed.h"
+#include "policy/model_config.h"
+#include "policy/network.h"
+#include "policy/training.h"
+#include "policy/training_data.h"
+#include "scenes/task.h"
+
+namespace gos {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TrainArgs {
+  std::filesystem::path data;    // a dataset folder (gos demos); every task in it
+  std::string model = "gos";     // default, clip, vlm, sam, merge, prune or gos
+  std::string config = "small";  // small, paper, or a JSON file of ModelConfig fields
+  std::filesystem::path out;     // the checkpoint, rewritten at the end of every epoch
+  bool resume = false;           // continue `out`
+  int epochs = 10;
+  int batch = 8;
+  double lr = 5e-4;
+  double weight_decay = 0.01;
+  int64_t warmup = 200;  // steps
+  uint64_t seed = 0;
+  int threads = 2;
+  std::string tasks;  // "a,b": only these; empty: all
+  bool no_augment = false;
+  bool no_prefetch = false;  // load batches on the training thread
+  int cache_mb = 1024;       // decoded samples kept in memory
+  int world_size = 1;
+  int rank = 0;
+  std::string master = "127.0.0.1:29500";  // HOST:PORT of rank 0's rendezvous
+  // The flags given on the command line ("--lr"), for --resume.
+  std::set<std::string> given;
+};
+
+// "small", "paper", or a JSON file of ModelConfig fields (missing fields: the small config's).
+ModelConfig LoadModelConfig(const std::string& text) {
+  if (text == "small" || text == "paper") return ParseModelConfig(text);
+  if (!fs::is_regular_file(text)) {
+    throw InputError("--config: '" + text + "' is neither small, paper nor a JSON file");
+  }
+  std::ifstream in(text);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ModelConfig config = ModelConfigFromJson(json, text);
+  if (config.name.empty()) config.name = fs::path(text).stem().string();
+  return config;
+}
+
+std::vector<std::string> SplitTasks(const std::string& csv) {
+  std::vector<std::string> tasks;
+  std::stringstream stream(csv);
+  std::string name;
+  while (std::getline(stream, name, ',')) {
+    if (name.empty()) throw InputError("--tasks: empty task name in '" + csv + "'");
+    FindTask(name);  // InputError("unknown task ...")
+    tasks.push_back(name);
+  }
+  return tasks;
+}
+
+// 1. The flags of data parallelism: refused before any rank waits for the others.
+DataParallelOptions CheckParallelFlags(const TrainArgs& args) {
+  if (args.rank >= args.world_size) {
+    throw InputError("--rank " + std::to_string(args.rank) + " is not below --world-size " +
+                     std::to_string(args.world_size));
+  }
+  if (args.world_size > 1 && args.batch < args.world_size) {
+    throw InputError("--batch " + std::to_string(args.batch) + " is smaller than --world-size " +
+                     std::to_string(args.world_size) + " (each rank needs samples)");
+  }
+  DataParallelOptions parallel_options;
+  parallel_options.world_size = args.world_size;
+  parallel_options.rank = args.rank;
+  ParseMasterAddress(args.master, &parallel_options.master_host, &parallel_options.master_port);
+  if (args.world_size > 1 && !DataParallel::Available()) {
+    throw std::runtime_error(
+        "--world-size " + std::to_string(args.world_size) +
+        ": this gos was built without the Gloo headers (install libgloo-dev and rebuild)");
+  }
+  return parallel_options;
+}
+
+// 2. The dataset: warns about broken episodes; refuses one without the asked tasks or without
+// samples. Returns the usable episodes per task.
+std::map<std::string, int> CheckTrainingSet(const TrainArgs& args, const TrainingSet& set,
+                                            const std::vector<std::string>& tasks, bool talk) {
+  for (const std::string& error : set.errors()) {
+    if (talk) std::fprintf(stderr, "gos train: warning: skipped %s\n", error.c_str());
+  }
+  std::map<std::string, int> episodes_per_task;
+  for (const DemoEpisode& episode : set.episodes()) ++episodes_per_task[episode.task];
+  for (const std::string& task : tasks) {
+    if (!episodes_per_task.count(task)) {
+      throw InputError("--tasks: " + args.data.string() + " has no episodes of '" + task + "'");
+    }
+  }
+  if (set.size() == 0) {
+    throw InputError(args.data.string() + ": no training samples (" +
+                     std::to_string(set.episodes().size()) + " usable episodes, " +
+                     std::to_string(set.filtered_out()) + " left out by --tasks or as failed, " +
+                     std::to_string(set.errors().size()) + " broken)");
+  }
+  return episodes_per_task;
+}
+
+// 3. The options the flags ask for (a resume replaces some: PlanTrainingResume).
+TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
+                                const std::map<std::string, int>& episodes_per_task) {
+  TrainerOptions options;
+  options.epochs = args.epochs;
+  options.batch_size = args.batch;
+  options.learning_rate = args.lr;
+  options.weight_decay = args.weight_decay;
+  options.warmup_steps = args.warmup;
+  options.seed = args.seed;
+  options.augment = !args.no_augment;
+  options.threads = args.threads;
+  options.prefetch = !args.no_prefetch;
+  options.checkpoint = args.out;
+  nlohmann::ordered_json info;
+  info["data"] = fs::absolute(args.data).lexically_normal().string();
+  info["tasks"] = nlohmann::json::array();
+  for (const auto& [task, count] : episodes_per_task) info["tasks"].push_back(task);
+  info["episodes"] = set.episodes().size();
+  options.info_json = info.dump();
+  return options;
+}
+
+// The schedule options whose flags were given, which a resume keeps.
+ExplicitTrainerOptions GivenOptions(const std::set<std::string>& flags) {
+  const auto given = [&](const char* flag) { return flags.count(flag) > 0; };
+  ExplicitTrainerOptions options;
+  options.epochs = given("--epochs");
+  options.batch_size = given("--batch");
+  options.learning_rate = given("--lr");
+  options.weight_decay = given("--weight-decay");
+  options.warmup_steps = given("--warmup");
+  options.seed = given("--seed");
+  options.augment = given("--no-augment");
+  return options;
+}
+
+void PrintRunStart(const TrainArgs& args, ModelVariant variant, const ModelConfig& config,
+                   const TrainingSet& set, const std::map<std::string, int>& episodes_per_task,
+                   bool resumed, const Trainer& trainer) {
+  const TrainerOptions& options = trainer.options();
+  std::string per_task;
+  for (const auto& [task, count] : episodes_per_task) {
+    per_task += (per_task.empty() ? "" : ", ") + task + " " + std::to_string(count);
+  }
+  std::fprintf(stderr, "gos train: %s: %zu episodes (%s), %zu samples\n",
+               args.data.string().c_str(), set.episodes().size(), per_task.c_str(), set.size());
+  if (resumed) {
+    std::fprintf(stderr, "gos train: resuming %s at epoch %d, step %lld\n",
+                 args.out.string().c_str(), trainer.progress().epoch,
+                 static_cast<long long>(trainer.progress().step));
+  }
+  std::fprintf(
+      stderr,
+      "gos train: %s (%s, %s), %lld parameters; %d epochs x %lld steps of %d; "
+      "lr %.2e, warm-up %lld, %d threads%s\n",
+      ModelVariantName(variant), config.name.c_str(), trainer.policy().schedule().c_str(),
+      static_cast<long long>(trainer.policy().num_parameters()), options.epochs,
+      static_cast<long long>(trainer.steps_per_epoch()), options.batch_size, options.learning_rate,
+      static_cast<long long>(options.warmup_steps), options.threads,
+      args.world_size > 1 ? (", rank 0 of " + std::to_string(args.world_size)).c_str() : "");
+}
+
+// 4. The group, the trainer, the epochs.
+int Train(const TrainArgs& args, ModelVariant variant, const ModelConfig& config,
+          const DataParallelOptions& parallel_options, Policy policy,
+          const std::optional<LoadedCheckpoint>& resumed, TrainerOptions options, TrainingSet* set,
+          const std::map<std::string, int>& episodes_per_task) {
+  const bool talk = args.rank == 0;
+  std::unique_ptr<DataParallel> parallel;
+  if (args.world_size > 1) {
+    if (talk) {
+      std::fprintf(stderr, "gos train: waiting for %d ranks at %s\n", args.world_size,
+                   args.master.c_str());
+    }
+    parallel = std::make_unique<DataParallel>(parallel_options);
+    options.parallel = parallel.get();
+  }
+  Trainer trainer(std::move(policy), set, options);
+  if (resumed) trainer.Resume(resumed->meta, args.out.string());  // refuses changed options
+  if (talk) {
+    PrintRunStart(args, variant, config, *set, episodes_per_task, resumed.has_value(), trainer);
+  }
+  const std::vector<EpochStats> epochs = trainer.Run();
+  if (talk && !epochs.empty()) {
+    const EpochStats& last = epochs.back();
+    std::printf(
+        "gos train: %s after epoch %d: loss %.4f (heatmap %.4f rotation %.4f gripper %.4f "
+        "collision %.4f), %.1f samples/s\n",
+        args.out.string().c_str(), last.epoch, last.mean.total, last.mean.heatmap,
+        last.mean.rotation, last.mean.gripper, last.mean.collision, last.samples_per_s);
+  }
+  return 0;
+}
+
+int RunTrain(const TrainArgs& args) {
+  const ModelVariant variant = ParseModelVariant(args.model);
+  const ModelConfig config = LoadModelConfig(args.config);
+  const DataParallelOptions parallel_options = CheckParallelFlags(args);
+  const std::vector<std::string> tasks = SplitTasks(args.tasks);
+  const bool talk = args.rank == 0;
+  if (!fs::is_directory(args.data)) {
+    throw InputError("--data " + args.data.string() + ": no such dataset folder");
+  }
+  TrainingSetOptions set_options;
+  set_options.sample = SampleOptionsFor(variant, config);
+  set_options.tasks = tasks;
+  set_options.cache_bytes = static_cast<size_t>(args.cache_mb) << 20;
+  TrainingSet set(args.data, set_options);
+  const std::map<std::string, int> episodes_per_task = CheckTrainingSet(args, set, tasks, talk);
+  TrainerOptions options = RequestedOptions(args, set, episodes_per_task);
+
+  // The checkpoint at --out: continued with --resume, never overwritten without it.
+  const std::string out_name = args.out.string();
+  std::optional<LoadedCheckpoint> resumed;
+  if (args.resume) {
+    if (!fs::exists(args.out)) {
+      throw InputError(out_name + ": no checkpoint to resume (--resume continues --out)");
+    }
+    resumed.emplace(LoadCheckpoint(args.out, variant));
+    const TrainingResumePlan plan =
+        PlanTrainingResume(*resumed, config, options, GivenOptions(args.given), out_name);
+    options = plan.options;
+    if (plan.finished()) {
+      if (talk) {
+        std::fprintf(stderr, "gos train: %s has trained %d of %d epochs already; nothing to do\n",
+                     out_name.c_str(), plan.progress.epoch, options.epochs);
+      }
+      return 0;
+    }
+  } else if (fs::exists(args.out)) {
+    throw InputError(out_name + ": exists (pass --resume to continue it, or choose another --out)");
+  }
+  Policy policy = resumed ? std::move(resumed->policy) : Policy(variant, config, args.seed);
+  return Train(args, variant, config, parallel_options, std::move(policy), resumed, options, &set,
+               episodes_per_task);
+}
+
+VerbRunner AddTrainFlags(CLI::App* command) {
+  const auto args = std::make_shared<TrainArgs>();
+  command->add_option("--data", args->data, "dataset folder (gos demos)")->required();
+  command->add_option("--model", args->model, "default, clip, vlm, sam, merge, prune or gos")
+      ->capture_default_str();
+  command->add_option("--config", args->config, "small, paper, or a JSON file of config fields")
+      ->capture_default_str();
+  command->add_option("--out", args->out, "checkpoint to write (every epoch)")->required();
+  command->add_flag("--resume", args->resume, "continue the checkpoint at --out");
+  command->add_option("--epochs", args->epochs, "epochs in all (with --resume: the total)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  command->add_option("--batch", args->batch, "samples per step (all ranks together)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 65536));
+  command->add_option("--lr", args->lr, "peak learning rate (AdamW)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-9, 10.0));
+  command->add_option("--weight-decay", args->weight_decay, "AdamW weight decay")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  command
+      ->add_option("--warmup", args->warmup,
+                   "linear warm-up steps (at most a tenth of all steps), then cosine decay")
+      ->capture_default_str()
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  command->add_option("--seed", args->seed, "initialisation, shuffling, augmentation")
+      ->capture_default_str();
+  command->add_option("--threads", args->threads, "LibTorch threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  command->add_option("--tasks", args->tasks, "only these tasks, comma-separated");
+  command->add_flag("--no-augment", args->no_augment, "train without augmentation");
+  command->add_flag("--no-prefetch", args->no_prefetch,
+                    "load each batch on the training thread (no loader thread)");
+  command->add_option("--cache-mb", args->cache_mb, "decoded samples kept in memory, MiB")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 24));
+  command->add_option("--world-size", args->world_size, "data-parallel processes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  command->add_option("--rank", args->rank, "this process's rank, 0 .. world size - 1")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 4095));
+  command->add_option("--master", args->master, "HOST:PORT of rank 0's rendezvous")
+      ->capture_default_str();
+  return [args, command] {
+    for (const CLI::Option* option : command->get_options()) {
+      if (option->count() > 0) args->given.insert(option->get_name());
+    }
+    return RunTrain(*args);
+  };
+}
+
+}  // namespace
+
+Verb TrainVerb() {
+  return {"train",
+          "train a policy by imitation on a dataset folder (every task in it); a checkpoint "
+          "every epoch",
+          AddTrainFlags};
+}
+
+}  // namespace gos
