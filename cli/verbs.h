@@ -21,6 +21,7 @@ Verb FlopsVerb();      // flops_verb.cc
 Verb TrainVerb();      // train_verb.cc
 Verb EvalVerb();       // eval_verb.cc
 Verb EvalMergeVerb();  // eval_merge_verb.cc
+Verb DiagnoseVerb();   // diagnose_verb.cc
 Verb RecordVerb();     // record_verb.cc
 Verb SnapshotVerb();   // snapshot_verb.cc
 Verb StudioVerb();     // studio_verb.cc

@@ -247,7 +247,9 @@ EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& sour
   SuccessCheck check;
   for (int step = 0; step < options.max_steps && !ended; ++step) {
     std::optional<ExpertAnswer> answer;
-    if (reference) answer = reference->Next(task_scene);
+    if (reference) {
+      answer = reference->Next(task_scene, previous_action ? &*previous_action : nullptr);
+    }
     const SceneState state_before = CaptureSceneState(scene);
     const auto before_action = std::chrono::steady_clock::now();
     std::optional<ProposedAction> proposed = source.NextAction(task_scene, step);

@@ -1,11 +1,21 @@
 #include "scenes/expert_reference.h"
 
+#include <algorithm>
+
 #include "engine/held_joint_path.h"
 #include "scenes/expert.h"
 
 namespace gos {
 
+bool SameKeyframe(const KeyframeAction& a, const KeyframeAction& b) {
+  return a.gripper_open == b.gripper_open &&
+         (a.X_WorldTcp.translation() - b.X_WorldTcp.translation()).norm() <= kAchievedPositionM &&
+         GripperSymmetricAngle(a.X_WorldTcp.linear(), b.X_WorldTcp.linear()) <=
+             kAchievedRotationRad;
+}
+
 bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda) {
+  if (action.ignore_collisions) return false;  // contact moves end where the contact stops them
   if (panda.gripper_commanded_open() != action.gripper_open) return false;
   const Eigen::Isometry3d X_WorldTcp = panda.X_WorldTcp();
   if ((X_WorldTcp.translation() - action.X_WorldTcp.translation()).norm() > kAchievedPositionM) {
@@ -35,19 +45,24 @@ bool ExpertReference::StateFitsProgress(const TaskScene& task_scene) const {
   return expect_open ? !panda.grasped().has_value() : panda.grasped().has_value();
 }
 
-ExpertAnswer ExpertReference::Next(const TaskScene& task_scene) {
+ExpertAnswer ExpertReference::Next(const TaskScene& task_scene, const KeyframeAction* executed) {
   ExpertAnswer answer;
-  // Along the plan: the latest achieved action moves the progress on.
+  // Along the plan: the action asked for was done, or the latest achieved one moves it on.
+  if (executed != nullptr && last_answer_ >= 0 && SameKeyframe(*executed, plan_[last_answer_])) {
+    progress_ = std::max(progress_, last_answer_ + 1);
+  }
   const int achieved = LatestAchieved(plan_, progress_, task_scene);
   if (achieved >= 0) progress_ = achieved + 1;
+  last_answer_ = -1;
   if (progress_ < static_cast<int>(plan_.size()) && StateFitsProgress(task_scene)) {
     answer.action = plan_[progress_];
     answer.plan_index = progress_;
     answer.phase = "plan";
+    last_answer_ = progress_;
     return answer;
   }
   // Off the plan or past its end: done if the task is, else plan again from here.
-  if (!task_scene.scene->panda().grasped() && CheckEpisode(task_scene).success) {
+  if (CheckEpisode(task_scene).success) {
     answer.phase = "done";
     return answer;
   }
@@ -62,6 +77,7 @@ ExpertAnswer ExpertReference::Next(const TaskScene& task_scene) {
   if (progress_ < 0) return answer;  // an empty plan
   answer.action = plan_[progress_];
   answer.plan_index = progress_;
+  last_answer_ = progress_;
   return answer;
 }
 

@@ -2,18 +2,21 @@
 // `gos diagnose` compares a policy with, and the label of off-path training states.
 //
 // Along the expert's own path the answer is its scripted plan, action by action. Elsewhere it
-// comes from the plan's progress, read from the state:
-//   - an action counts as achieved when the TCP is within kAchievedPositionM and
-//     kAchievedRotationRad of its pose (the gripper's half-turn symmetry counted) and the
-//     gripper is commanded as the action leaves it;
-//   - the answer is the action after the latest achieved one at or after the current
-//     progress (so a policy that skips a via pose moves on), else the next one in order;
+// comes from the plan's progress:
+//   - the action asked for last is done when the action executed since matches it (within
+//     kAchievedPositionM and kAchievedRotationRad, the gripper's half-turn symmetry counted,
+//     the same gripper command), wherever the hand ended up: a push against a tongue or a pull
+//     of a heavy door stops short of its target by design;
+//   - from the state, an action without contact (not ignore_collisions) counts as achieved
+//     when the TCP is within those tolerances of its pose and the gripper is commanded as the
+//     action leaves it; the answer is the action after the latest achieved one at or after the
+//     current progress (so a policy that skips a via pose moves on), else the next in order;
 //   - when the state contradicts the plan (the hand holds nothing where the plan expects a
 //     grasp, or holds something it should not, or the gripper is commanded otherwise), the
 //     expert plans afresh from the current state (PlanExpertWithDetours: every task plans
 //     from its objects' current joint values and poses) and the same rule picks the action;
-//   - off the plan (or past its end), once the task's check succeeds with nothing held, the
-//     expert has nothing left to do.
+//   - off the plan (or past its end), once the task's check succeeds (which for the tasks that
+//     need it includes letting go), the expert has nothing left to do.
 #pragma once
 
 #include <optional>
@@ -29,7 +32,7 @@ inline constexpr double kAchievedPositionM = 0.02;
 inline constexpr double kAchievedRotationRad = 0.2;
 
 struct ExpertAnswer {
-  std::optional<KeyframeAction> action;  // nullopt: done (the check succeeds, nothing held)
+  std::optional<KeyframeAction> action;  // nullopt: done (the task's check succeeds)
   int plan_index = -1;                   // into the plan in use
   bool replanned = false;                // this answer needed a fresh plan
   // "plan" (along the plan), "replan" (from the current state), "done".
@@ -41,8 +44,9 @@ class ExpertReference {
   // Plans from the scene's current state (call it after MakeTaskScene, before any action).
   explicit ExpertReference(const TaskScene& task_scene);
 
-  // The expert's next keyframe action from the scene's current state. Advances the progress.
-  ExpertAnswer Next(const TaskScene& task_scene);
+  // The expert's next keyframe action from the scene's current state; `executed` is the action
+  // executed since the previous call (none before the first). Advances the progress.
+  ExpertAnswer Next(const TaskScene& task_scene, const KeyframeAction* executed = nullptr);
 
   const std::vector<KeyframeAction>& plan() const { return plan_; }
   int progress() const { return progress_; }  // actions of plan() done
@@ -55,10 +59,14 @@ class ExpertReference {
 
   std::vector<KeyframeAction> plan_;
   int progress_ = 0;
+  int last_answer_ = -1;  // index into plan_ of the previous answer; -1 none
 };
 
-// True when the TCP is at `action`'s pose (within the tolerances above) and the gripper is
-// commanded as the action leaves it.
+// True when `action` has no contact (not ignore_collisions), the TCP is at its pose (within the
+// tolerances above) and the gripper is commanded as the action leaves it.
 bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda);
+
+// True when two actions are the same keyframe within the tolerances above.
+bool SameKeyframe(const KeyframeAction& a, const KeyframeAction& b);
 
 }  // namespace gos

@@ -25,7 +25,7 @@ TEST(VerbsTest, NamesAreUniqueAndHelpIsOneLine) {
     EXPECT_EQ(std::string(verb.help).find('\n'), std::string::npos) << verb.name;
     EXPECT_NE(verb.add_flags, nullptr) << verb.name;
   }
-  EXPECT_EQ(names.size(), 13u);
+  EXPECT_EQ(names.size(), AllVerbs().size());
 }
 
 TEST(VerbsTest, HelpListsEveryRegisteredVerb) {

@@ -74,6 +74,49 @@ TEST(EvaluationTest, ExpertPlanSucceedsOnEveryTaskAndVariant) {
   }
 }
 
+TEST(EvaluationTest, TheExpertThroughTheLoopHasZeroErrorAgainstItsOwnReference) {
+  ExpertActionSource source;
+  for (const auto& task : AllTasks()) {
+    EvalOptions options = SmallOptions();
+    options.reference = true;
+    int steps = 0;
+    options.on_step = [&](const TaskScene&, const EvalStep& step) {
+      const StepDiagnosis& d = step.diagnosis;
+      ASSERT_TRUE(d.has_reference) << task->name() << " step " << step.step;
+      EXPECT_EQ(d.reference_phase, "plan");
+      EXPECT_EQ(d.translation_error_m, 0.0) << task->name() << " step " << step.step;
+      EXPECT_EQ(d.rotation_error_rad, 0.0);
+      EXPECT_TRUE(d.gripper_agrees && d.collision_agrees);
+      EXPECT_EQ(d.executor, "reached") << task->name() << " step " << step.step;
+      EXPECT_FALSE(d.stuck);
+      ++steps;
+    };
+    const EvalEpisodeResult result =
+        RunEvalEpisode({task->name(), Variant::kCanonical, 2}, source, options);
+    EXPECT_TRUE(result.success) << task->name() << ": " << result.reason;
+    EXPECT_EQ(steps, result.steps);
+  }
+}
+
+TEST(EvaluationTest, RepeatingAnActionThatChangesNothingIsStuck) {
+  const KeyframeAction stay{ReadyTcpPoseInWorld(), true, false};
+  RecordedActionSource staying({stay, stay, stay, stay});
+  EvalOptions options = SmallOptions();
+  options.reference = true;
+  options.max_steps = 4;
+  std::vector<StepDiagnosis> steps;
+  options.on_step = [&](const TaskScene&, const EvalStep& step) {
+    steps.push_back(step.diagnosis);
+  };
+  RunEvalEpisode({"open_oven", Variant::kCanonical, 0}, staying, options);
+  ASSERT_EQ(steps.size(), 4u);
+  EXPECT_FALSE(steps[0].stuck);  // nothing to repeat yet
+  for (size_t i = 1; i < steps.size(); ++i) EXPECT_TRUE(steps[i].stuck) << i;
+  // The expert would go to its first waypoint, well away from the ready pose.
+  EXPECT_GT(steps[0].translation_error_m, 0.05);
+  EXPECT_EQ(steps[0].reference_plan_index, 0);
+}
+
 TEST(EvaluationTest, UnreachablePoseEndsTheEpisodeAtOnce) {
   KeyframeAction far;
   far.X_WorldTcp.translation() = Eigen::Vector3d(5, 5, 5);
