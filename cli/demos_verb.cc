@@ -27,8 +27,11 @@ struct DemosArgs {
   int episodes = 0;  // per task, seeds seed .. seed + episodes - 1
   uint64_t seed = 0;
   std::filesystem::path out;
-  int every = 0;  // also an observation every K physics steps; 0 = keyframes only
-  int jobs = 1;   // worker processes
+  int every = 0;       // also an observation every K physics steps; 0 = keyframes only
+  double perturb = 0;  // probability of a perturbed action (scenes/expert.h)
+  double perturb_position_m = 0.03;
+  double perturb_rotation_rad = 0.15;
+  int jobs = 1;  // worker processes
   int size_px = 192;
 };
 
@@ -85,6 +88,9 @@ int RunDemos(const DemosArgs& args) {
   plan.first_seed = args.seed;
   plan.options.camera_size_px = args.size_px;
   plan.options.every = args.every;
+  plan.options.perturbation.probability = args.perturb;
+  plan.options.perturbation.position_m = args.perturb_position_m;
+  plan.options.perturbation.rotation_rad = args.perturb_rotation_rad;
   plan.jobs = args.jobs;
   Progress progress;
   const DatasetRecordingReport report = RecordDataset(plan, &progress);
@@ -112,6 +118,22 @@ VerbRunner AddDemosFlags(CLI::App* command) {
   command->add_option("--jobs", args->jobs, "worker processes")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
+  command
+      ->add_option("--perturb", args->perturb,
+                   "probability that an executed action is perturbed; every observation is then "
+                   "labelled with the expert's correction from its state (DART); 0 = the plan")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  command
+      ->add_option("--perturb-position", args->perturb_position_m,
+                   "standard deviation of a perturbed target per axis, m")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.5));
+  command
+      ->add_option("--perturb-rotation", args->perturb_rotation_rad,
+                   "standard deviation of a perturbed target's turn, rad")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3.2));
   command->add_option("--size", args->size_px, "camera width and height, px")
       ->capture_default_str()
       ->check(CLI::Range(8, 4096));

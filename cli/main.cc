@@ -1,6 +1,9 @@
 // The `gos` binary: one CLI11 subcommand per verb of cli/verbs.h, parsed, then run. Every error is
 // one line on stderr and a non-zero exit (cli/verb.h); --help works on every verb.
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <optional>
@@ -94,4 +97,14 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace gos
 
-int main(int argc, char** argv) { return gos::Main(argc, argv); }
+int main(int argc, char** argv) {
+  // LibTorch's OpenMP workers busy-wait between parallel regions (libgomp's default). On two
+  // cores that spinning starves the data-loading thread and the simulator: training's first
+  // epoch ran 3.3x slower (3.5 vs 11.5 samples/s). libgomp reads the policy when it loads, so
+  // gos sets it and runs itself again, once; a policy the user set is kept.
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
+    ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    ::execv("/proc/self/exe", argv);  // returns only on failure: then go on as we are
+  }
+  return gos::Main(argc, argv);
+}

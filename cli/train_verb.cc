@@ -54,6 +54,7 @@ struct TrainArgs {
   int threads = 2;
   std::string tasks;  // "a,b": only these; empty: all
   bool no_augment = false;
+  bool no_balance = false;  // visit samples uniformly instead of the same share per task
   bool no_prefetch = false;  // load batches on the training thread
   int cache_mb = 1024;       // decoded samples kept in memory
   int world_size = 1;
@@ -144,6 +145,7 @@ TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
   options.warmup_steps = args.warmup;
   options.seed = args.seed;
   options.augment = !args.no_augment;
+  options.balance_tasks = !args.no_balance;
   options.threads = args.threads;
   options.prefetch = !args.no_prefetch;
   options.checkpoint = args.out;
@@ -167,6 +169,7 @@ ExplicitTrainerOptions GivenOptions(const std::set<std::string>& flags) {
   options.warmup_steps = given("--warmup");
   options.seed = given("--seed");
   options.augment = given("--no-augment");
+  options.balance_tasks = given("--no-balance");
   return options;
 }
 
@@ -304,6 +307,9 @@ VerbRunner AddTrainFlags(CLI::App* command) {
       ->check(CLI::Range(1, 256));
   command->add_option("--tasks", args->tasks, "only these tasks, comma-separated");
   command->add_flag("--no-augment", args->no_augment, "train without augmentation");
+  command->add_flag("--no-balance", args->no_balance,
+                    "visit samples uniformly (default: every task gets the same share of an "
+                    "epoch)");
   command->add_flag("--no-prefetch", args->no_prefetch,
                     "load each batch on the training thread (no loader thread)");
   command->add_option("--cache-mb", args->cache_mb, "decoded samples kept in memory, MiB")

@@ -623,6 +623,7 @@ void Trainer::Resume(const CheckpointMeta& meta, const std::string& source_name)
   differ("gradient clip norm", text(stored.gradient_clip_norm), text(mine.gradient_clip_norm));
   differ("seed", std::to_string(stored.seed), std::to_string(mine.seed));
   differ("augmentation", stored.augment ? "on" : "off", mine.augment ? "on" : "off");
+  differ("task balancing", stored.balance_tasks ? "on" : "off", mine.balance_tasks ? "on" : "off");
   if (meta.optimizer_state.empty()) {
     throw InputError(source_name +
                      ": checkpoint holds no optimizer state (not written by gos "
@@ -692,6 +693,7 @@ TrainingResumePlan PlanTrainingResume(const LoadedCheckpoint& checkpoint, const 
   if (!given.warmup_steps) options.warmup_steps = stored.warmup_steps;
   if (!given.seed) options.seed = stored.seed;
   if (!given.augment) options.augment = stored.augment;
+  if (!given.balance_tasks) options.balance_tasks = stored.balance_tasks;
   options.final_lr_fraction = stored.final_lr_fraction;
   options.gradient_clip_norm = stored.gradient_clip_norm;
   return plan;

@@ -206,6 +206,7 @@ struct ExplicitTrainerOptions {
   bool warmup_steps = false;
   bool seed = false;
   bool augment = false;
+  bool balance_tasks = false;
 };
 
 struct TrainingResumePlan {
@@ -220,7 +221,7 @@ struct TrainingResumePlan {
 //   - the network must be the one the checkpoint holds: a config other than `config` is refused
 //     (InputError "<source_name>: holds a network of config 'A', not 'B' (the sizes differ)");
 //   - each schedule option (epochs, batch size, learning rate, weight decay, warm-up, seed,
-//     augmentation) is the checkpoint's unless `given` marks it; a given one keeps its requested
+//     augmentation, task balancing) is the checkpoint's unless `given` marks it; a given one keeps its requested
 //     value, and Trainer::Resume then refuses it if it contradicts the checkpoint, except
 //     epochs, which may differ (a larger total stretches the cosine; see finished());
 //   - final_lr_fraction and gradient_clip_norm are always the checkpoint's (nothing sets them);

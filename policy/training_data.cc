@@ -176,13 +176,36 @@ PolicyTarget TargetFromKeyframe(const DemoKeyframe& keyframe, int keyframe_index
 std::vector<ObservationPair> PairObservationsWithKeyframes(const DemoEpisode& episode) {
   std::vector<ObservationPair> pairs;
   const int keyframes = static_cast<int>(episode.keyframes.size());
+  const bool labelled =
+      std::any_of(episode.observations.begin(), episode.observations.end(),
+                  [](const DemoObservationRef& o) { return o.label.has_value(); });
   for (size_t o = 0; o < episode.observations.size(); ++o) {
     const int step = episode.observations[o].step;
     int k = 0;
     while (k < keyframes && episode.keyframes[k].step <= step) ++k;
-    if (k < keyframes) pairs.push_back({static_cast<int>(o), k});
+    if (labelled) {
+      // The recorded label is the target; the next keyframe (-1 after the last) is kept for
+      // reference only.
+      if (episode.observations[o].label) {
+        pairs.push_back({static_cast<int>(o), k < keyframes ? k : -1, true});
+      }
+    } else if (k < keyframes) {
+      pairs.push_back({static_cast<int>(o), k});
+    }
   }
   return pairs;
+}
+
+PolicyTarget TargetFromLabel(const DemoLabel& label, int keyframe_index, int num_bins) {
+  PolicyTarget target;
+  target.target_W = label.tcp_position;
+  target.rotation_W = CanonicalGripperRotation(label.tcp_quaternion);
+  target.rotation_bins = RotationBinsFromQuaternion(target.rotation_W, num_bins);
+  target.gripper_open = label.gripper_open;
+  target.ignore_collisions = label.ignore_collisions;
+  target.num_bins = num_bins;
+  target.keyframe = keyframe_index;
+  return target;
 }
 
 const char* ProprioSourceName(ProprioSource source) {
@@ -312,7 +335,9 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
                                   const ObservationPair& pair, const SampleOptions& options) {
   GOS_CHECK(pair.observation >= 0 &&
             pair.observation < static_cast<int>(episode.observations.size()));
-  GOS_CHECK(pair.keyframe >= 0 && pair.keyframe < static_cast<int>(episode.keyframes.size()));
+  GOS_CHECK(pair.keyframe < static_cast<int>(episode.keyframes.size()));
+  GOS_CHECK(pair.keyframe >= 0 ||
+            (pair.labelled && episode.observations[pair.observation].label.has_value()));
   const std::string where =
       episode.dir.string() + ": " + episode.observations[pair.observation].dir + ": ";
   if (observation.cameras.size() != observation.frames.size()) {
@@ -372,8 +397,10 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
   sample.input.proprio = ObservationProprio(
       episode, pair.observation, &sample.input.views.back().camera, &sample.proprio_source);
   sample.input.language = episode.language;
-  sample.target =
-      TargetFromKeyframe(episode.keyframes[pair.keyframe], pair.keyframe, options.rotation_bins);
+  sample.target = pair.labelled ? TargetFromLabel(*episode.observations[pair.observation].label,
+                                                  pair.keyframe, options.rotation_bins)
+                                : TargetFromKeyframe(episode.keyframes[pair.keyframe],
+                                                     pair.keyframe, options.rotation_bins);
   return sample;
 }
 
@@ -603,17 +630,38 @@ TrainingSetCacheStats TrainingSet::cache_stats() const {
   return stats_;
 }
 
-std::shared_ptr<const TrainingSample> TrainingSet::Load(size_t i) const {
+struct TrainingSet::PackedSample {
+  TrainingSample sample;                                // masks emptied
+  std::vector<std::vector<std::vector<uint8_t>>> bits;  // [view][segment]: the mask, 8 px a byte
+};
+
+namespace {
+
+std::vector<uint8_t> PackBits(const std::vector<uint8_t>& mask) {
+  std::vector<uint8_t> bits((mask.size() + 7) / 8, 0);
+  for (size_t i = 0; i < mask.size(); ++i) {
+    if (mask[i]) bits[i / 8] |= static_cast<uint8_t>(1u << (i % 8));
+  }
+  return bits;
+}
+
+std::vector<uint8_t> UnpackBits(const std::vector<uint8_t>& bits, size_t pixels) {
+  std::vector<uint8_t> mask(pixels, 0);
+  for (size_t i = 0; i < pixels; ++i) mask[i] = (bits[i / 8] >> (i % 8)) & 1u;
+  return mask;
+}
+
+}  // namespace
+
+TrainingSample TrainingSet::Load(size_t i) const {
   const Entry& entry = entries_[i];
   const DemoEpisode& episode = episodes_[entry.episode];
   const DemoObservation observation =
       DatasetReader::LoadObservation(episode, entry.pair.observation);
-  return std::make_shared<const TrainingSample>(
-      MakeTrainingSample(episode, observation, entry.pair, options_.sample));
+  return MakeTrainingSample(episode, observation, entry.pair, options_.sample);
 }
 
-void TrainingSet::Insert(size_t i, std::shared_ptr<const TrainingSample> sample) {
-  const size_t bytes = TrainingSampleBytes(*sample);
+void TrainingSet::Insert(size_t i, std::shared_ptr<const PackedSample> sample, size_t bytes) {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (cached_.count(i) || bytes > options_.cache_bytes) return;  // another thread; too big
   lru_.push_front({i, bytes, std::move(sample)});
@@ -630,25 +678,49 @@ void TrainingSet::Insert(size_t i, std::shared_ptr<const TrainingSample> sample)
 
 std::shared_ptr<const TrainingSample> TrainingSet::Get(size_t i) {
   GOS_CHECK(i < entries_.size());
+  std::shared_ptr<const PackedSample> packed;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (const auto it = cached_.find(i); it != cached_.end()) {
       lru_.splice(lru_.begin(), lru_, it->second);
       ++stats_.hits;
-      return lru_.front().sample;
+      packed = lru_.front().sample;
+    } else {
+      ++stats_.misses;
     }
-    ++stats_.misses;
   }
-  std::shared_ptr<const TrainingSample> sample;
+  if (packed) {
+    auto sample = std::make_shared<TrainingSample>(packed->sample);
+    for (size_t v = 0; v < sample->input.views.size(); ++v) {
+      PolicyView& view = sample->input.views[v];
+      const size_t pixels = static_cast<size_t>(view.frame.width) * view.frame.height;
+      for (size_t k = 0; k < view.segments.size(); ++k) {
+        view.segments[k].mask = UnpackBits(packed->bits[v][k], pixels);
+      }
+    }
+    return sample;
+  }
+  TrainingSample loaded;
   try {
-    sample = Load(i);
+    loaded = Load(i);
   } catch (const InputError& error) {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (failed_.insert(i).second) errors_.push_back(error.what());
     throw;
   }
-  Insert(i, sample);
-  return sample;
+  auto to_cache = std::make_shared<PackedSample>();
+  to_cache->sample = loaded;
+  size_t mask_bytes = 0;
+  for (PolicyView& view : to_cache->sample.input.views) {
+    std::vector<std::vector<uint8_t>>& view_bits = to_cache->bits.emplace_back();
+    for (Segment& segment : view.segments) {
+      view_bits.push_back(PackBits(segment.mask));
+      mask_bytes += view_bits.back().size();
+      std::vector<uint8_t>().swap(segment.mask);
+    }
+  }
+  Insert(i, to_cache, TrainingSampleBytes(to_cache->sample) + mask_bytes);
+  return std::make_shared<const TrainingSample>(std::move(loaded));
 }
 
 TrainingSet::Batch TrainingSet::GetBatch(const std::vector<size_t>& indices,

@@ -90,18 +90,25 @@ struct TrainingSample {
   ProprioSource proprio_source = ProprioSource::kKeyframe;
 };
 
-// One sample of an episode: observation `observation` labelled with keyframe `keyframe`.
+// One sample of an episode: observation `observation` labelled with keyframe `keyframe`, or,
+// when `labelled`, with the observation's own recorded label (DemoObservationRef::label;
+// keyframe is then the next one, -1 after the last, for reference).
 struct ObservationPair {
   int observation = 0;
   int keyframe = 0;
+  bool labelled = false;
   bool operator==(const ObservationPair&) const = default;
 };
 
 // Every observation paired with the first keyframe whose step is greater than its own (the
 // start pairs with keyframe 0, keyframe k's observation with keyframe k + 1, an `--every`
 // observation with the keyframe after it); observations with no later keyframe (the last
-// keyframe's own) are left out. In observation order.
+// keyframe's own) are left out. In an episode with recorded labels (perturbed demos) every
+// labelled observation is a sample with its own label instead. In observation order.
 std::vector<ObservationPair> PairObservationsWithKeyframes(const DemoEpisode& episode);
+
+// The supervision of a recorded label (perturbed demos): as TargetFromKeyframe.
+PolicyTarget TargetFromLabel(const DemoLabel& label, int keyframe_index, int num_bins = 72);
 
 // The proprio of observation `observation` (9 values: 7 arm joints in rad, 2 finger joints in
 // m, 0 = closed). The dataset records joints only at keyframes, so:
@@ -228,7 +235,9 @@ struct TrainingSetOptions {
   // Decode every PNG during the scan (slow; a corrupt image is then reported up front instead
   // of on first use).
   bool check_images = false;
-  size_t cache_bytes = size_t{1} << 30;  // LRU bound on the cached samples (TrainingSampleBytes)
+  // LRU bound on the cached samples: their bytes with the masks bit-packed (8 pixels a byte;
+  // a 96 px sample of 6 x 20 masks is then about 0.55 MB instead of 1.5 MB).
+  size_t cache_bytes = size_t{1} << 30;
   std::function<void(const TrainingSetProgress&)> progress;  // after each episode of the scan
 };
 
@@ -281,14 +290,15 @@ class TrainingSet {
   TrainingSetCacheStats cache_stats() const;
 
  private:
+  struct PackedSample;  // a sample with its masks bit-packed, as the cache keeps it
   struct CacheItem {
     size_t index = 0;
     size_t bytes = 0;
-    std::shared_ptr<const TrainingSample> sample;
+    std::shared_ptr<const PackedSample> sample;
   };
 
-  std::shared_ptr<const TrainingSample> Load(size_t i) const;
-  void Insert(size_t i, std::shared_ptr<const TrainingSample> sample);
+  TrainingSample Load(size_t i) const;
+  void Insert(size_t i, std::shared_ptr<const PackedSample> sample, size_t bytes);
 
   TrainingSetOptions options_;
   std::vector<DemoEpisode> episodes_;

@@ -149,12 +149,23 @@ KeyframeAction DemoKeyframe::ToAction() const {
   return action;
 }
 
+KeyframeAction DemoLabel::ToAction() const {
+  KeyframeAction action;
+  action.X_WorldTcp = Eigen::Isometry3d::Identity();
+  action.X_WorldTcp.linear() = tcp_quaternion.normalized().toRotationMatrix();
+  action.X_WorldTcp.translation() = tcp_position;
+  action.gripper_open = gripper_open;
+  action.ignore_collisions = ignore_collisions;
+  return action;
+}
+
 bool DemoEpisode::SameContent(const DemoEpisode& other) const {
   return task == other.task && variant == other.variant && seed == other.seed &&
          language == other.language && success == other.success && reason == other.reason &&
          steps == other.steps && camera_size_px == other.camera_size_px && every == other.every &&
-         expert_actions == other.expert_actions && expert_failure == other.expert_failure &&
-         keyframes == other.keyframes && observations == other.observations;
+         perturbation == other.perturbation && expert_actions == other.expert_actions &&
+         expert_failure == other.expert_failure && keyframes == other.keyframes &&
+         observations == other.observations;
 }
 
 std::string DemoEpisodeJson(const DemoEpisode& episode) {
@@ -170,6 +181,13 @@ std::string DemoEpisodeJson(const DemoEpisode& episode) {
   json["physics_hz"] = 240;
   json["camera_size_px"] = episode.camera_size_px;
   json["every"] = episode.every;
+  if (episode.perturbation.probability > 0) {
+    const ExpertPerturbation& p = episode.perturbation;
+    json["perturbation"] = {{"probability", p.probability},
+                            {"position_m", p.position_m},
+                            {"rotation_rad", p.rotation_rad},
+                            {"max_actions", p.max_actions}};
+  }
   json["expert_actions"] = episode.expert_actions;
   json["expert_failure"] = episode.expert_failure;
   Json keyframes = Json::array();
@@ -189,7 +207,15 @@ std::string DemoEpisodeJson(const DemoEpisode& episode) {
   json["keyframes"] = keyframes;
   Json observations = Json::array();
   for (const DemoObservationRef& o : episode.observations) {
-    observations.push_back({{"dir", o.dir}, {"step", o.step}, {"keyframe", o.keyframe}});
+    Json observation = {{"dir", o.dir}, {"step", o.step}, {"keyframe", o.keyframe}};
+    if (o.label) {
+      const Eigen::Quaterniond& q = o.label->tcp_quaternion;
+      observation["label"] = {{"tcp_position", ToJsonArray(o.label->tcp_position)},
+                              {"tcp_quaternion_xyzw", Json::array({q.x(), q.y(), q.z(), q.w()})},
+                              {"gripper_open", o.label->gripper_open},
+                              {"ignore_collisions", o.label->ignore_collisions}};
+    }
+    observations.push_back(observation);
   }
   json["observations"] = observations;
   return json.dump(1) + "\n";
@@ -226,6 +252,13 @@ DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& sou
   episode.steps = Get<int>(json, "steps", source);
   episode.camera_size_px = Get<int>(json, "camera_size_px", source);
   episode.every = Get<int>(json, "every", source);
+  if (json.contains("perturbation")) {
+    const Json& p = json.at("perturbation");
+    episode.perturbation.probability = Get<double>(p, "probability", source);
+    episode.perturbation.position_m = Get<double>(p, "position_m", source);
+    episode.perturbation.rotation_rad = Get<double>(p, "rotation_rad", source);
+    episode.perturbation.max_actions = Get<int>(p, "max_actions", source);
+  }
   episode.expert_actions = Get<int>(json, "expert_actions", source);
   episode.expert_failure = Get<std::string>(json, "expert_failure", source);
   const Json observations = Get<Json>(json, "observations", source);
@@ -237,6 +270,20 @@ DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& sou
     ref.dir = Get<std::string>(o, "dir", source);
     ref.step = Get<int>(o, "step", source);
     ref.keyframe = Get<int>(o, "keyframe", source);
+    if (o.contains("label") && !o.at("label").is_null()) {
+      const Json& l = o.at("label");
+      DemoLabel label;
+      label.tcp_position = GetVector<3>(l, "tcp_position", source);
+      const Eigen::Vector4d q = GetVector<4>(l, "tcp_quaternion_xyzw", source);
+      label.tcp_quaternion = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
+      if (!(label.tcp_quaternion.norm() > 0.5 && label.tcp_quaternion.norm() < 2)) {
+        throw InputError(source + ": observation '" + ref.dir +
+                         "': label tcp_quaternion_xyzw is not a rotation");
+      }
+      label.gripper_open = Get<bool>(l, "gripper_open", source);
+      label.ignore_collisions = Get<bool>(l, "ignore_collisions", source);
+      ref.label = label;
+    }
     // Observation folders are plain names inside the episode.
     if (ref.dir.empty() || ref.dir.find('/') != std::string::npos || ref.dir[0] == '.') {
       throw InputError(source + ": bad observation folder '" + ref.dir + "'");
@@ -287,6 +334,9 @@ std::optional<DemoEpisode> FindFinishedEpisode(const fs::path& root, const std::
     return std::nullopt;  // broken: to be redone
   }
   if (episode.task != task || episode.variant != variant) return std::nullopt;
+  if (episode.perturbation != options.perturbation) {
+    throw InputError(dir.string() + ": recorded with other --perturb settings (use another --out)");
+  }
   if (episode.camera_size_px != options.camera_size_px || episode.every != options.every) {
     throw InputError(dir.string() + ": recorded with --size " +
                      std::to_string(episode.camera_size_px) + " --every " +
@@ -323,10 +373,22 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
   // snapshots[s] is the state after s physics steps.
   std::vector<RenderSnapshot> snapshots = {CaptureSnapshot(scene)};
   std::vector<TrajectoryStep> trajectory;
-  const ExpertRun run = RunExpert(task_scene, [&](int) {
+  const auto after_step = [&](int) {
     trajectory.push_back(CaptureStep(scene));
     snapshots.push_back(CaptureSnapshot(scene));
-  });
+  };
+  // The scripted plan, or the perturbed run with the reference's labels (scenes/expert.h).
+  PerturbedExpertRun run;
+  const bool perturbed = options_.perturbation.probability > 0;
+  if (perturbed) {
+    run = RunPerturbedExpert(task_scene, options_.perturbation, seed, after_step);
+  } else {
+    ExpertRun scripted = RunExpert(task_scene, after_step);
+    run.check = std::move(scripted.check);
+    run.plan = std::move(scripted.plan);
+    run.motions = std::move(scripted.motions);
+    run.steps = scripted.steps;
+  }
   GOS_CHECK(static_cast<int>(trajectory.size()) == run.steps);
 
   DemoEpisode& episode = result.episode;
@@ -339,6 +401,7 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
   episode.steps = run.steps;
   episode.camera_size_px = options_.camera_size_px;
   episode.every = options_.every;
+  episode.perturbation = options_.perturbation;
   episode.expert_actions = static_cast<int>(run.plan.size());
   for (size_t a = 0; a < run.motions.size(); ++a) {
     if (!run.motions[a].failure.empty()) {
@@ -379,6 +442,22 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
   if (options_.every > 0) {
     for (int s = options_.every; s <= run.steps; s += options_.every) observation_steps.insert(s);
   }
+  // With perturbation every observation carries the reference's answer from its state: the
+  // start and an --every frame inside action a the one asked before a, keyframe a's the one
+  // after it.
+  const auto label_at = [&](int step, int keyframe) -> std::optional<DemoLabel> {
+    if (!perturbed) return std::nullopt;
+    size_t index = 0;
+    if (keyframe >= 0) {
+      index = static_cast<size_t>(keyframe) + 1;
+    } else {
+      for (const DemoKeyframe& k : episode.keyframes) index += k.step < step ? 1 : 0;
+    }
+    if (index >= run.labels.size() || !run.labels[index]) return std::nullopt;
+    const KeyframeAction& action = *run.labels[index];
+    return DemoLabel{action.X_WorldTcp.translation(), CanonicalQuaternion(action.X_WorldTcp),
+                     action.gripper_open, action.ignore_collisions};
+  };
   for (int step : observation_steps) {
     DemoObservationRef ref;
     ref.dir = ObservationDirName(static_cast<int>(episode.observations.size()));
@@ -387,6 +466,7 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
       ref.keyframe = it->second;
       episode.keyframes[it->second].observation = static_cast<int>(episode.observations.size());
     }
+    ref.label = label_at(step, ref.keyframe);
     episode.observations.push_back(ref);
   }
 

@@ -27,6 +27,7 @@
 #include "engine/egl_context.h"
 #include "engine/motion_executor.h"
 #include "engine/render_model.h"
+#include "scenes/expert.h"
 #include "scenes/task.h"
 
 namespace gos {
@@ -55,10 +56,30 @@ struct DemoKeyframe {
   bool operator==(const DemoKeyframe&) const = default;
 };
 
+// The expert's next action from an observation's state, recorded when it is not simply the
+// next keyframe: in episodes whose executed actions were perturbed (DemoOptions::
+// perturbation), every observation is labelled by the expert's reference from its own state
+// (scenes/expert_reference.h), so that training sees off-path states and their corrections.
+struct DemoLabel {
+  Eigen::Vector3d tcp_position = Eigen::Vector3d::Zero();              // world, m
+  Eigen::Quaterniond tcp_quaternion = Eigen::Quaterniond::Identity();  // stored xyzw, w >= 0
+  bool gripper_open = true;
+  bool ignore_collisions = false;
+  KeyframeAction ToAction() const;
+  bool operator==(const DemoLabel& other) const {
+    return tcp_position == other.tcp_position &&
+           tcp_quaternion.coeffs() == other.tcp_quaternion.coeffs() &&
+           gripper_open == other.gripper_open && ignore_collisions == other.ignore_collisions;
+  }
+};
+
 struct DemoObservationRef {
   std::string dir;    // relative to the episode folder, e.g. "obs_0003"
   int step = 0;       // physics steps since the start; observation 0 is step 0
   int keyframe = -1;  // the keyframe rendered here, -1 for the start and --every frames
+  // The action to learn from this state when recorded (perturbed episodes); otherwise the
+  // next keyframe's (policy/training_data.h). An observation after the task is done has none.
+  std::optional<DemoLabel> label;
   bool operator==(const DemoObservationRef&) const = default;
 };
 
@@ -72,9 +93,10 @@ struct DemoEpisode {
   std::string reason;
   int steps = 0;  // physics steps of the whole episode (240 Hz)
   int camera_size_px = 192;
-  int every = 0;               // observations also every `every` steps; 0 = keyframes only
-  int expert_actions = 0;      // planned keyframe actions, detours included
-  std::string expert_failure;  // the first motion that failed, empty when none did
+  int every = 0;                    // observations also every `every` steps; 0 = keyframes only
+  ExpertPerturbation perturbation;  // how the executed actions were perturbed (none: 0)
+  int expert_actions = 0;           // planned keyframe actions, detours included
+  std::string expert_failure;       // the first motion that failed, empty when none did
   std::vector<DemoKeyframe> keyframes;
   std::vector<DemoObservationRef> observations;
 
@@ -93,7 +115,10 @@ std::filesystem::path EpisodeDir(const std::filesystem::path& root, const std::s
 
 struct DemoOptions {
   int camera_size_px = 192;
-  int every = 0;       // also render every K-th physics step; 0 = start and keyframes only
+  int every = 0;  // also render every K-th physics step; 0 = start and keyframes only
+  // Noise on the executed actions, with every observation labelled by the expert's reference
+  // (scenes/expert.h); probability 0: the scripted plan.
+  ExpertPerturbation perturbation;
   SceneOptions scene;  // camera_size_px is taken from above
 };
 

@@ -17,6 +17,7 @@
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"
+#include "policy/rotation_decode.h"
 #include "scenes/camera_rig.h"
 #include "scenes/scene.h"
 #include "tests/support/temp_dir.h"
@@ -203,6 +204,32 @@ TEST(TrainingDataTest, PairsEachObservationWithTheNextKeyframe) {
   // No keyframes (the expert failed at once): no samples.
   episode.keyframes.clear();
   EXPECT_TRUE(PairObservationsWithKeyframes(episode).empty());
+}
+
+TEST(TrainingDataTest, RecordedLabelsAreTheTargetsOfTheirObservations) {
+  DemoEpisode episode;
+  episode.observations = {{"obs_0000", 0, -1}, {"obs_0001", 150, 0}, {"obs_0002", 200, 1}};
+  episode.keyframes.resize(2);
+  episode.keyframes[0].step = 150;
+  episode.keyframes[0].observation = 1;
+  episode.keyframes[0].tcp_position = Eigen::Vector3d(0.5, 0, 1);
+  episode.keyframes[1].step = 200;
+  episode.keyframes[1].observation = 2;
+  DemoLabel correction;
+  correction.tcp_position = Eigen::Vector3d(0.2, 0.1, 0.9);
+  correction.tcp_quaternion = Eigen::Quaterniond(0, 1, 0, 0);
+  correction.gripper_open = false;
+  episode.observations[0].label = correction;
+  episode.observations[1].label = correction;
+  // The last observation has no label (the task was done): it is no sample; keyframe 1's
+  // observation labelled with its correction pairs with no later keyframe (-1).
+  const std::vector<ObservationPair> expected = {{0, 0, true}, {1, 1, true}};
+  EXPECT_EQ(PairObservationsWithKeyframes(episode), expected);
+  const PolicyTarget target = TargetFromLabel(correction, -1);
+  EXPECT_EQ(target.target_W, correction.tcp_position);
+  EXPECT_FALSE(target.gripper_open);
+  EXPECT_EQ(target.rotation_bins,
+            RotationBinsFromQuaternion(CanonicalGripperRotation(correction.tcp_quaternion)));
 }
 
 TEST(TrainingDataTest, SamplesOfARecordedDatasetAreLabelledWithTheNextKeyframe) {
@@ -478,7 +505,8 @@ TEST(TrainingDataTest, RigidAugmentationKeepsTheTargetOnTheSamePixelInEveryView)
   rigid.depth_noise_m = 0;
   int moved = 0;
   for (size_t i = 0; i < set.size(); ++i) {
-    const TrainingSample& original = *set.Get(i);
+    const std::shared_ptr<const TrainingSample> held = set.Get(i);
+    const TrainingSample& original = *held;
     TrainingSample augmented = original;
     const AugmentationDraw draw = Augment(rigid, 100 + i, &augmented);
     const Eigen::Isometry3d& T = draw.X_NewOld;
@@ -516,7 +544,8 @@ TEST(TrainingDataTest, RigidAugmentationKeepsTheTargetOnTheSamePixelInEveryView)
 
 TEST(TrainingDataTest, ImageShiftMovesThePrincipalPointWithTheImage) {
   TrainingSet set(DatasetRoot());
-  const TrainingSample& original = *set.Get(0);
+  const std::shared_ptr<const TrainingSample> held = set.Get(0);
+  const TrainingSample& original = *held;
   AugmentationOptions shift;
   shift.max_translation_m = 0;
   shift.max_shift_px = 6;
@@ -591,7 +620,8 @@ TEST(TrainingDataTest, AugmentationIsDeterministicInItsSeed) {
   AugmentationOptions depth_only;
   depth_only.max_translation_m = depth_only.max_shift_px = 0;
   depth_only.brightness = depth_only.contrast = depth_only.saturation = 0;
-  const TrainingSample& original = *set.Get(3);
+  const std::shared_ptr<const TrainingSample> held = set.Get(3);
+  const TrainingSample& original = *held;
   TrainingSample noisy = original;
   Augment(depth_only, 1, &noisy);
   double sum_squares = 0;

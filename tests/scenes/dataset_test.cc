@@ -189,6 +189,30 @@ TEST(DemoEpisodeJsonTest, RoundTripsExactlyAndHasTheDesignedFields) {
   EXPECT_EQ(k["observation"], 2);
 }
 
+TEST(DemoEpisodeJsonTest, LabelsAndThePerturbationRoundTrip) {
+  DemoEpisode episode = SyntheticEpisode();
+  episode.perturbation.probability = 0.3;
+  episode.perturbation.position_m = 0.02;
+  DemoLabel label;
+  label.tcp_position = Eigen::Vector3d(0.3, 0.1, 1.0 / 7.0);
+  label.tcp_quaternion = Eigen::Quaterniond(0.6, 0.0, 0.8, 0.0);
+  label.gripper_open = false;
+  label.ignore_collisions = true;
+  episode.observations[0].label = label;
+  episode.observations[1].label = label;
+  const std::string text = DemoEpisodeJson(episode);
+  const DemoEpisode parsed = ParseDemoEpisodeJson(text, "meta.json");
+  EXPECT_TRUE(parsed.SameContent(episode));
+  EXPECT_EQ(DemoEpisodeJson(parsed), text);
+  EXPECT_FALSE(parsed.observations[2].label.has_value());
+  EXPECT_TRUE(parsed.observations[0].label->ToAction().X_WorldTcp.isApprox(
+      label.ToAction().X_WorldTcp, 1e-12));
+  // Unperturbed episodes write neither key.
+  const std::string plain = DemoEpisodeJson(SyntheticEpisode());
+  EXPECT_EQ(plain.find("\"label\""), std::string::npos);
+  EXPECT_EQ(plain.find("\"perturbation\""), std::string::npos);
+}
+
 TEST(DemoEpisodeJsonTest, BadMetaIsAOneLineErrorNamingTheFile) {
   const auto expect_error = [](const std::string& text, const std::string& fragment) {
     try {
@@ -363,6 +387,42 @@ TEST(DatasetTest, RecordReadBackAndReplay) {
   EXPECT_TRUE(replay.check.success) << replay.check.reason << " " << replay.failure;
   EXPECT_EQ(replay.actions_executed, static_cast<int>(episode.keyframes.size()));
   EXPECT_GT(replay.steps, 0);
+}
+
+TEST(DatasetTest, PerturbedEpisodesLabelEveryObservationWithTheExpertsCorrection) {
+  RegisterTestTasksOnce();
+  gos::testing::TempDir dir;
+  DemoOptions options = SmallOptions();
+  options.perturbation.probability = 1.0;  // every action off its target
+  options.perturbation.position_m = 0.03;
+  options.perturbation.rotation_rad = 0.0;
+  options.perturbation.max_actions = 12;
+  DemoRecorder recorder(dir.path(), options);
+  const DemoEpisode episode = recorder.Record(kLift, Variant::kCanonical, 5).episode;
+  ASSERT_FALSE(episode.keyframes.empty());
+  EXPECT_EQ(episode.perturbation, options.perturbation);
+  // The start is labelled with the expert's first action, and every executed action was off
+  // the label asked for before it.
+  TaskScene scene = MakeTaskScene(kLift, Variant::kCanonical, 5, options.scene);
+  const std::vector<KeyframeAction> plan = PlanExpertWithDetours(scene);
+  ASSERT_TRUE(episode.observations[0].label.has_value());
+  EXPECT_LT((episode.observations[0].label->tcp_position - plan[0].X_WorldTcp.translation()).norm(),
+            1e-9);
+  int labelled = 0;
+  for (const DemoObservationRef& ref : episode.observations) labelled += ref.label.has_value();
+  // All but (at most) the last, after which the task was done.
+  EXPECT_GE(labelled, static_cast<int>(episode.observations.size()) - 1);
+  const DemoLabel& first = *episode.observations[0].label;
+  EXPECT_GT((episode.keyframes[0].tcp_position - first.tcp_position).norm(), 1e-4);
+  // The labels read back, and replaying the executed keyframes ends as the recording did.
+  const DemoEpisode read =
+      DatasetReader::LoadEpisode(EpisodeDir(dir.path(), kLift, Variant::kCanonical, 5));
+  EXPECT_TRUE(read.SameContent(episode));
+  EXPECT_EQ(ReplayEpisode(read).check.success, episode.success);
+  // Other --perturb settings into the same folder are refused.
+  DemoOptions other = options;
+  other.perturbation.probability = 0.5;
+  EXPECT_THROW(DemoRecorder(dir.path(), other).Record(kLift, Variant::kCanonical, 5), InputError);
 }
 
 TEST(DatasetTest, AFailedExpertIsRecordedAndCounted) {
