@@ -30,7 +30,7 @@ struct RecordArgs {
   uint64_t seed = 0;
   std::filesystem::path out;  // DIR/frames/*.png, episode.mp4, trace.json, snapshot.html
   bool frames_only = false;   // skip the video and the HTML
-  int size_px = 0;            // camera size; 0: the checkpoint's image size (96 for expert)
+  int size_px = 0;            // camera size; 0: 192 for a policy (shrunk to its size), 96 expert
   int max_steps = 25;
   int block = -1;  // block whose groups the frames show; -1: the last
   int fps = 2;     // video frames per second (one frame per step)
@@ -100,8 +100,8 @@ VerbRunner AddRecordFlags(CLI::App* command) {
                     "write the frames and the trace only (no video, no HTML)");
   command
       ->add_option("--size", args->size_px,
-                   "camera width and height, px (default: the checkpoint's image size; 96 with "
-                   "--expert)")
+                   "camera width and height, px (default: 192 with a checkpoint, segmented there "
+                   "and shrunk to its image size as in training; 96 with --expert)")
       ->check(CLI::Range(8, 4096));
   command->add_option("--max-steps", args->max_steps, "keyframe steps at most")
       ->capture_default_str()

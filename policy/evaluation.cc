@@ -17,6 +17,7 @@
 #include "engine/held_joint_path.h"
 #include "policy/observation.h"
 #include "policy/rotation_decode.h"
+#include "policy/training_data.h"
 #include "scenes/expert.h"
 #include "scenes/expert_reference.h"
 #include "scenes/variants.h"
@@ -217,6 +218,32 @@ std::string ExecutorOutcome(const MotionResult& motion) {
 }
 
 }  // namespace
+
+TraceStepResult StepResultForTrace(const EvalStep& step) {
+  const StepDiagnosis& d = step.diagnosis;
+  TraceStepResult result;
+  if (d.has_reference) {
+    TraceAction& reference = result.reference.emplace();
+    reference.target_W = d.reference.X_WorldTcp.translation();
+    Eigen::Quaterniond q(d.reference.X_WorldTcp.linear());
+    q.normalize();
+    if (q.w() < 0) q.coeffs() *= -1;
+    reference.quaternion_xyzw = Eigen::Vector4d(q.x(), q.y(), q.z(), q.w());
+    reference.euler_xyz_deg = EulerXyzDegFromQuaternion(q);
+    reference.gripper_open = d.reference.gripper_open;
+    reference.ignore_collisions = d.reference.ignore_collisions;
+  }
+  result.reference_phase = d.reference_phase;
+  result.translation_error_mm = d.translation_error_m * 1000;
+  result.rotation_error_deg = d.rotation_error_rad * 180 / M_PI;
+  result.gripper_agrees = d.gripper_agrees;
+  result.collision_agrees = d.collision_agrees;
+  result.executor = d.executor;
+  result.executor_error_mm = d.executor_error_m * 1000;
+  result.stuck = d.stuck;
+  result.check = step.check.reason;
+  return result;
+}
 
 EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& source,
                                  const EvalOptions& options) {

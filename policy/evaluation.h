@@ -27,6 +27,7 @@
 #include "engine/motion_executor.h"
 #include "engine/renderer.h"
 #include "policy/network.h"
+#include "policy/trace.h"
 #include "scenes/dataset.h"
 #include "scenes/task_scene.h"
 
@@ -178,6 +179,15 @@ struct EvalStep {
   SuccessCheck check;       // after the step
   StepDiagnosis diagnosis;  // the reference only with EvalOptions::reference
 };
+
+// What a step's trace records of it (policy/trace.h TraceStepResult): the diagnosis and the
+// task's check after the step.
+TraceStepResult StepResultForTrace(const EvalStep& step);
+
+// The camera size a policy's observations are rendered at by default (gos eval, record,
+// diagnose): the demos' size; segments are found there and the views then shrunk to the
+// network's image size, as in training.
+inline constexpr int kPolicyRenderSizePx = 192;
 
 struct EvalOptions {
   int max_steps = 25;  // keyframe steps per episode

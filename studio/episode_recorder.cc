@@ -118,6 +118,7 @@ class Recording {
     step_trace.seed = options_.seed;
     step_trace.step = step.step;
     step_trace.segment_source = segment_source_;
+    step_trace.result = StepResultForTrace(step);
     const std::string language = step_trace.language;
     trace_.steps.push_back(std::move(step_trace));
 
@@ -167,8 +168,11 @@ EpisodeRecording RecordEpisode(const Policy* policy, const EpisodeRecordingOptio
   }
   EvalOptions eval_options;
   eval_options.max_steps = options.max_steps;
+  eval_options.reference = true;  // every step's result (the expert's reference) in the trace
+  // A policy sees what it was trained on: renders at the demos' size, segmented there, then
+  // shrunk to its image size (policy/observation.h).
   eval_options.scene.camera_size_px = options.camera_size_px > 0 ? options.camera_size_px
-                                      : policy                   ? policy->config().image_size_px
+                                      : policy                   ? kPolicyRenderSizePx
                                                                  : kExpertImageSizePx;
   Recording recording(policy, options);
   eval_options.on_step = [&](const TaskScene&, const EvalStep& step) { recording.AddStep(step); };
