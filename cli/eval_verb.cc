@@ -37,6 +37,7 @@
 #include <CLI/CLI.hpp>
 
 #include "base/duration_text.h"
+#include "base/error.h"
 #include "cli/eval_summary.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
@@ -60,6 +61,8 @@ struct EvalArgs {
   int size_px = 192;               // camera size (the demos' default)
   int max_steps = 25;              // keyframe steps per episode
   std::string segments = "parts";  // parts | auto
+  bool oracle = false;             // the expert's reference through the policy's decoding
+  double oracle_noise_m = 0;       // with --oracle: noise on the decoded target
 };
 
 // The policy of --checkpoint (kept in *policy), or the scripted expert; names it in *results.
@@ -69,6 +72,13 @@ std::unique_ptr<ActionSource> MakeActionSource(const EvalArgs& args,
   if (args.expert) {
     results->model = "expert";
     return std::make_unique<ExpertActionSource>();
+  }
+  if (args.oracle) {
+    results->model = "oracle";
+    OracleOptions options;
+    options.noise_m = args.oracle_noise_m;
+    options.seed = args.seed;
+    return std::make_unique<OracleActionSource>(options);
   }
   *policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
   PolicySourceOptions source_options;
@@ -107,7 +117,13 @@ int RunEval(const EvalArgs& args) {
   const Variant variant = ParseVariant(args.variant);
   const std::vector<std::string> tasks = TaskNamesOf(args.task);
   CheckSegmentsFlag(args.segments);
-  CheckCheckpointOrExpert(args.checkpoint, args.expert);
+  if (args.oracle) {
+    if (!args.checkpoint.empty() || args.expert) {
+      throw InputError("--oracle replaces --checkpoint and --expert; give only one of them");
+    }
+  } else {
+    CheckCheckpointOrExpert(args.checkpoint, args.expert);
+  }
   CheckWritableOutputFile(args.out);
 
   EvalResults results;
@@ -145,6 +161,15 @@ VerbRunner AddEvalFlags(CLI::App* command) {
       ->add_flag("--expert", args->expert,
                  "instead of a policy: the scripted expert's plan through the same loop")
       ->excludes(checkpoint);
+  command->add_flag("--oracle", args->oracle,
+                    "instead of a policy: the expert's reference encoded as the network's outputs "
+                    "(label heatmaps, rotation bins) and decoded as a policy's are: the ceiling "
+                    "of the decoding");
+  command
+      ->add_option("--oracle-noise", args->oracle_noise_m,
+                   "with --oracle: Gaussian noise on the decoded target, m per axis")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   command->add_option("--task", args->task, "task name, or all")->required();
   command->add_option("--variant", args->variant, "canonical, challenging or challenging_train")
       ->capture_default_str();

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -17,6 +18,7 @@
 #include "engine/held_joint_path.h"
 #include "policy/observation.h"
 #include "policy/rotation_decode.h"
+#include "policy/training.h"
 #include "policy/training_data.h"
 #include "scenes/expert.h"
 #include "scenes/expert_reference.h"
@@ -144,6 +146,59 @@ std::optional<ProposedAction> ExpertActionSource::NextAction(const TaskScene&, i
   if (step < 0 || step >= static_cast<int>(plan_.size())) return std::nullopt;
   ProposedAction proposed;
   proposed.action = plan_[step];
+  return proposed;
+}
+
+void OracleActionSource::BeginEpisode(const TaskScene& task_scene) {
+  reference_.emplace(task_scene);
+  executed_.reset();
+  episode_seed_ = MixSeed(options_.seed, task_scene.episode.seed);
+}
+
+std::optional<ProposedAction> OracleActionSource::NextAction(const TaskScene& task_scene,
+                                                             int step) {
+  GOS_CHECK(reference_.has_value());
+  const ExpertAnswer answer = reference_->Next(task_scene, executed_ ? &*executed_ : nullptr);
+  if (!answer.action) return std::nullopt;
+  const KeyframeAction& truth = *answer.action;
+  // Translation: label-shaped heatmaps, back-projected and refined.
+  const std::vector<Camera> all = task_scene.scene->Cameras();
+  const std::vector<Camera> cameras(all.begin(), all.begin() + options_.translation_views);
+  std::vector<std::vector<float>> heatmaps;
+  for (const Camera& camera : cameras) {
+    const auto xy =
+        HeatmapTargetCoordinates(camera, options_.heatmap_size, truth.X_WorldTcp.translation());
+    heatmaps.push_back(
+        xy ? GaussianHeatmap(options_.heatmap_size, (*xy)[0], (*xy)[1])
+           : std::vector<float>(options_.heatmap_size * options_.heatmap_size,
+                                1.0f / (options_.heatmap_size * options_.heatmap_size)));
+  }
+  const WorkspaceBox box;
+  const BackProjection coarse =
+      BackProjectHeatmaps(cameras, heatmaps, options_.heatmap_size, box, options_.workspace_grid);
+  PolicySampleOutput output;
+  output.action.target_W = RefineBackProjection(cameras, heatmaps, options_.heatmap_size, box,
+                                                options_.workspace_grid, coarse)
+                               .target_W;
+  if (options_.noise_m > 0) {
+    std::mt19937_64 rng(MixSeed(episode_seed_, static_cast<uint64_t>(step)));
+    std::normal_distribution<double> normal(0, options_.noise_m);
+    for (int axis = 0; axis < 3; ++axis) output.action.target_W[axis] += normal(rng);
+  }
+  // Rotation: one-hot logits of the canonical label's bins, decoded as the policy's are.
+  const std::array<int, 3> bins = RotationBinsFromQuaternion(
+      CanonicalGripperRotation(Eigen::Quaterniond(truth.X_WorldTcp.linear())),
+      options_.rotation_bins);
+  output.rotation_logits.assign(3 * options_.rotation_bins, -20.0f);
+  for (int axis = 0; axis < 3; ++axis) {
+    output.rotation_logits[axis * options_.rotation_bins + bins[axis]] = 20.0f;
+  }
+  DecodeReachableRotationInPlace(task_scene.scene->panda(), options_.rotation_bins, &output);
+  output.action.gripper_open = truth.gripper_open;
+  output.action.ignore_collisions = truth.ignore_collisions;
+  ProposedAction proposed;
+  proposed.action = KeyframeActionFromPolicy(output.action);
+  executed_ = proposed.action;
   return proposed;
 }
 

@@ -29,6 +29,7 @@
 #include "policy/network.h"
 #include "policy/trace.h"
 #include "scenes/dataset.h"
+#include "scenes/expert_reference.h"
 #include "scenes/task_scene.h"
 
 namespace gos {
@@ -119,6 +120,37 @@ class ExpertActionSource : public ActionSource {
 
  private:
   std::vector<KeyframeAction> plan_;
+};
+
+// The expert's reference action from the current state (scenes/expert_reference.h) passed
+// through the policy's output encoding and decoding: its target as label-shaped heatmaps (a
+// Gaussian of kHeatmapSigmaCells cells at its projection) in the first translation_views
+// cameras, decoded by back-projection and the sub-cell refinement (policy/backproject.h); its
+// rotation as one-hot logits over rotation_bins bins (canonical under the gripper's symmetry),
+// decoded jointly with reachability; gripper and collision flag as they are. What a perfect
+// network would achieve: the ceiling the encoding leaves. With noise_m, Gaussian noise of that
+// standard deviation per axis is added to the decoded target (how precise must a policy be?).
+struct OracleOptions {
+  int heatmap_size = 48;
+  int workspace_grid = 32;
+  int rotation_bins = 72;
+  int translation_views = 5;
+  double noise_m = 0;
+  uint64_t seed = 0;
+};
+
+class OracleActionSource : public ActionSource {
+ public:
+  explicit OracleActionSource(OracleOptions options = {}) : options_(options) {}
+  void BeginEpisode(const TaskScene& task_scene) override;
+  std::optional<ProposedAction> NextAction(const TaskScene& task_scene, int step) override;
+  std::string name() const override { return "oracle"; }
+
+ private:
+  OracleOptions options_;
+  std::optional<ExpertReference> reference_;
+  std::optional<KeyframeAction> executed_;  // the previous step's action
+  uint64_t episode_seed_ = 0;
 };
 
 // ---- 2. The closed loop -----------------------------------------------------------------------

@@ -123,10 +123,13 @@ void PreparePolicyRuntime() {
 #if defined(__GLIBC__)
     // glibc serves blocks above a dynamic threshold (from 128 KiB) with fresh mmap()s and
     // returns freed heap tops to the system: every forward pass would then page-fault its
-    // activations in anew (measured: sam small 100 ms instead of 25 ms). Keep blocks up to the
-    // largest threshold on the heap and keep the heap.
+    // activations in anew (measured: sam small 100 ms instead of 25 ms). Keep every block on
+    // the heap (no mmap at all: a training batch's decoder maps exceed mmap's largest
+    // threshold of 32 MiB, and their page faults and munmaps took a third of the training
+    // thread) and never trim it.
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, -1);
 #endif
   });
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 #include <utility>
 
 #include "base/error.h"
@@ -726,19 +727,34 @@ std::shared_ptr<const TrainingSample> TrainingSet::Get(size_t i) {
 TrainingSet::Batch TrainingSet::GetBatch(const std::vector<size_t>& indices,
                                          const AugmentationOptions* augmentation,
                                          uint64_t augmentation_seed) {
+  // Samples are loaded (decoded, segmented on a miss) and augmented by up to loader_threads
+  // threads, each taking every n-th index; the batch keeps the order of `indices`.
+  std::vector<std::optional<TrainingSample>> loaded(indices.size());
+  const auto load = [&](size_t first, size_t stride) {
+    for (size_t k = first; k < indices.size(); k += stride) {
+      std::shared_ptr<const TrainingSample> sample;
+      try {
+        sample = Get(indices[k]);
+      } catch (const InputError&) {
+        continue;  // reported in errors()
+      }
+      loaded[k] = *sample;
+      if (augmentation != nullptr) {
+        Augment(*augmentation, MixSeed(augmentation_seed, indices[k]), &*loaded[k]);
+      }
+    }
+  };
+  const size_t threads =
+      std::clamp<size_t>(static_cast<size_t>(options_.loader_threads), 1, indices.size() + 1);
+  std::vector<std::thread> workers;
+  for (size_t t = 1; t < threads; ++t) workers.emplace_back(load, t, threads);
+  load(0, threads);
+  for (std::thread& worker : workers) worker.join();
   Batch batch;
-  for (const size_t i : indices) {
-    std::shared_ptr<const TrainingSample> sample;
-    try {
-      sample = Get(i);
-    } catch (const InputError&) {
-      continue;  // reported in errors()
-    }
-    batch.samples.push_back(*sample);
-    if (augmentation != nullptr) {
-      Augment(*augmentation, MixSeed(augmentation_seed, i), &batch.samples.back());
-    }
-    batch.indices.push_back(i);
+  for (size_t k = 0; k < indices.size(); ++k) {
+    if (!loaded[k]) continue;
+    batch.samples.push_back(std::move(*loaded[k]));
+    batch.indices.push_back(indices[k]);
   }
   return batch;
 }

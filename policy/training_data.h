@@ -239,6 +239,9 @@ struct TrainingSetOptions {
   // a 96 px sample of 6 x 20 masks is then about 0.55 MB instead of 1.5 MB).
   size_t cache_bytes = size_t{1} << 30;
   std::function<void(const TrainingSetProgress&)> progress;  // after each episode of the scan
+  // Threads that load a batch's samples (GetBatch): a miss decodes 18 PNGs and segments six
+  // views, several times the training step's work for that sample in the first epoch.
+  int loader_threads = 2;
 };
 
 struct TrainingSetCacheStats {
