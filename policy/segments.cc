@@ -12,6 +12,7 @@
 #include <numeric>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include <opencv2/core.hpp>
@@ -151,7 +152,8 @@ std::vector<RegionStats> CalcRegionStats(const Regions& regions, int width,
 std::vector<Segment> RankRegions(const Camera& camera, const RgbdFrame& frame,
                                  const Regions& regions, const std::vector<RegionStats>& stats,
                                  int min_area_px, int max_segments,
-                                 const std::unordered_map<uint32_t, std::string>* names) {
+                                 const std::unordered_map<uint32_t, std::string>* names,
+                                 bool border_clear_first = true) {
   std::vector<int> order;
   for (int label = 0; label < regions.count; ++label) {
     if (stats[label].area_px >= min_area_px) order.push_back(label);
@@ -163,7 +165,7 @@ std::vector<Segment> RankRegions(const Camera& camera, const RgbdFrame& frame,
     return sa.first_pixel < sb.first_pixel;
   };
   std::sort(order.begin(), order.end(), by_area);
-  if (names != nullptr && static_cast<int>(order.size()) > max_segments) {
+  if (names != nullptr && border_clear_first && static_cast<int>(order.size()) > max_segments) {
     // Which regions get the slots (parts only): walls, floor and table top fill the image's
     // border and come in several pieces, and ranked by area alone they crowd out a handle or a
     // knob. So: first the largest region of every part that stays clear of the image border
@@ -497,7 +499,8 @@ std::vector<Segment> ExtractPartSegments(const Camera& camera, const RgbdFrame& 
       frame.width, frame.height, [&](int pixel) { return part_id[pixel] != 0; },
       [&](int a, int b) { return part_id[a] == part_id[b]; });
   return RankRegions(camera, frame, regions, CalcRegionStats(regions, frame.width, &part_id),
-                     MinAreaPx(options, frame.width, frame.height), options.max_segments, &names);
+                     MinAreaPx(options, frame.width, frame.height), options.max_segments, &names,
+                     options.border_clear_first);
 }
 
 std::vector<Segment> ExtractAutoSegments(const Camera& camera, const RgbdFrame& frame,
@@ -660,6 +663,32 @@ void DownsampleView(int factor, Camera* camera, RgbdFrame* frame, std::vector<Se
   camera->fy /= factor;
   camera->cx /= factor;
   camera->cy /= factor;
+}
+
+GoalPartCoverage MeasureGoalPartCoverage(const std::vector<RgbdFrame>& visibility_frames,
+                                         const std::vector<SegmentInfo>& parts,
+                                         const std::vector<std::string>& goal_part_names,
+                                         const std::vector<std::vector<Segment>>& segments,
+                                         int min_visible_px, int views) {
+  GoalPartCoverage coverage;
+  const int n = std::min(
+      {views, static_cast<int>(visibility_frames.size()), static_cast<int>(segments.size())});
+  for (const std::string& goal : goal_part_names) {
+    std::unordered_set<uint32_t> ids;
+    for (const SegmentInfo& part : parts) {
+      if (part.name == goal) ids.insert(part.id);
+    }
+    for (int v = 0; v < n; ++v) {
+      int pixels = 0;
+      for (const uint32_t id : visibility_frames[v].part_id) pixels += ids.count(id) ? 1 : 0;
+      if (pixels < min_visible_px) continue;
+      ++coverage.visible;
+      const bool owned = std::any_of(segments[v].begin(), segments[v].end(),
+                                     [&](const Segment& segment) { return segment.name == goal; });
+      coverage.owned += owned ? 1 : 0;
+    }
+  }
+  return coverage;
 }
 
 }  // namespace gos

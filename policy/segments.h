@@ -38,6 +38,9 @@ struct Segment {
 struct SegmentOptions {
   int max_segments = 20;  // per view
   int min_area_px = 0;    // 0: a default that scales with the image (0.03% of it, at least 4)
+  // `parts`: give the slots to border-clear parts first (below); false: the largest regions
+  // (the rule before 2026-12-17, kept to measure it against).
+  bool border_clear_first = true;
 };
 
 // `parts`: each part id's connected regions (8-connected) become segments; regions smaller
@@ -87,5 +90,22 @@ void DownsampleView(int factor, Camera* camera, RgbdFrame* frame, std::vector<Se
 // The factor that brings a frame of `frame_px` to at most `network_px` (1 when it is already
 // that small, or when network_px <= 0 or does not divide it).
 int DownsampleFactor(int frame_px, int network_px);
+
+// How many of a task's goal parts that are visible in a view own a segment there
+// (MeasureGoalPartCoverage).
+struct GoalPartCoverage {
+  int visible = 0;  // (view, goal part) pairs with at least min_visible_px pixels
+  int owned = 0;    // of those, the ones with a segment of that part name
+};
+
+// Over the first `views` views: a goal part (a name of goal_part_names, all its part ids) is
+// visible in a view when it covers at least min_visible_px pixels of `visibility_frames`
+// (rendered at full size), and owned when `segments[view]` (found however the caller likes,
+// e.g. on another render's size) holds a segment of that name.
+GoalPartCoverage MeasureGoalPartCoverage(const std::vector<RgbdFrame>& visibility_frames,
+                                         const std::vector<SegmentInfo>& parts,
+                                         const std::vector<std::string>& goal_part_names,
+                                         const std::vector<std::vector<Segment>>& segments,
+                                         int min_visible_px = 16, int views = 5);
 
 }  // namespace gos

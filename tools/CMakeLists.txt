@@ -30,3 +30,9 @@ target_link_libraries(make_fridge_meshes PRIVATE gos_engine gos_warnings)
 #   export_checkpoint IN.ckpt OUT.ckpt
 add_executable(export_checkpoint export_checkpoint.cc)
 target_link_libraries(export_checkpoint PRIVATE gos_policy gos_warnings)
+
+# Goal parts visible in the heatmap views that own a `parts` segment, now and with the rule
+# before (renders, needs EGL):
+#   segment_coverage TASK|all canonical|challenging SEEDS [FIRST_SEED]
+add_executable(segment_coverage segment_coverage.cc)
+target_link_libraries(segment_coverage PRIVATE gos_policy gos_warnings)
