@@ -26,6 +26,7 @@
 //
 // Any other scheduler works the same way: run shard I/N anywhere, then merge the files.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -88,14 +89,48 @@ std::unique_ptr<ActionSource> MakeActionSource(const EvalArgs& args,
   return std::make_unique<PolicyActionSource>(**policy, source_options);
 }
 
-// The episodes in order, one progress line each, into results->episodes.
+// An unfinished results file of the same sweep at `out`: its episodes (to be skipped). Refuses
+// a file of another run; a finished one is redone.
+std::vector<EvalEpisodeResult> ResumableEpisodes(const std::filesystem::path& out,
+                                                 const EvalResults& mine) {
+  if (!std::filesystem::exists(out)) return {};
+  EvalResults previous;
+  try {
+    previous = ReadEvalResults(out);
+  } catch (const InputError&) {
+    return {};  // not ours or broken: overwritten
+  }
+  if (previous.complete) return {};
+  if (previous.model != mine.model || previous.config != mine.config ||
+      previous.checkpoint != mine.checkpoint || previous.shard != mine.shard ||
+      previous.max_steps != mine.max_steps || previous.camera_size_px != mine.camera_size_px) {
+    throw InputError(out.string() +
+                     ": holds an unfinished run of another sweep (model, checkpoint, shard, "
+                     "max steps or size differ); use another --out");
+  }
+  return previous.episodes;
+}
+
+// The episodes in order, one progress line each, into results->episodes; the file at `out`
+// rewritten (complete: false) after each, so that a killed run resumes per episode.
 void RunEpisodes(const std::vector<EvalEpisodeSpec>& episodes, ActionSource& source,
-                 const EvalOptions& options, EvalResults* results) {
+                 const EvalOptions& options, const std::filesystem::path& out,
+                 const std::vector<EvalEpisodeResult>& done, EvalResults* results) {
   const auto start = std::chrono::steady_clock::now();
   int successes = 0;
+  results->complete = false;
   for (size_t i = 0; i < episodes.size(); ++i) {
     const EvalEpisodeSpec& spec = episodes[i];
+    const auto previous = std::find_if(done.begin(), done.end(), [&](const EvalEpisodeResult& e) {
+      return e.task == spec.task && e.variant == spec.variant && e.seed == spec.seed;
+    });
+    if (previous != done.end()) {
+      results->episodes.push_back(*previous);
+      if (previous->success) ++successes;
+      continue;
+    }
     results->episodes.push_back(RunEvalEpisode(spec, source, options));
+    WriteEvalResults(out, *results);
     const EvalEpisodeResult& episode = results->episodes.back();
     if (episode.success) ++successes;
     const double elapsed =
@@ -139,10 +174,12 @@ int RunEval(const EvalArgs& args) {
   options.scene.camera_size_px = args.size_px;
   const std::vector<EvalEpisodeSpec> episodes =
       SelectShard(PlanEvalEpisodes(tasks, variant, args.episodes, args.seed), shard);
+  const std::vector<EvalEpisodeResult> done = ResumableEpisodes(args.out, results);
   std::fprintf(stderr, "gos eval: %s on %zu episode(s) (shard %s), %s, up to %d steps each\n",
                results.model.c_str(), episodes.size(), results.shard.c_str(), VariantName(variant),
                args.max_steps);
-  RunEpisodes(episodes, *source, options, &results);
+  RunEpisodes(episodes, *source, options, args.out, done, &results);
+  results.complete = true;
   if (const auto* policy_source = dynamic_cast<const PolicyActionSource*>(source.get())) {
     for (const std::string& warning : policy_source->warnings()) {
       std::fprintf(stderr, "gos eval: warning: %s\n", warning.c_str());

@@ -580,6 +580,7 @@ std::string EvalResultsJson(const EvalResults& results) {
   json["shard"] = results.shard;
   json["max_steps"] = results.max_steps;
   json["camera_size_px"] = results.camera_size_px;
+  json["complete"] = results.complete;
   Json episodes = Json::array();
   for (const EvalEpisodeResult& episode : sorted) {
     episodes.push_back({{"task", episode.task},
@@ -614,6 +615,12 @@ EvalResults ParseEvalResultsJson(const std::string& text, const std::string& sou
   results.shard = StringField(json, "shard", source_name);
   results.max_steps = IntField(json, "max_steps", source_name);
   results.camera_size_px = IntField(json, "camera_size_px", source_name);
+  if (json.contains("complete")) {
+    if (!json.at("complete").is_boolean()) {
+      throw InputError(source_name + ": 'complete' is not true or false");
+    }
+    results.complete = json.at("complete").get<bool>();
+  }
   const Json& episodes = Field(json, "episodes", source_name);
   if (!episodes.is_array()) throw InputError(source_name + ": 'episodes' is not a list");
   for (size_t i = 0; i < episodes.size(); ++i) {
@@ -673,6 +680,9 @@ EvalResults MergeEvalResults(const std::vector<EvalResults>& parts,
   std::map<std::tuple<std::string, Variant, uint64_t>, size_t> owner;
   for (size_t i = 0; i < parts.size(); ++i) {
     const EvalResults& part = parts[i];
+    if (!part.complete) {
+      throw InputError(names[i] + ": an unfinished run (rerun the same gos eval to finish it)");
+    }
     const auto differs = [&](const char* what, const std::string& a, const std::string& b) {
       if (a != b) {
         throw InputError(names[i] + ": " + what + " '" + b + "' differs from " + names[0] + "'s '" +

@@ -292,6 +292,10 @@ struct EvalResults {
   std::string shard = "0/1";
   int max_steps = 25;
   int camera_size_px = 192;
+  // False while a run is under way: gos eval rewrites its file after every episode and a
+  // rerun of the same sweep resumes from it (JSON "complete"; files without it are complete).
+  // Merges refuse incomplete files.
+  bool complete = true;
   std::vector<EvalEpisodeResult> episodes;
 };
 

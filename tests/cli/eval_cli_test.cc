@@ -1,6 +1,7 @@
 // `gos eval` and `gos eval-merge` run as a user would: results.json, shards that merge to one
 // run's results, and one-line errors for bad input.
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -77,6 +78,41 @@ TEST_F(EvalCliTest, EvalWritesEpisodesAndAggregates) {
   EXPECT_EQ(overall.at("episodes"), 2);
   EXPECT_EQ(json.at("aggregates").at("tasks").at("open_oven").at("episodes"), 2);
   EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+}
+
+TEST_F(EvalCliTest, AnInterruptedRunResumesPerEpisode) {
+  const fs::path out = dir_.path() / "results.json";
+  const std::string sweep =
+      "eval --expert --task turn_oven_on --episodes 3 --seed 0 --size 32 --out " + out.string();
+  ASSERT_EQ(RunGos(sweep).exit_code, 0);
+  const nlohmann::json full = ReadJson(out);
+  EXPECT_TRUE(full.at("complete").get<bool>());
+  // As a kill after the first episode leaves it: unfinished, one episode on file.
+  nlohmann::json partial = full;
+  partial["complete"] = false;
+  partial["episodes"].erase(partial["episodes"].begin() + 1, partial["episodes"].end());
+  {
+    std::ofstream file(out);
+    file << partial.dump();
+  }
+  const RunResult resumed = RunGos(sweep);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.stderr_text;
+  EXPECT_EQ(resumed.stderr_text.find("seed 0:"), std::string::npos) << "seed 0 was done";
+  EXPECT_NE(resumed.stderr_text.find("seed 1:"), std::string::npos) << resumed.stderr_text;
+  const nlohmann::json again = ReadJson(out);
+  EXPECT_EQ(WithoutTimes(again.at("episodes")).size(), 3u);
+  EXPECT_EQ(again.at("episodes")[0], full.at("episodes")[0]);  // kept as it was
+  EXPECT_TRUE(again.at("complete").get<bool>());
+  // An unfinished run of another sweep is refused; it cannot be merged either.
+  partial["max_steps"] = 7;
+  {
+    std::ofstream file(out);
+    file << partial.dump();
+  }
+  ExpectOneLineError(RunGos(sweep), "another sweep");
+  ExpectOneLineError(
+      RunGos("eval-merge " + out.string() + " --out " + (dir_.path() / "m.json").string()),
+      "unfinished");
 }
 
 // The expert through the loop with a step limit that cuts some tasks short: a mix of
