@@ -17,6 +17,7 @@
 #include "base/duration_text.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
+#include "cli/sweep_flags.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/diagnosis.h"
@@ -28,15 +29,10 @@ namespace {
 struct DiagnoseArgs {
   std::filesystem::path checkpoint;  // the policy; or --expert
   bool expert = false;
-  std::string task;  // a task name or "all"
-  std::string variant = "canonical";
-  int episodes = 0;  // per task, seeds seed .. seed + episodes - 1
-  uint64_t seed = 0;
+  EpisodeSweepFlags sweep;  // --task, --variant, --episodes, --seed, --max-steps, --segments
   std::string shard = "0/1";
   std::filesystem::path out;  // a folder
   int size_px = 192;          // rendered size; views are shrunk to the network's after segments
-  int max_steps = 25;
-  std::string segments = "parts";
 };
 
 // Per task: successes and the causes of failure, one line each.
@@ -59,9 +55,9 @@ void PrintCauses(const DiagnosisResults& results) {
 
 int RunDiagnose(const DiagnoseArgs& args) {
   const Shard shard = ParseShard(args.shard);
-  const Variant variant = ParseVariant(args.variant);
-  const std::vector<std::string> tasks = TaskNamesOf(args.task);
-  CheckSegmentsFlag(args.segments);
+  const Variant variant = ParseVariant(args.sweep.variant);
+  const std::vector<std::string> tasks = TaskNamesOf(args.sweep.task);
+  CheckSegmentsFlag(args.sweep.segments);
   CheckCheckpointOrExpert(args.checkpoint, args.expert);
   PrepareOutputFolder(args.out);
 
@@ -74,14 +70,14 @@ int RunDiagnose(const DiagnoseArgs& args) {
   } else {
     policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
     PolicySourceOptions source_options;
-    source_options.segments = args.segments;
+    source_options.segments = args.sweep.segments;
     source = std::make_unique<PolicyActionSource>(*policy, source_options);
     options.model = ModelVariantName(policy->variant());
     options.checkpoint = args.checkpoint.string();
   }
   options.out_dir = args.out;
   options.shard = shard;
-  options.eval.max_steps = args.max_steps;
+  options.eval.max_steps = args.sweep.max_steps;
   options.eval.scene.camera_size_px = args.size_px;
   const auto start = std::chrono::steady_clock::now();
   options.on_episode = [&](int done, int total, const DiagnosedEpisode& episode) {
@@ -97,7 +93,7 @@ int RunDiagnose(const DiagnoseArgs& args) {
                  FormatDuration(elapsed / done * (total - done)).c_str());
   };
   const std::vector<EvalEpisodeSpec> plan =
-      PlanEvalEpisodes(tasks, variant, args.episodes, args.seed);
+      PlanEvalEpisodes(tasks, variant, args.sweep.episodes, args.sweep.seed);
   std::fprintf(stderr, "gos diagnose: %s on %zu episode(s) of %zu (shard %s), %s\n",
                options.model.c_str(), SelectShard(plan, shard).size(), plan.size(),
                args.shard.c_str(), VariantName(variant));
@@ -122,14 +118,6 @@ VerbRunner AddDiagnoseFlags(CLI::App* command) {
       ->add_flag("--expert", args->expert,
                  "instead of a policy: the scripted expert (its errors are zero by design)")
       ->excludes(checkpoint);
-  command->add_option("--task", args->task, "task name, or all")->required();
-  command->add_option("--variant", args->variant, "canonical, challenging or challenging_train")
-      ->capture_default_str();
-  command->add_option("--episodes", args->episodes, "episodes per task")
-      ->required()
-      ->check(CLI::Range(1, 1000000));
-  command->add_option("--seed", args->seed, "first seed (seeds S .. S+N-1 per task)")
-      ->capture_default_str();
   command
       ->add_option("--shard", args->shard,
                    "I/N: run only episodes I, I+N, ... into the same --out; the last shard to "
@@ -143,11 +131,7 @@ VerbRunner AddDiagnoseFlags(CLI::App* command) {
                    "shrunk to the network's)")
       ->capture_default_str()
       ->check(CLI::Range(8, 4096));
-  command->add_option("--max-steps", args->max_steps, "keyframe steps per episode")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  command->add_option("--segments", args->segments, "segment source: parts or auto")
-      ->capture_default_str();
+  AddEpisodeSweepFlags(command, &args->sweep);
   return [args] { return RunDiagnose(*args); };
 }
 

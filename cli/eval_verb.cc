@@ -42,6 +42,7 @@
 #include "cli/eval_summary.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
+#include "cli/sweep_flags.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/evaluation.h"
@@ -53,17 +54,12 @@ namespace {
 struct EvalArgs {
   std::filesystem::path checkpoint;  // the policy; or --expert
   bool expert = false;               // the scripted expert's plan through the same loop
-  std::string task;                  // a task name or "all"
-  std::string variant = "canonical";
-  int episodes = 0;  // per task, seeds seed .. seed + episodes - 1
-  uint64_t seed = 0;
-  std::string shard = "0/1";       // I/N: every N-th episode from the I-th (policy/evaluation.h)
-  std::filesystem::path out;       // results.json
-  int size_px = 192;               // camera size (the demos' default)
-  int max_steps = 25;              // keyframe steps per episode
-  std::string segments = "parts";  // parts | auto
-  bool oracle = false;             // the expert's reference through the policy's decoding
-  double oracle_noise_m = 0;       // with --oracle: noise on the decoded target
+  EpisodeSweepFlags sweep;    // --task, --variant, --episodes, --seed, --max-steps, --segments
+  std::string shard = "0/1";  // I/N: every N-th episode from the I-th (policy/evaluation.h)
+  std::filesystem::path out;  // results.json
+  int size_px = 192;          // camera size (the demos' default)
+  bool oracle = false;        // the expert's reference through the policy's decoding
+  double oracle_noise_m = 0;  // with --oracle: noise on the decoded target
 };
 
 // The policy of --checkpoint (kept in *policy), or the scripted expert; names it in *results.
@@ -78,12 +74,12 @@ std::unique_ptr<ActionSource> MakeActionSource(const EvalArgs& args,
     results->model = "oracle";
     OracleOptions options;
     options.noise_m = args.oracle_noise_m;
-    options.seed = args.seed;
+    options.seed = args.sweep.seed;
     return std::make_unique<OracleActionSource>(options);
   }
   *policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
   PolicySourceOptions source_options;
-  source_options.segments = args.segments;
+  source_options.segments = args.sweep.segments;
   results->model = ModelVariantName((*policy)->variant());
   results->config = (*policy)->config().name;
   return std::make_unique<PolicyActionSource>(**policy, source_options);
@@ -149,9 +145,9 @@ void RunEpisodes(const std::vector<EvalEpisodeSpec>& episodes, ActionSource& sou
 int RunEval(const EvalArgs& args) {
   // Everything that can be refused is refused before the first episode.
   const Shard shard = ParseShard(args.shard);
-  const Variant variant = ParseVariant(args.variant);
-  const std::vector<std::string> tasks = TaskNamesOf(args.task);
-  CheckSegmentsFlag(args.segments);
+  const Variant variant = ParseVariant(args.sweep.variant);
+  const std::vector<std::string> tasks = TaskNamesOf(args.sweep.task);
+  CheckSegmentsFlag(args.sweep.segments);
   if (args.oracle) {
     if (!args.checkpoint.empty() || args.expert) {
       throw InputError("--oracle replaces --checkpoint and --expert; give only one of them");
@@ -164,20 +160,20 @@ int RunEval(const EvalArgs& args) {
   EvalResults results;
   results.checkpoint = args.checkpoint.string();
   results.shard = std::to_string(shard.index) + "/" + std::to_string(shard.count);
-  results.max_steps = args.max_steps;
+  results.max_steps = args.sweep.max_steps;
   results.camera_size_px = args.size_px;
   std::unique_ptr<Policy> policy;
   const std::unique_ptr<ActionSource> source = MakeActionSource(args, &policy, &results);
 
   EvalOptions options;
-  options.max_steps = args.max_steps;
+  options.max_steps = args.sweep.max_steps;
   options.scene.camera_size_px = args.size_px;
   const std::vector<EvalEpisodeSpec> episodes =
-      SelectShard(PlanEvalEpisodes(tasks, variant, args.episodes, args.seed), shard);
+      SelectShard(PlanEvalEpisodes(tasks, variant, args.sweep.episodes, args.sweep.seed), shard);
   const std::vector<EvalEpisodeResult> done = ResumableEpisodes(args.out, results);
   std::fprintf(stderr, "gos eval: %s on %zu episode(s) (shard %s), %s, up to %d steps each\n",
                results.model.c_str(), episodes.size(), results.shard.c_str(), VariantName(variant),
-               args.max_steps);
+               args.sweep.max_steps);
   RunEpisodes(episodes, *source, options, args.out, done, &results);
   results.complete = true;
   if (const auto* policy_source = dynamic_cast<const PolicyActionSource*>(source.get())) {
@@ -207,14 +203,6 @@ VerbRunner AddEvalFlags(CLI::App* command) {
                    "with --oracle: Gaussian noise on the decoded target, m per axis")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  command->add_option("--task", args->task, "task name, or all")->required();
-  command->add_option("--variant", args->variant, "canonical, challenging or challenging_train")
-      ->capture_default_str();
-  command->add_option("--episodes", args->episodes, "episodes per task")
-      ->required()
-      ->check(CLI::Range(1, 1000000));
-  command->add_option("--seed", args->seed, "first seed (seeds S .. S+N-1 per task)")
-      ->capture_default_str();
   command
       ->add_option("--shard", args->shard,
                    "I/N: run only episodes I, I+N, I+2N, ... of the sweep (0 <= I < N); join "
@@ -224,11 +212,7 @@ VerbRunner AddEvalFlags(CLI::App* command) {
   command->add_option("--size", args->size_px, "camera width and height, px")
       ->capture_default_str()
       ->check(CLI::Range(8, 4096));
-  command->add_option("--max-steps", args->max_steps, "keyframe steps per episode")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  command->add_option("--segments", args->segments, "segment source: parts or auto")
-      ->capture_default_str();
+  AddEpisodeSweepFlags(command, &args->sweep);
   return [args] { return RunEval(*args); };
 }
 

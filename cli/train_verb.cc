@@ -54,7 +54,7 @@ struct TrainArgs {
   int threads = 2;
   std::string tasks;  // "a,b": only these; empty: all
   bool no_augment = false;
-  bool no_balance = false;  // visit samples uniformly instead of the same share per task
+  bool no_balance = false;   // visit samples uniformly instead of the same share per task
   bool no_prefetch = false;  // load batches on the training thread
   int cache_mb = 1024;       // decoded samples kept in memory
   int world_size = 1;

@@ -198,15 +198,12 @@ std::vector<ObservationPair> PairObservationsWithKeyframes(const DemoEpisode& ep
 }
 
 PolicyTarget TargetFromLabel(const DemoLabel& label, int keyframe_index, int num_bins) {
-  PolicyTarget target;
-  target.target_W = label.tcp_position;
-  target.rotation_W = CanonicalGripperRotation(label.tcp_quaternion);
-  target.rotation_bins = RotationBinsFromQuaternion(target.rotation_W, num_bins);
-  target.gripper_open = label.gripper_open;
-  target.ignore_collisions = label.ignore_collisions;
-  target.num_bins = num_bins;
-  target.keyframe = keyframe_index;
-  return target;
+  DemoKeyframe as_keyframe;
+  as_keyframe.tcp_position = label.tcp_position;
+  as_keyframe.tcp_quaternion = label.tcp_quaternion;
+  as_keyframe.gripper_open = label.gripper_open;
+  as_keyframe.ignore_collisions = label.ignore_collisions;
+  return TargetFromKeyframe(as_keyframe, keyframe_index, num_bins);
 }
 
 const char* ProprioSourceName(ProprioSource source) {

@@ -137,26 +137,25 @@ void RemoveAll(const fs::path& path) {
   if (error) throw InputError(path.string() + ": cannot remove (" + error.message() + ")");
 }
 
-}  // namespace
-
-KeyframeAction DemoKeyframe::ToAction() const {
+KeyframeAction MakeAction(const Eigen::Vector3d& p_World, const Eigen::Quaterniond& q_World,
+                          bool gripper_open, bool ignore_collisions) {
   KeyframeAction action;
   action.X_WorldTcp = Eigen::Isometry3d::Identity();
-  action.X_WorldTcp.linear() = tcp_quaternion.normalized().toRotationMatrix();
-  action.X_WorldTcp.translation() = tcp_position;
+  action.X_WorldTcp.linear() = q_World.normalized().toRotationMatrix();
+  action.X_WorldTcp.translation() = p_World;
   action.gripper_open = gripper_open;
   action.ignore_collisions = ignore_collisions;
   return action;
 }
 
+}  // namespace
+
+KeyframeAction DemoKeyframe::ToAction() const {
+  return MakeAction(tcp_position, tcp_quaternion, gripper_open, ignore_collisions);
+}
+
 KeyframeAction DemoLabel::ToAction() const {
-  KeyframeAction action;
-  action.X_WorldTcp = Eigen::Isometry3d::Identity();
-  action.X_WorldTcp.linear() = tcp_quaternion.normalized().toRotationMatrix();
-  action.X_WorldTcp.translation() = tcp_position;
-  action.gripper_open = gripper_open;
-  action.ignore_collisions = ignore_collisions;
-  return action;
+  return MakeAction(tcp_position, tcp_quaternion, gripper_open, ignore_collisions);
 }
 
 bool DemoEpisode::SameContent(const DemoEpisode& other) const {
