@@ -14,6 +14,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/json_limits.h"
 #include "policy/observation.h"
 #include "scenes/expert.h"
 #include "scenes/variants.h"
@@ -405,6 +406,7 @@ std::string EvalResultsJson(const EvalResults& results) {
 }
 
 EvalResults ParseEvalResultsJson(const std::string& text, const std::string& source_name) {
+  CheckJsonText(text, source_name);
   const Json json = Json::parse(text, nullptr, false);
   if (json.is_discarded()) throw InputError(source_name + ": not valid JSON");
   if (!json.is_object()) throw InputError(source_name + ": not a JSON object");

@@ -20,6 +20,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/json_limits.h"
 #include "engine/image_io.h"
 #include "policy/trace_json.h"
 #include "scenes/task.h"
@@ -658,6 +659,7 @@ Json StepJson(const Trace& trace) {
 }
 
 Json ParseJsonText(const std::string& text, const std::string& source_name) {
+  CheckJsonText(text, source_name);
   try {
     return Json::parse(text);
   } catch (const Json::parse_error& error) {

@@ -12,6 +12,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/json_limits.h"
 #include "engine/image_io.h"
 #include "engine/panda.h"
 #include "engine/renderer.h"
@@ -78,6 +79,7 @@ std::string ReadTextFile(const fs::path& path) {
 
 Json ParseJsonFile(const fs::path& path) {
   const std::string text = ReadTextFile(path);
+  CheckJsonText(text, path.string());
   try {
     return Json::parse(text);
   } catch (const nlohmann::json::exception&) {
@@ -193,6 +195,7 @@ std::string DemoEpisodeJson(const DemoEpisode& episode) {
 }
 
 DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& source) {
+  CheckJsonText(text, source);
   Json json;
   try {
     json = Json::parse(text);
