@@ -20,6 +20,7 @@ if(GOS_CCACHE)
 endif()
 
 option(GOS_BUILD_TESTS "Build the test suite" ON)
+option(GOS_BUILD_FUZZERS "Build the libFuzzer targets (clang; see scripts/fuzz.sh)" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -31,6 +32,9 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 # Double-precision Bullet so that link poses agree with Eigen kinematics to 1e-6 m.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+# TinyXML 2.6, urdfdom's parser: the URDF loader reads the joint graph with it before urdfdom
+# builds the tree (engine/urdf_loader.cc).
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # The policy: LibTorch (CPU) and OpenCV. Found here, since imported targets are per folder and
 # everything that links gos_policy needs torch's.

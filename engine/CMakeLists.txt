@@ -20,5 +20,5 @@ target_compile_definitions(gos_engine PUBLIC BT_USE_DOUBLE_PRECISION
   PRIVATE GOS_DEFAULT_ASSET_DIR="${GOS_DEFAULT_ASSET_DIR}")
 target_link_libraries(gos_engine
   PUBLIC gos_base Eigen3::Eigen PkgConfig::BULLET
-  PRIVATE gos_warnings PkgConfig::URDFDOM assimp::assimp PkgConfig::STB PNG::PNG
+  PRIVATE gos_warnings PkgConfig::URDFDOM PkgConfig::TINYXML assimp::assimp PkgConfig::STB PNG::PNG
           OpenGL::OpenGL OpenGL::EGL nlohmann_json::nlohmann_json)

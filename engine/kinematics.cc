@@ -117,17 +117,17 @@ SerialChain::SerialChain(const RobotModel& model, const std::string& base_link,
     : X_TipTool_(X_TipTool) {
   const int base = FindLinkIndex(model, base_link);
   const int tip = FindLinkIndex(model, tip_link);
-  const std::string where = "SerialChain(" + base_link + " -> " + tip_link + ")";
-  if (base < 0) throw std::invalid_argument(where + ": no link named '" + base_link + "'");
-  if (tip < 0) throw std::invalid_argument(where + ": no link named '" + tip_link + "'");
+  const std::string where = (model.urdf_file.empty() ? model.name : model.urdf_file.string()) +
+                            ": kinematic chain " + base_link + " -> " + tip_link;
+  if (base < 0) throw InputError(where + ": no link named '" + base_link + "'");
+  if (tip < 0) throw InputError(where + ": no link named '" + tip_link + "'");
 
   // Walk up from the tip to the base, then reverse to base-to-tip order.
   std::vector<int> path_joints;
   for (int link = tip; link != base;) {
     const int joint = model.links[link].parent_joint;
     if (joint < 0) {
-      throw std::invalid_argument(where + ": '" + base_link + "' is not an ancestor of '" +
-                                  tip_link + "'");
+      throw InputError(where + ": '" + base_link + "' is not an ancestor of '" + tip_link + "'");
     }
     path_joints.push_back(joint);
     link = model.joints[joint].parent_link;
@@ -152,11 +152,10 @@ SerialChain::SerialChain(const RobotModel& model, const std::string& base_link,
   }
   X_LastJointTool_ = X_accumulated * X_TipTool;
   num_joints_ = static_cast<int>(joints_.size());
-  if (num_joints_ == 0) throw std::invalid_argument(where + ": the chain has no movable joint");
+  if (num_joints_ == 0) throw InputError(where + ": the chain has no movable joint");
   if (num_joints_ > kMaxJoints) {
-    throw std::invalid_argument(where + ": the chain has " + std::to_string(num_joints_) +
-                                " movable joints, at most " + std::to_string(kMaxJoints) +
-                                " are supported");
+    throw InputError(where + ": the chain has " + std::to_string(num_joints_) +
+                     " movable joints, at most " + std::to_string(kMaxJoints) + " are supported");
   }
   lower_ = Eigen::Map<Eigen::VectorXd>(lower.data(), num_joints_);
   upper_ = Eigen::Map<Eigen::VectorXd>(upper.data(), num_joints_);

@@ -88,8 +88,9 @@ class SerialChain {
   // Largest number of movable joints in a chain: the hot loops use stack storage of this size.
   static constexpr int kMaxJoints = 12;
 
-  // Throws std::invalid_argument when a link is missing, `base_link` is not an ancestor of
-  // `tip_link`, or the chain has no movable joint or more than kMaxJoints. A continuous joint
+  // Throws InputError("<urdf file>: kinematic chain <base> -> <tip>: <problem>") when a link is
+  // missing, `base_link` is not an ancestor of `tip_link`, or the chain has no movable joint or
+  // more than kMaxJoints. A continuous joint
   // gets limits (-inf, inf); IK samples its restarts within [-pi, pi].
   SerialChain(const RobotModel& model, const std::string& base_link, const std::string& tip_link,
               const Eigen::Isometry3d& X_TipTool = Eigen::Isometry3d::Identity());

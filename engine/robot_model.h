@@ -84,11 +84,27 @@ struct RobotModel {
   int PositionIndex(const std::string& joint_name) const;
 };
 
+// What the loader accepts as plausible: every number read from a URDF must be finite and
+// within these bounds (NaN, infinities and absurd magnitudes such as 1e300 are refused).
+inline constexpr double kMaxUrdfCoordinate_m = 1e3;  // |x|, |y|, |z| of every <origin>
+inline constexpr double kMaxUrdfSize_m = 1e3;        // box sides, radii, lengths: (0, 1e3]
+inline constexpr double kMaxUrdfMass_kg = 1e5;       // [0, 1e5]
+inline constexpr double kMaxUrdfInertia_kgm2 = 1e5;  // |each inertia entry|
+inline constexpr double kMinUrdfMeshScale = 1e-6;    // 1e-6 <= |each mesh scale| <= 1e3
+inline constexpr double kMaxUrdfMeshScale = 1e3;
+inline constexpr double kMaxUrdfJointLimit = 1e3;  // |lower|, |upper| in rad or m
+inline constexpr double kMaxUrdfEffort = 1e6;      // N or Nm: [0, 1e6]
+inline constexpr double kMaxUrdfVelocity = 1e4;    // rad/s or m/s: [0, 1e4]
+inline constexpr double kMaxUrdfDamping = 1e6;     // damping and friction: [0, 1e6]
+
 // Parses a URDF file. Mesh and texture paths (package://, relative) resolve inside `root_dir`
-// (default: the URDF's folder). Throws InputError("<file>: <problem>") for: a missing file,
-// text that is not XML, an unknown joint type, a missing mesh or texture, a path that escapes
-// the root, negative or non-finite mass or inertia, limits with lower > upper, a tree with
-// more than one root.
+// (default: the URDF's folder). Throws InputError("<file>: <problem>", one line) for: a missing
+// file, an empty file, text that is not XML (binary, not UTF-8, not starting with '<'), XML
+// nested deeper than kMaxXmlDepth (engine/xml_limits.h), an unknown joint type, a missing mesh
+// or texture, a path that escapes the root, a number outside the bounds above (e.g.
+// "robot.urdf: link 'base': inertial mass is nan (expected 0 to 1e+05 kg)"), an inertia that is
+// not positive semi-definite, limits with lower > upper, a colour outside [0, 1], a tree with
+// more than one root, a link with two parent joints, and a kinematic cycle.
 RobotModel LoadUrdfFile(const std::filesystem::path& urdf_file,
                         const std::filesystem::path& root_dir = {});
 

@@ -1,38 +1,46 @@
 // URDF text -> gos::RobotModel, through urdfdom. Everything urdfdom accepts is validated again
 // here (masses, inertias, limits, paths) so that a bad file fails at load with its name.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Eigenvalues>
 
-#include "engine/asset_path.h"
 #include "base/error.h"
+#include "engine/asset_path.h"
 #include "engine/robot_model.h"
+#include "engine/xml_limits.h"
 
 namespace gos {
 namespace fs = std::filesystem;
 
 namespace {
 
-// Collects urdfdom's console messages so that a parse failure can say why, on one line.
+// Collects urdfdom's console errors so that a parse failure can say why, on one line.
 class CapturingOutputHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error_.empty()) {
-      first_error_ = text;
-    }
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    if (errors_.size() < 400) errors_ += (errors_.empty() ? "" : "; ") + text.substr(0, 200);
   }
-  const std::string& first_error() const { return first_error_; }
+  // Every error, "; "-separated (the first names the field, the last the link or joint).
+  const std::string& errors() const { return errors_; }
 
  private:
-  std::string first_error_;
+  std::string errors_;
 };
 
+// One line of at most 600 characters (names in a hostile file can be megabytes long).
 std::string OneLine(std::string text) {
+  if (text.size() > 600) text = text.substr(0, 600) + "...";
   for (char& c : text) {
     if (c == '\n' || c == '\r') c = ' ';
   }
@@ -50,7 +58,11 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   return X;
 }
 
-bool AllFinite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
+std::string FormatNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
 
 class Loader {
  public:
@@ -61,6 +73,35 @@ class Loader {
     throw InputError(source_ + ": " + OneLine(problem));
   }
 
+  // "<what> is <value> (expected <lo> to <hi> <unit>)" unless lo <= value <= hi (NaN fails).
+  void CheckRange(double value, double lo, double hi, const std::string& what,
+                  const char* unit) const {
+    if (!(value >= lo && value <= hi)) {
+      Fail(what + " is " + FormatNumber(value) + " (expected " + FormatNumber(lo) + " to " +
+           FormatNumber(hi) + (*unit ? " " : "") + unit + ")");
+    }
+  }
+
+  // A size: more than 0, at most kMaxUrdfSize_m.
+  void CheckSize(double value, const std::string& what) const {
+    if (!(value > 0 && value <= kMaxUrdfSize_m)) {
+      Fail(what + " is " + FormatNumber(value) + " (expected more than 0, at most " +
+           FormatNumber(kMaxUrdfSize_m) + " m)");
+    }
+  }
+
+  // An <origin>: xyz within kMaxUrdfCoordinate_m, rpy finite.
+  void CheckPose(const urdf::Pose& pose, const std::string& what) const {
+    const double xyz[3] = {pose.position.x, pose.position.y, pose.position.z};
+    for (int axis = 0; axis < 3; ++axis) {
+      CheckRange(xyz[axis], -kMaxUrdfCoordinate_m, kMaxUrdfCoordinate_m,
+                 what + " origin " + "xyz"[axis], "m");
+    }
+    const urdf::Rotation& q = pose.rotation;
+    const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    if (!std::isfinite(norm) || norm < 1e-9) Fail(what + " origin rpy is not finite");
+  }
+
   Geometry ConvertGeometry(const urdf::GeometrySharedPtr& geometry, const std::string& where) {
     if (!geometry) Fail(where + " has no geometry");
     Geometry result;
@@ -69,8 +110,8 @@ class Loader {
         const auto& box = static_cast<const urdf::Box&>(*geometry);
         result.type = GeometryType::kBox;
         result.box_size_m = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-        if (!result.box_size_m.allFinite() || (result.box_size_m.array() <= 0).any()) {
-          Fail(where + " box size must be positive");
+        for (int axis = 0; axis < 3; ++axis) {
+          CheckSize(result.box_size_m[axis], where + ": box size " + "xyz"[axis]);
         }
         break;
       }
@@ -79,16 +120,15 @@ class Loader {
         result.type = GeometryType::kCylinder;
         result.radius_m = cylinder.radius;
         result.length_m = cylinder.length;
-        if (!(cylinder.radius > 0) || !(cylinder.length > 0)) {
-          Fail(where + " cylinder radius and length must be positive");
-        }
+        CheckSize(cylinder.radius, where + ": cylinder radius");
+        CheckSize(cylinder.length, where + ": cylinder length");
         break;
       }
       case urdf::Geometry::SPHERE: {
         const auto& sphere = static_cast<const urdf::Sphere&>(*geometry);
         result.type = GeometryType::kSphere;
         result.radius_m = sphere.radius;
-        if (!(sphere.radius > 0)) Fail(where + " sphere radius must be positive");
+        CheckSize(sphere.radius, where + ": sphere radius");
         break;
       }
       case urdf::Geometry::MESH: {
@@ -96,8 +136,13 @@ class Loader {
         result.type = GeometryType::kMesh;
         result.mesh_file = ResolveAssetPath(mesh.filename, fs::path(source_), root_, base_dir_);
         result.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-        if (!result.mesh_scale.allFinite() || (result.mesh_scale.array() == 0).any()) {
-          Fail(where + " mesh scale must be finite and non-zero");
+        for (int axis = 0; axis < 3; ++axis) {
+          const double scale = result.mesh_scale[axis];
+          if (!(std::abs(scale) >= kMinUrdfMeshScale && std::abs(scale) <= kMaxUrdfMeshScale)) {
+            Fail(where + ": mesh scale " + "xyz"[axis] + " is " + FormatNumber(scale) +
+                 " (expected " + FormatNumber(kMinUrdfMeshScale) + " to " +
+                 FormatNumber(kMaxUrdfMeshScale) + " in magnitude)");
+          }
         }
         if (!fs::is_regular_file(result.mesh_file)) {
           Fail(where + " mesh '" + mesh.filename + "' not found (looked at " +
@@ -129,10 +174,14 @@ class Loader {
       spec.inertia_kgm2 << inertial.ixx, inertial.ixy, inertial.ixz,  //
           inertial.ixy, inertial.iyy, inertial.iyz,                   //
           inertial.ixz, inertial.iyz, inertial.izz;
-      if (!std::isfinite(spec.mass_kg) || spec.mass_kg < 0) {
-        Fail(where + " has a negative or non-finite mass (" + std::to_string(spec.mass_kg) + ")");
+      CheckRange(spec.mass_kg, 0, kMaxUrdfMass_kg, where + ": inertial mass", "kg");
+      const std::pair<const char*, double> entries[] = {
+          {"ixx", inertial.ixx}, {"ixy", inertial.ixy}, {"ixz", inertial.ixz},
+          {"iyy", inertial.iyy}, {"iyz", inertial.iyz}, {"izz", inertial.izz}};
+      for (const auto& [name, value] : entries) {
+        CheckRange(value, -kMaxUrdfInertia_kgm2, kMaxUrdfInertia_kgm2, where + ": inertia " + name,
+                   "kg m^2");
       }
-      if (!spec.inertia_kgm2.allFinite()) Fail(where + " has a non-finite inertia");
       if (spec.inertia_kgm2(0, 0) < 0 || spec.inertia_kgm2(1, 1) < 0 ||
           spec.inertia_kgm2(2, 2) < 0) {
         Fail(where + " has a negative inertia");
@@ -144,18 +193,24 @@ class Loader {
       if (solver.eigenvalues().minCoeff() < -1e-6 * scale) {
         Fail(where + " has an inertia that is not positive semi-definite");
       }
-      if (!AllFinite(spec.X_LinkInertial)) Fail(where + " has a non-finite inertial origin");
+      CheckPose(inertial.origin, where + ": inertial");
     }
     for (size_t i = 0; i < link.visual_array.size(); ++i) {
       const urdf::Visual& visual = *link.visual_array[i];
       VisualSpec spec_visual;
       spec_visual.name =
           visual.name.empty() ? link.name + "_visual_" + std::to_string(i) : visual.name;
+      const std::string where_visual = where + " visual " + std::to_string(i);
+      CheckPose(visual.origin, where_visual + ":");
       spec_visual.X_LinkGeometry = ToIsometry(visual.origin);
-      spec_visual.geometry =
-          ConvertGeometry(visual.geometry, where + " visual " + std::to_string(i));
+      spec_visual.geometry = ConvertGeometry(visual.geometry, where_visual);
       if (visual.material) {
         const urdf::Color& color = visual.material->color;
+        const std::pair<const char*, float> channels[] = {
+            {"r", color.r}, {"g", color.g}, {"b", color.b}, {"a", color.a}};
+        for (const auto& [name, value] : channels) {
+          CheckRange(value, 0, 1, where_visual + ": colour " + name, "");
+        }
         // urdfdom leaves colour at (0,0,0,0) when the material has only a texture.
         if (color.r != 0 || color.g != 0 || color.b != 0 || color.a != 0) {
           spec_visual.rgba = Eigen::Vector4f(color.r, color.g, color.b, color.a);
@@ -173,9 +228,10 @@ class Loader {
     for (size_t i = 0; i < link.collision_array.size(); ++i) {
       const urdf::Collision& collision = *link.collision_array[i];
       CollisionSpec spec_collision;
+      const std::string where_collision = where + " collision " + std::to_string(i);
+      CheckPose(collision.origin, where_collision + ":");
       spec_collision.X_LinkGeometry = ToIsometry(collision.origin);
-      spec_collision.geometry =
-          ConvertGeometry(collision.geometry, where + " collision " + std::to_string(i));
+      spec_collision.geometry = ConvertGeometry(collision.geometry, where_collision);
       spec.collisions.push_back(std::move(spec_collision));
     }
     return spec;
@@ -186,9 +242,9 @@ class Loader {
     spec.name = joint.name;
     spec.parent_link = parent_link;
     spec.child_link = child_link;
-    spec.X_ParentJoint = ToIsometry(joint.parent_to_joint_origin_transform);
     const std::string where = "joint '" + joint.name + "'";
-    if (!AllFinite(spec.X_ParentJoint)) Fail(where + " has a non-finite origin");
+    CheckPose(joint.parent_to_joint_origin_transform, where + ":");
+    spec.X_ParentJoint = ToIsometry(joint.parent_to_joint_origin_transform);
     switch (joint.type) {
       case urdf::Joint::REVOLUTE:
         spec.type = JointType::kRevolute;
@@ -211,20 +267,24 @@ class Loader {
     }
     if (spec.is_movable()) {
       spec.axis = Eigen::Vector3d(joint.axis.x, joint.axis.y, joint.axis.z);
-      if (!spec.axis.allFinite() || spec.axis.norm() < 1e-9) Fail(where + " has a zero axis");
-      spec.axis.normalize();
+      if (!spec.axis.allFinite()) Fail(where + ": axis is not finite");
+      // Scaled first, so that a huge axis such as 1e300 0 0 does not overflow the norm.
+      const double largest = spec.axis.cwiseAbs().maxCoeff();
+      if (!(largest > 0) || spec.axis.norm() < 1e-9) Fail(where + " has a zero axis");
+      spec.axis = (spec.axis / largest).normalized();
     }
     if (joint.limits) {
       spec.lower = joint.limits->lower;
       spec.upper = joint.limits->upper;
       spec.effort_limit = joint.limits->effort;
       spec.velocity_limit = joint.limits->velocity;
-      if (!std::isfinite(spec.lower) || !std::isfinite(spec.upper)) {
-        Fail(where + " has non-finite limits");
-      }
-      if (spec.effort_limit < 0 || spec.velocity_limit < 0) {
-        Fail(where + " has a negative effort or velocity limit");
-      }
+      CheckRange(spec.lower, -kMaxUrdfJointLimit, kMaxUrdfJointLimit, where + ": limit lower",
+                 "rad or m");
+      CheckRange(spec.upper, -kMaxUrdfJointLimit, kMaxUrdfJointLimit, where + ": limit upper",
+                 "rad or m");
+      CheckRange(spec.effort_limit, 0, kMaxUrdfEffort, where + ": limit effort", "N or Nm");
+      CheckRange(spec.velocity_limit, 0, kMaxUrdfVelocity, where + ": limit velocity",
+                 "rad/s or m/s");
     }
     if (spec.has_limits()) {
       if (!joint.limits) Fail(where + " (" + JointTypeName(spec.type) + ") needs <limit>");
@@ -233,9 +293,8 @@ class Loader {
     if (joint.dynamics) {
       spec.damping = joint.dynamics->damping;
       spec.friction = joint.dynamics->friction;
-      if (!(spec.damping >= 0) || !(spec.friction >= 0)) {
-        Fail(where + " has negative damping or friction");
-      }
+      CheckRange(spec.damping, 0, kMaxUrdfDamping, where + ": dynamics damping", "");
+      CheckRange(spec.friction, 0, kMaxUrdfDamping, where + ": dynamics friction", "");
     }
     return spec;
   }
@@ -254,9 +313,14 @@ class Loader {
       int parent_joint;
     };
     std::vector<Pending> stack{{root, -1}};
+    std::set<std::string> visited;
     while (!stack.empty()) {
       Pending next = stack.back();
       stack.pop_back();
+      // CheckJointGraph refuses cycles first; this keeps the walk finite whatever urdfdom built.
+      if (!visited.insert(next.link->name).second) {
+        Fail("link '" + next.link->name + "' is reached twice from the root (a kinematic cycle)");
+      }
       const int link_index = static_cast<int>(model.links.size());
       LinkSpec link = ConvertLink(*next.link);
       link.parent_joint = next.parent_joint;
@@ -269,6 +333,11 @@ class Loader {
         // The child's index is assigned when it is popped; record the joint then.
         stack.push_back({child, -2 - static_cast<int>(pending_joints_.size())});
         pending_joints_.push_back({*it, link_index});
+      }
+    }
+    for (const auto& [name, link] : urdf_model.links_) {
+      if (!visited.count(name)) {
+        Fail("link '" + name + "' is not connected to the root link '" + root->name + "'");
       }
     }
     // Resolve joints: each non-root link was pushed with a placeholder joint id.
@@ -292,6 +361,54 @@ class Loader {
   fs::path root_;
   std::vector<std::pair<urdf::JointSharedPtr, int>> pending_joints_;
 };
+
+// The tree structure, read from the XML before urdfdom builds it: urdfdom gives a link with
+// two parent joints both parents (a walk from the root into a cycle never ends) and leaks the
+// shared pointers of a cycle. Refuses a link that is the child of two joints and any cycle of
+// joints, naming them; leaves every other problem to urdfdom.
+void CheckJointGraph(const std::string& urdf_xml, const Loader& loader) {
+  TiXmlDocument document;
+  document.Parse(urdf_xml.c_str());
+  const TiXmlElement* robot = document.FirstChildElement("robot");
+  if (document.Error() || robot == nullptr) return;
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child -> joint, parent
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = joint->FirstChildElement("parent");
+    const TiXmlElement* child = joint->FirstChildElement("child");
+    const char* name = joint->Attribute("name");
+    const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+    const char* child_link = child ? child->Attribute("link") : nullptr;
+    if (name == nullptr || parent_link == nullptr || child_link == nullptr) continue;
+    const auto [it, inserted] = parent_of.emplace(child_link, std::pair{name, parent_link});
+    if (!inserted) {
+      loader.Fail("link '" + std::string(child_link) + "' has two parent joints, '" +
+                  it->second.first + "' and '" + name + "' (a URDF is a tree)");
+    }
+  }
+  // Each link has at most one parent now: follow parents up from every link; a walk that
+  // meets its own path is a cycle. Links already known to reach a root end a walk early.
+  std::set<std::string> reaches_root;
+  for (const auto& [start, unused] : parent_of) {
+    std::vector<std::string> path;
+    std::set<std::string> on_path;
+    std::string link = start;
+    while (!reaches_root.count(link)) {
+      if (!on_path.insert(link).second) {
+        std::string cycle;
+        for (auto at = std::find(path.begin(), path.end(), link); at != path.end(); ++at) {
+          cycle += "'" + *at + "' -> ";
+        }
+        loader.Fail("joints form a kinematic cycle: " + cycle + "'" + link + "'");
+      }
+      path.push_back(link);
+      const auto parent = parent_of.find(link);
+      if (parent == parent_of.end()) break;
+      link = parent->second.second;
+    }
+    reaches_root.insert(path.begin(), path.end());
+  }
+}
 
 std::mutex& ConsoleBridgeMutex() {
   static std::mutex mutex;
@@ -339,6 +456,8 @@ int RobotModel::PositionIndex(const std::string& joint_name) const {
 RobotModel ParseUrdfString(const std::string& urdf_xml, const std::string& source_name,
                            const fs::path& base_dir, const fs::path& root_dir) {
   Loader loader(source_name, base_dir, root_dir.empty() ? base_dir : root_dir);
+  CheckXmlText(urdf_xml, source_name);
+  CheckJointGraph(urdf_xml, loader);
   urdf::ModelInterfaceSharedPtr parsed;
   std::string urdfdom_error;
   {
@@ -349,12 +468,15 @@ RobotModel ParseUrdfString(const std::string& urdf_xml, const std::string& sourc
       parsed = urdf::parseURDF(urdf_xml);
     } catch (const std::exception& error) {
       parsed.reset();
-      if (handler.first_error().empty()) urdfdom_error = error.what();
+      urdfdom_error = error.what();
     }
     console_bridge::restorePreviousOutputHandler();
-    if (urdfdom_error.empty()) urdfdom_error = handler.first_error();
+    if (urdfdom_error.empty()) urdfdom_error = handler.errors();
   }
-  if (!parsed) {
+  // urdfdom returns a model even when a link's element failed to parse (it ignores
+  // parseLink's result): the link then silently lacks its inertial (mass 0), visuals or
+  // collisions. Any error it logged is a failure here.
+  if (!parsed || !urdfdom_error.empty()) {
     loader.Fail("cannot parse URDF: " +
                 (urdfdom_error.empty() ? std::string("not a valid URDF") : urdfdom_error));
   }

@@ -7,7 +7,7 @@ packages=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config clang-format
   # simulation and assets
-  libbullet-dev liburdfdom-dev libassimp-dev libstb-dev libeigen3-dev
+  libbullet-dev liburdfdom-dev libtinyxml-dev libassimp-dev libstb-dev libeigen3-dev
   # headless rendering: EGL + Mesa (llvmpipe when there is no GPU)
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   # images, JSON, command line, tests

@@ -42,4 +42,6 @@ endif()
 add_executable(gos_egl_probe engine/egl_probe_main.cc)
 target_link_libraries(gos_egl_probe PRIVATE gos_engine gos_warnings)
 add_dependencies(gos_engine_tests gos_egl_probe)
+# tests/engine/xml_limits_test.cc compares the XML depth count with TinyXML's own tree.
+target_link_libraries(gos_engine_tests PRIVATE PkgConfig::TINYXML)
 target_compile_definitions(gos_engine_tests PRIVATE GOS_EGL_PROBE="$<TARGET_FILE:gos_egl_probe>")

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "base/error.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"
 
@@ -195,11 +196,23 @@ TEST(KinematicsTest, ChainFoldsFixedJointsAndToolOffset) {
                  sub_chain.CalcToolPose(q.tail(2)), 1e-12);
 }
 
-TEST(KinematicsTest, ChainRejectsBadLinks) {
+// Bad chains are bad input (a user's --robot-urdf): one line naming the URDF and the chain.
+TEST(KinematicsTest, ChainRejectsBadLinksNamingTheFile) {
   const RobotModel model = SmallModel();
-  EXPECT_THROW(SerialChain(model, "base", "nope"), std::invalid_argument);
-  EXPECT_THROW(SerialChain(model, "d", "base"), std::invalid_argument);  // not an ancestor
-  EXPECT_THROW(SerialChain(model, "base", "a"), std::invalid_argument);  // no movable joint
+  const auto message = [&](const char* base, const char* tip) -> std::string {
+    try {
+      SerialChain(model, base, tip);
+    } catch (const InputError& error) {
+      return error.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message("base", "nope"),
+            "small.urdf: kinematic chain base -> nope: no link named 'nope'");
+  EXPECT_EQ(message("d", "base"),
+            "small.urdf: kinematic chain d -> base: 'd' is not an ancestor of 'base'");
+  EXPECT_EQ(message("base", "a"),
+            "small.urdf: kinematic chain base -> a: the chain has no movable joint");
 }
 
 TEST(KinematicsTest, PandaReadyPoseTcp) {
