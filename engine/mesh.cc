@@ -20,8 +20,8 @@
 #include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
 
-#include "engine/asset_path.h"
 #include "base/error.h"
+#include "engine/asset_path.h"
 
 namespace gos {
 namespace {
@@ -192,6 +192,17 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
   if (std::filesystem::file_size(file, ec) == 0) {
     throw InputError(file.string() + ": mesh file is empty");
   }
+  std::string extension = file.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  // assimp picks its importer by extension, and by sniffing the bytes with every importer it
+  // has when the extension is unknown: only the three formats we support reach it.
+  if (extension != ".obj" && extension != ".stl" && extension != ".dae") {
+    throw InputError(file.string() + ": unsupported mesh format '" + extension +
+                     "' (expected .obj, .stl or .dae)");
+  }
+  if (!scale.allFinite() || scale.cwiseAbs().minCoeff() == 0) {
+    throw InputError(file.string() + ": mesh scale must be finite and non-zero");
+  }
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
@@ -208,8 +219,6 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
   // assimp turns every COLLADA file Y-up (a Z_UP file's +z becomes +y). ROS tools read DAE
   // meshes in the file's declared up axis mapped to +z, so rotate +90 deg about x:
   // (x, y, z) -> (x, -z, y). Net effect: Z_UP files unchanged, Y_UP files get +y -> +z.
-  std::string extension = file.extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const bool collada = extension == ".dae";
   const auto to_z_up = [collada](const aiVector3D& v) {
     return collada ? Eigen::Vector3f(v.x, -v.z, v.y) : Eigen::Vector3f(v.x, v.y, v.z);
@@ -224,7 +233,17 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
     mesh->normals.reserve(in->mNumVertices);
     const bool has_uv = in->HasTextureCoords(0);
     for (unsigned v = 0; v < in->mNumVertices; ++v) {
-      mesh->positions.push_back(to_z_up(in->mVertices[v]).cwiseProduct(scale_f));
+      const Eigen::Vector3f position = to_z_up(in->mVertices[v]).cwiseProduct(scale_f);
+      // (maxCoeff alone may skip a NaN.)
+      if (!position.allFinite() || position.cwiseAbs().maxCoeff() > kMaxMeshCoordinate_m) {
+        char where[160];
+        std::snprintf(where, sizeof(where),
+                      ": mesh %u vertex %u is (%g, %g, %g) m after scaling (expected finite "
+                      "coordinates within %g m)",
+                      m, v, position.x(), position.y(), position.z(), kMaxMeshCoordinate_m);
+        throw InputError(file.string() + where);
+      }
+      mesh->positions.push_back(position);
       Eigen::Vector3f n(0, 0, 1);
       if (in->HasNormals()) {
         n = to_z_up(in->mNormals[v]).cwiseProduct(normal_scale);
@@ -233,12 +252,24 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
       }
       mesh->normals.push_back(n);
       if (has_uv) {
-        mesh->uvs.emplace_back(in->mTextureCoords[0][v].x, in->mTextureCoords[0][v].y);
+        const Eigen::Vector2f uv(in->mTextureCoords[0][v].x, in->mTextureCoords[0][v].y);
+        if (!uv.allFinite()) {
+          throw InputError(file.string() + ": mesh " + std::to_string(m) + " vertex " +
+                           std::to_string(v) + " has a texture coordinate that is not finite");
+        }
+        mesh->uvs.push_back(uv);
       }
     }
     for (unsigned f = 0; f < in->mNumFaces; ++f) {
       const aiFace& face = in->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines left by Triangulate
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= in->mNumVertices) {
+          throw InputError(file.string() + ": mesh " + std::to_string(m) + " face " +
+                           std::to_string(f) + " names vertex " + std::to_string(face.mIndices[k]) +
+                           " of " + std::to_string(in->mNumVertices));
+        }
+      }
       if (mirrored) {
         AddTriangle(mesh.get(), face.mIndices[0], face.mIndices[2], face.mIndices[1]);
       } else {

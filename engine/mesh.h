@@ -44,9 +44,14 @@ TriangleMesh MakeSphereMesh(double radius_m, int segments = 16, int rings = 10);
 TriangleMesh MakeCapsuleMesh(double radius_m, double cylinder_length_m, int segments = 20,
                              int rings = 6);
 
+// Largest |coordinate| of a mesh vertex after scaling (the URDF's kMaxUrdfCoordinate_m).
+inline constexpr double kMaxMeshCoordinate_m = 1e3;
+
 // Loads every mesh of an OBJ, STL or DAE file with assimp, transforms applied, scaled by
 // `scale`. Texture paths are resolved relative to the mesh file and must stay inside `root`.
-// Throws InputError("<file>: <problem>") for a missing, unreadable or empty file.
+// Throws InputError("<file>: <problem>", one line) for a missing, unreadable or empty file,
+// another extension, a vertex that is not finite or lies beyond kMaxMeshCoordinate_m, a
+// texture coordinate that is not finite, and a face naming a vertex that does not exist.
 std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
                                     const std::filesystem::path& root,
                                     const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());

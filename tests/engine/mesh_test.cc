@@ -258,6 +258,53 @@ TEST(MeshTest, BadFilesThrowInputErrorNamingTheFile) {
   expect_error(dir / "nothing.obj");
 }
 
+// NaN, infinite or absurd vertices in any of the three formats are refused, naming the file.
+TEST(MeshTest, NonFiniteAndAbsurdVerticesAreRejectedNamingTheFile) {
+  const fs::path dir = TempDir("non_finite");
+  const auto message_of = [&](const std::string& name, const std::string& text,
+                              const Eigen::Vector3d& scale = Eigen::Vector3d::Ones()) {
+    WriteText(dir / name, text);
+    try {
+      LoadMeshFile(dir / name, dir, scale);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string tetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n";
+  for (const char* bad : {"nan", "inf", "-inf", "1e300"}) {
+    std::string obj = tetra;
+    obj.replace(obj.find("v 1 0 0"), 7, std::string("v 1 ") + bad + " 0");
+    const std::string message = message_of("bad.obj", obj);
+    EXPECT_EQ(message.rfind((dir / "bad.obj").string() + ": mesh 0 vertex ", 0), 0u) << message;
+    EXPECT_NE(message.find("(expected finite coordinates within 1000 m)"), std::string::npos)
+        << message;
+  }
+  // Within range before scaling, beyond it after.
+  EXPECT_NE(message_of("scaled.obj", tetra, Eigen::Vector3d(1, 1, 1e4)).find("after scaling"),
+            std::string::npos);
+  EXPECT_EQ(message_of("fine.obj", tetra), "accepted");
+  const std::string stl =
+      "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n"
+      "  vertex 1 0 0\n  vertex 0 nan 0\n endloop\nendfacet\nendsolid t\n";
+  EXPECT_EQ(message_of("bad.stl", stl).rfind((dir / "bad.stl").string() + ": mesh 0 vertex ", 0),
+            0u)
+      << message_of("bad.stl", stl);
+  // assimp's COLLADA reader drops non-finite floats itself; a node transform can still blow
+  // the vertices up.
+  std::string dae = TriangleDae("Z_UP");
+  dae.replace(dae.find("<node id=\"n\">"), 13,
+              "<node id=\"n\"><matrix>1e30 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</matrix>");
+  EXPECT_EQ(message_of("bad.dae", dae).rfind((dir / "bad.dae").string() + ": mesh 0 vertex ", 0),
+            0u)
+      << message_of("bad.dae", dae);
+  // Only the three supported formats reach assimp (it would sniff the bytes with every
+  // importer it has otherwise).
+  EXPECT_EQ(message_of("tetra.ply", tetra),
+            (dir / "tetra.ply").string() +
+                ": unsupported mesh format '.ply' (expected .obj, .stl or .dae)");
+}
+
 TEST(MeshTest, TextureOutsideRootIsRejected) {
   const fs::path root = TempDir("root");
   const fs::path inside = root / "meshes";
