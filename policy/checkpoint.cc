@@ -1,6 +1,7 @@
 #include "policy/checkpoint.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/json_limits.h"
 #include "policy/torch_network.h"
 
 namespace gos {
@@ -17,26 +19,32 @@ namespace {
 constexpr char kMetaKey[] = "gos_meta";
 constexpr char kOptimizerKey[] = "gos_optimizer";
 
-// The sizes GosNetImpl checks with GOS_CHECK (an abort), refused here as bad input instead.
-void CheckBuildable(const ModelConfig& config, const std::string& source_name) {
-  const auto refuse = [&](const std::string& problem) {
-    throw InputError(source_name + ": config: " + problem);
+// The tokenizer rebuilds <pad>, <unk> and the sorted words from the stored words.
+TextTokenizer TokenizerOf(const std::vector<std::string>& words) {
+  std::string joined;
+  for (size_t i = 2; i < words.size(); ++i) joined += words[i] + " ";
+  return TextTokenizer(std::vector<std::string>{joined});
+}
+
+// Every floating-point parameter and buffer finite and within kMaxCheckpointValue: NaN weights
+// would otherwise evaluate "normally" and surface later as a bad trace.
+void CheckTensorValues(const torch::nn::Module& net, const std::string& name) {
+  const auto check = [&](const char* kind, const std::string& key, const at::Tensor& tensor) {
+    if (!tensor.is_floating_point() || tensor.numel() == 0) return;
+    const at::Tensor values = tensor.detach();
+    if (!at::isfinite(values).all().item<bool>()) {
+      throw InputError(name + ": " + kind + " '" + key + "' holds NaN or infinite values");
+    }
+    const double largest = values.abs().max().item<double>();
+    if (largest > kMaxCheckpointValue) {
+      char text[96];
+      std::snprintf(text, sizeof(text), "' holds %.3g (more than %g in magnitude: corrupt?)",
+                    largest, kMaxCheckpointValue);
+      throw InputError(name + ": " + kind + " '" + key + text);
+    }
   };
-  for (const ModelConfigField& field : ModelConfigIntFields()) {
-    const std::string name = field.name;
-    const bool may_be_zero = name == "mask_encoder_layers" || name == "per_view_layers" ||
-                             name == "cross_view_layers" || name == "decoder_stages";
-    if (config.*field.member == 0 && !may_be_zero) refuse(name + " is 0");
-  }
-  if (config.mask_crop_px % config.mask_patch_px != 0) {
-    refuse("mask_crop_px is not a multiple of mask_patch_px");
-  }
-  if (config.heatmap_size_px % (1 << std::min(config.decoder_stages, 20)) != 0) {
-    refuse("heatmap_size_px is not a multiple of 2^decoder_stages");
-  }
-  if (config.translation_views > config.num_views) refuse("translation_views > num_views");
-  if (config.dim % config.heads != 0) refuse("dim is not a multiple of heads");
-  if (config.layers_per_block < 1) refuse("layers_per_block is 0");
+  for (const auto& item : net.named_parameters()) check("parameter", item.key(), item.value());
+  for (const auto& item : net.named_buffers()) check("buffer", item.key(), item.value());
 }
 
 }  // namespace
@@ -50,7 +58,7 @@ std::string ModelConfigToJson(const ModelConfig& config) {
 }
 
 ModelConfig ModelConfigFromJson(const std::string& text, const std::string& source_name) {
-  const nlohmann::json json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  const nlohmann::json json = ParseJsonChecked<nlohmann::json>(text, source_name);
   if (!json.is_object()) throw InputError(source_name + ": config is not a JSON object");
   ModelConfig config;
   for (const auto& [key, value] : json.items()) {
@@ -65,13 +73,51 @@ ModelConfig ModelConfigFromJson(const std::string& text, const std::string& sour
     }
     if (field == nullptr)
       throw InputError(source_name + ": config has an unknown field '" + key + "'");
+    // Ranges are ValidateModelConfig's; this only keeps the value an int.
     if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 1 << 20) {
-      throw InputError(source_name + ": config." + key + " is not a valid size");
+      throw InputError(source_name + ": config." + key + " is not a valid size (" +
+                       value.dump().substr(0, 40) + ")");
     }
     config.*field->member = value.get<int>();
   }
-  CheckBuildable(config, source_name);
+  ValidateModelConfig(config, source_name);
   return config;
+}
+
+CheckpointMetadata ParseCheckpointMetadataJson(const std::string& text, const std::string& name) {
+  const nlohmann::json json =
+      ParseJsonChecked<nlohmann::json>(text, name + ": checkpoint metadata");
+  if (!json.is_object()) throw InputError(name + ": checkpoint metadata is not a JSON object");
+  const auto field = [&](const char* key) -> const nlohmann::json& {
+    if (!json.contains(key)) throw InputError(name + ": checkpoint metadata lacks '" + key + "'");
+    return json.at(key);
+  };
+  if (field("format") != kCheckpointFormat) {
+    throw InputError(name + ": checkpoint format " + field("format").dump().substr(0, 80) +
+                     " is not supported (expected " + kCheckpointFormat + ")");
+  }
+  if (!field("model").is_string() || !field("vocabulary").is_array() ||
+      !field("schedule").is_string() || !field("config").is_object() ||
+      (json.contains("training") && !json.at("training").is_object())) {
+    throw InputError(name + ": checkpoint metadata has mistyped fields");
+  }
+  CheckpointMetadata meta;
+  try {
+    meta.variant = ParseModelVariant(field("model").get<std::string>());
+  } catch (const InputError& error) {
+    throw InputError(name + ": " + error.what());
+  }
+  meta.config = ModelConfigFromJson(field("config").dump(), name);
+  for (const nlohmann::json& word : field("vocabulary")) {
+    if (!word.is_string()) throw InputError(name + ": checkpoint vocabulary holds a non-string");
+    meta.vocabulary.push_back(word.get<std::string>());
+  }
+  if (TokenizerOf(meta.vocabulary).words() != meta.vocabulary) {
+    throw InputError(name + ": checkpoint vocabulary is malformed");
+  }
+  meta.schedule = field("schedule").get<std::string>();
+  meta.training_json = json.contains("training") ? json.at("training").dump() : "{}";
+  return meta;
 }
 
 void SaveCheckpoint(const std::filesystem::path& path, const Policy& policy,
@@ -121,61 +167,38 @@ LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path) {
     if (!archive.try_read(kMetaKey, meta_value) || !meta_value.isString()) {
       throw InputError(name + ": not a GoS checkpoint (no metadata)");
     }
-  } catch (const c10::Error&) {
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception&) {  // c10::Error, and whatever corrupt bytes make LibTorch throw
     throw InputError(name + ": not a GoS checkpoint (not a LibTorch archive, or truncated)");
   }
-  const nlohmann::json json = nlohmann::json::parse(meta_value.toStringRef(), nullptr, false);
-  if (!json.is_object()) throw InputError(name + ": checkpoint metadata is not JSON");
-  const auto field = [&](const char* key) -> const nlohmann::json& {
-    if (!json.contains(key)) throw InputError(name + ": checkpoint metadata lacks '" + key + "'");
-    return json.at(key);
-  };
-  if (field("format") != kCheckpointFormat) {
-    throw InputError(name + ": checkpoint format " + field("format").dump() +
-                     " is not supported (expected " + kCheckpointFormat + ")");
-  }
-  if (!field("model").is_string() || !field("vocabulary").is_array() ||
-      !field("schedule").is_string()) {
-    throw InputError(name + ": checkpoint metadata has mistyped fields");
-  }
-  ModelVariant variant;
-  try {
-    variant = ParseModelVariant(field("model").get<std::string>());
-  } catch (const InputError& error) {
-    throw InputError(name + ": " + error.what());
-  }
-  const ModelConfig config = ModelConfigFromJson(field("config").dump(), name);
-  std::vector<std::string> words;
-  for (const nlohmann::json& word : field("vocabulary")) {
-    if (!word.is_string()) throw InputError(name + ": checkpoint vocabulary holds a non-string");
-    words.push_back(word.get<std::string>());
-  }
-  // The tokenizer rebuilds <pad>, <unk> and the sorted words from the stored words.
-  std::vector<std::string> phrasing;
-  std::string joined;
-  for (size_t i = 2; i < words.size(); ++i) joined += words[i] + " ";
-  phrasing.push_back(joined);
-  const TextTokenizer tokenizer(phrasing);
-  if (tokenizer.words() != words) throw InputError(name + ": checkpoint vocabulary is malformed");
-
-  Policy policy(variant, config, tokenizer, /*seed=*/0);
-  if (policy.schedule() != field("schedule").get<std::string>()) {
-    throw InputError(name + ": checkpoint schedule '" + field("schedule").get<std::string>() +
-                     "' does not match the " + ModelVariantName(variant) + " network's '" +
+  const CheckpointMetadata meta = ParseCheckpointMetadataJson(meta_value.toStringRef(), name);
+  Policy policy(meta.variant, meta.config, TokenizerOf(meta.vocabulary), /*seed=*/0);
+  if (policy.schedule() != meta.schedule) {
+    throw InputError(name + ": checkpoint schedule '" + meta.schedule.substr(0, 80) +
+                     "' does not match the " + ModelVariantName(meta.variant) + " network's '" +
                      policy.schedule() + "'");
   }
   try {
     policy.net().load(archive);
-  } catch (const c10::Error& error) {
-    std::string what = error.what_without_backtrace();
-    what = what.substr(0, what.find('\n'));
+  } catch (const std::exception& error) {
+    const auto* torch_error = dynamic_cast<const c10::Error*>(&error);
+    std::string what = torch_error ? torch_error->what_without_backtrace() : error.what();
+    what = what.substr(0, std::min(what.find('\n'), size_t{200}));
     throw InputError(name + ": parameters do not fit the stored network (" + what + ")");
   }
+  CheckTensorValues(policy.net(), name);
   policy.net().eval();
   LoadedCheckpoint loaded{std::move(policy), {}};
-  loaded.meta.training_json = json.contains("training") ? json.at("training").dump() : "{}";
+  loaded.meta.training_json = meta.training_json;
   c10::IValue optimizer;
-  if (archive.try_read(kOptimizerKey, optimizer)) {
+  bool has_optimizer = false;
+  try {
+    has_optimizer = archive.try_read(kOptimizerKey, optimizer);
+  } catch (const std::exception&) {
+    throw InputError(name + ": checkpoint optimizer state is corrupt");
+  }
+  if (has_optimizer) {
     if (!optimizer.isTensor() || optimizer.toTensor().scalar_type() != at::kByte) {
       throw InputError(name + ": checkpoint optimizer state is not a byte tensor");
     }

@@ -50,17 +50,39 @@ struct LoadedCheckpoint {
 };
 
 // Throws InputError("<path>: <problem>", one line) for a missing file, a file that is not a GoS
-// checkpoint (or is truncated), another format version, metadata that is not valid, or
-// parameters that do not fit the stored variant and config.
+// checkpoint (or is truncated or corrupt), another format version, metadata that is not valid,
+// parameters that do not fit the stored variant and config, and parameters or buffers holding
+// NaN, infinities or values beyond kMaxCheckpointValue (random bytes written over tensors).
 LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path);
+
+// Largest |value| a stored parameter or buffer may hold. Trained weights stay far below it;
+// about 4 in 10 random 32-bit patterns read as floats exceed it, so random bytes over a tensor
+// of any size are caught.
+inline constexpr double kMaxCheckpointValue = 1e6;
+
+// The metadata string of a checkpoint ("gos_meta"), parsed and checked without LibTorch.
+struct CheckpointMetadata {
+  ModelVariant variant = ModelVariant::kGos;
+  ModelConfig config;
+  std::string schedule;
+  std::vector<std::string> vocabulary;  // the tokenizer's words, <pad> and <unk> first
+  std::string training_json = "{}";
+};
+
+// Throws InputError("<source_name>: <problem>") for text that is not JSON (or is nested too
+// deep, base/json_limits.h), a missing or mistyped field, another format, an unknown model, a
+// config ModelConfigFromJson refuses, and a vocabulary the tokenizer would not rebuild.
+CheckpointMetadata ParseCheckpointMetadataJson(const std::string& text,
+                                               const std::string& source_name);
 
 // As LoadCheckpoint, and the checkpoint must hold `expected` (e.g. --resume into --model gos):
 // "<path>: holds a 'sam' network, not 'gos'".
 LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path, ModelVariant expected);
 
-// The stored config as JSON (every field) and back; unknown fields and sizes the network cannot
-// be built with are refused (InputError naming `source_name`). Fields left out keep the
-// defaults (the small config's sizes).
+// The stored config as JSON (every field) and back; unknown fields, sizes outside the ranges of
+// ModelConfigIntFields and configs ValidateModelConfig refuses (policy/model_config.h) are
+// refused (InputError naming `source_name`) before any tensor is allocated. Fields left out keep
+// the defaults (the small config's sizes).
 std::string ModelConfigToJson(const ModelConfig& config);
 ModelConfig ModelConfigFromJson(const std::string& text, const std::string& source_name);
 

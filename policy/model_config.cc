@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 
 #include "base/error.h"
+#include "policy/flops.h"
 
 namespace gos {
 
@@ -147,35 +149,79 @@ std::string DefaultBlockSchedule(ModelVariant variant) {
 }
 
 const std::vector<ModelConfigField>& ModelConfigIntFields() {
+  // Ranges: the least the network can be built with, and about 8x the paper config at most.
   static const std::vector<ModelConfigField> fields = {
-      {"image_size_px", &ModelConfig::image_size_px},
-      {"dim", &ModelConfig::dim},
-      {"heads", &ModelConfig::heads},
-      {"mlp_ratio", &ModelConfig::mlp_ratio},
-      {"num_views", &ModelConfig::num_views},
-      {"max_segments", &ModelConfig::max_segments},
-      {"mask_crop_px", &ModelConfig::mask_crop_px},
-      {"mask_patch_px", &ModelConfig::mask_patch_px},
-      {"mask_stem_channels", &ModelConfig::mask_stem_channels},
-      {"mask_encoder_dim", &ModelConfig::mask_encoder_dim},
-      {"mask_encoder_layers", &ModelConfig::mask_encoder_layers},
-      {"per_view_layers", &ModelConfig::per_view_layers},
-      {"cross_view_layers", &ModelConfig::cross_view_layers},
-      {"layers_per_block", &ModelConfig::layers_per_block},
-      {"grid_patch_px", &ModelConfig::grid_patch_px},
-      {"heatmap_size_px", &ModelConfig::heatmap_size_px},
-      {"decoder_stages", &ModelConfig::decoder_stages},
-      {"decoder_channels", &ModelConfig::decoder_channels},
-      {"decoder_features", &ModelConfig::decoder_features},
-      {"translation_views", &ModelConfig::translation_views},
-      {"head_hidden", &ModelConfig::head_hidden},
-      {"workspace_grid", &ModelConfig::workspace_grid},
-      {"rotation_bins", &ModelConfig::rotation_bins},
-      {"proprio_dim", &ModelConfig::proprio_dim},
-      {"text_dim", &ModelConfig::text_dim},
-      {"max_text_tokens", &ModelConfig::max_text_tokens},
+      {"image_size_px", &ModelConfig::image_size_px, 8, 1024},
+      {"dim", &ModelConfig::dim, 1, 2048},
+      {"heads", &ModelConfig::heads, 1, 64},
+      {"mlp_ratio", &ModelConfig::mlp_ratio, 1, 16},
+      {"num_views", &ModelConfig::num_views, 1, 16},
+      {"max_segments", &ModelConfig::max_segments, 1, 64},
+      {"mask_crop_px", &ModelConfig::mask_crop_px, 1, 256},
+      {"mask_patch_px", &ModelConfig::mask_patch_px, 1, 256},
+      {"mask_stem_channels", &ModelConfig::mask_stem_channels, 1, 256},
+      {"mask_encoder_dim", &ModelConfig::mask_encoder_dim, 1, 1024},
+      {"mask_encoder_layers", &ModelConfig::mask_encoder_layers, 0, 16},
+      {"per_view_layers", &ModelConfig::per_view_layers, 0, 16},
+      {"cross_view_layers", &ModelConfig::cross_view_layers, 0, 16},
+      {"layers_per_block", &ModelConfig::layers_per_block, 1, 16},
+      {"grid_patch_px", &ModelConfig::grid_patch_px, 1, 1024},
+      {"heatmap_size_px", &ModelConfig::heatmap_size_px, 1, 1024},
+      {"decoder_stages", &ModelConfig::decoder_stages, 0, 10},
+      {"decoder_channels", &ModelConfig::decoder_channels, 1, 1024},
+      {"decoder_features", &ModelConfig::decoder_features, 1, 256},
+      {"translation_views", &ModelConfig::translation_views, 1, 16},
+      {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
+      {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
+      {"rotation_bins", &ModelConfig::rotation_bins, 1, 720},
+      {"proprio_dim", &ModelConfig::proprio_dim, 1, 64},
+      {"text_dim", &ModelConfig::text_dim, 1, 2048},
+      {"max_text_tokens", &ModelConfig::max_text_tokens, 1, 256},
   };
   return fields;
+}
+
+void ValidateModelConfig(const ModelConfig& config, const std::string& source_name) {
+  const auto refuse = [&](const std::string& problem) {
+    throw InputError(source_name + ": config: " + problem);
+  };
+  for (const ModelConfigField& field : ModelConfigIntFields()) {
+    const int value = config.*field.member;
+    if (value < field.min_value || value > field.max_value) {
+      refuse(std::string(field.name) + " is " + std::to_string(value) + " (expected " +
+             std::to_string(field.min_value) + " to " + std::to_string(field.max_value) + ")");
+    }
+  }
+  // The sizes GosNetImpl checks with GOS_CHECK (an abort), refused here as bad input instead.
+  if (config.mask_crop_px % config.mask_patch_px != 0) {
+    refuse("mask_crop_px is not a multiple of mask_patch_px");
+  }
+  if (config.heatmap_size_px % (1 << config.decoder_stages) != 0) {
+    refuse("heatmap_size_px is not a multiple of 2^decoder_stages");
+  }
+  if (config.translation_views > config.num_views) refuse("translation_views > num_views");
+  if (config.dim % config.heads != 0) refuse("dim is not a multiple of heads");
+  // The attention inside a mask and in the text encoder take their head counts from the width
+  // (policy/torch_network.cc): mask_encoder_dim / 32 and text_dim / 16, at least 1.
+  if (config.mask_encoder_layers > 0 && config.mask_encoder_dim % MaskEncoderHeads(config) != 0) {
+    refuse("mask_encoder_dim is not a multiple of its head count (mask_encoder_dim / 32)");
+  }
+  if (config.text_dim % std::max(1, config.text_dim / 16) != 0) {
+    refuse("text_dim is not a multiple of its head count (text_dim / 16)");
+  }
+  if (config.grid_patch_px > config.image_size_px) refuse("grid_patch_px > image_size_px");
+  // Every field in range can still multiply up to a network no machine holds.
+  for (const ModelVariant variant : kAllModelVariants) {
+    const double gflops =
+        CountFlops(variant, config, config.num_views, config.max_segments).total_gflops;
+    if (!(gflops <= kMaxConfigGflops)) {
+      char text[160];
+      std::snprintf(text, sizeof(text),
+                    "the %s network would cost %.3g GFLOPs per sample (at most %g)",
+                    ModelVariantName(variant), gflops, kMaxConfigGflops);
+      refuse(text);
+    }
+  }
 }
 
 ModelConfig SmallConfig() {

@@ -85,13 +85,29 @@ struct ModelConfig {
   int max_text_tokens = 16;   // words of a language goal (longer ones are cut)
 };
 
-// Every int field of ModelConfig by name, for checkpoints (policy/checkpoint.h). A field added
-// to ModelConfig must be added here too (tests/policy/model_config_test.cc checks the count).
+// Every int field of ModelConfig by name, for checkpoints (policy/checkpoint.h), with the
+// range a config read from a file may hold (about 8x the paper config's value at most: e.g.
+// image_size_px 8..1024, dim 1..2048, heads 1..64, the layer counts 0..16, workspace_grid
+// 1..128; see model_config.cc for all). A field added to ModelConfig must be added here too
+// (tests/policy/model_config_test.cc checks the count).
 struct ModelConfigField {
   const char* name;
   int ModelConfig::*member;
+  int min_value;
+  int max_value;
 };
 const std::vector<ModelConfigField>& ModelConfigIntFields();
+
+// Most GFLOPs of one forward pass (policy/flops.h) a config may cost, for any variant: about
+// 16x the paper config's costliest (default, 36 GFLOPs; gos 5.5). Larger networks would not
+// train or run here, and LibTorch would first try to allocate them.
+inline constexpr double kMaxConfigGflops = 600;
+
+// Checks a config read from a file before any tensor is allocated: every field within its
+// range, the shapes the network needs (mask_crop_px a multiple of mask_patch_px, heatmap_size_px
+// of 2^decoder_stages, dim of heads, translation_views <= num_views) and at most
+// kMaxConfigGflops for every variant. Throws InputError("<source_name>: config: <problem>").
+void ValidateModelConfig(const ModelConfig& config, const std::string& source_name);
 
 ModelConfig SmallConfig();
 ModelConfig PaperConfig();

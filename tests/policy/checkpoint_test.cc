@@ -1,8 +1,11 @@
 // Checkpoints: a round trip gives the same outputs; bad files are refused with clear errors.
 #include "policy/checkpoint.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <random>
 #include <set>
 #include <string>
 
@@ -134,7 +137,7 @@ TEST_F(CheckpointTest, ArchivesWithoutOrWithBadMetadataAreRefused) {
                    "plain.ckpt: not a GoS checkpoint (no metadata)");
   const std::string not_json = "{oops";
   ExpectInputError([&] { LoadCheckpoint(write("text.ckpt", &not_json)); },
-                   "text.ckpt: checkpoint metadata is not JSON");
+                   "text.ckpt: checkpoint metadata: not valid JSON (parse error");
   const std::string other_format = R"({"format":"gos-checkpoint-0"})";
   ExpectInputError([&] { LoadCheckpoint(write("old.ckpt", &other_format)); },
                    "old.ckpt: checkpoint format \"gos-checkpoint-0\" is not supported");
@@ -150,6 +153,87 @@ TEST_F(CheckpointTest, ArchivesWithoutOrWithBadMetadataAreRefused) {
   const std::string good_meta = meta.toStringRef();
   ExpectInputError([&] { LoadCheckpoint(write("weights.ckpt", &good_meta)); },
                    "weights.ckpt: parameters do not fit the stored network");
+}
+
+// Tensors holding NaN, infinities or random bytes load "normally" unless checked; the error
+// names the checkpoint and the tensor (not, later, the trace the network writes).
+TEST_F(CheckpointTest, NonFiniteOrCorruptTensorsAreRefusedNamingTheCheckpoint) {
+  for (const float bad : {std::nanf(""), std::numeric_limits<float>::infinity(), 3e27f}) {
+    Policy broken(ModelVariant::kGos, SmallConfig(), /*seed=*/7);
+    {
+      torch::NoGradGuard no_grad;
+      broken.net().named_parameters()["blocks.0.layers.0.attention.qkv.weight"][0][1].fill_(bad);
+    }
+    const std::filesystem::path file = dir_.path() / "broken.ckpt";
+    SaveCheckpoint(file, broken);
+    ExpectInputError([&] { LoadCheckpoint(file); },
+                     "broken.ckpt: parameter 'blocks.0.layers.0.attention.qkv.weight' holds ");
+  }
+  // Random bytes over the middle of the file: whatever they hit (tensor data, the archive's
+  // structure), the load fails naming the checkpoint, never "normally".
+  std::ifstream in(path(), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::mt19937 random(5);
+  for (const double where : {0.2, 0.4, 0.5, 0.6, 0.8}) {
+    std::string corrupt = bytes;
+    const size_t start = static_cast<size_t>(where * corrupt.size());
+    for (size_t i = start; i < std::min(corrupt.size(), start + 4096); ++i) {
+      corrupt[i] = static_cast<char>(random());
+    }
+    const std::filesystem::path file = dir_.path() / "random.ckpt";
+    std::ofstream(file, std::ios::binary).write(corrupt.data(), corrupt.size());
+    ExpectInputError([&] { LoadCheckpoint(file); }, "random.ckpt: ");
+  }
+  // Cut short anywhere.
+  for (const double fraction : {0.05, 0.3, 0.7, 0.95, 0.999}) {
+    const std::filesystem::path file = dir_.path() / "short.ckpt";
+    std::ofstream(file, std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(fraction * bytes.size()));
+    ExpectInputError([&] { LoadCheckpoint(file); }, "short.ckpt: not a GoS checkpoint");
+  }
+}
+
+// A --config with absurd sizes is refused before LibTorch allocates anything (it printed a
+// 26-line backtrace after failing to allocate).
+TEST_F(CheckpointTest, AbsurdConfigsAreRefusedBeforeAllocation) {
+  ExpectInputError([] { ModelConfigFromJson(R"({"dim":1000000000})", "c.json"); },
+                   "c.json: config.dim is not a valid size (1000000000)");
+  ExpectInputError([] { ModelConfigFromJson(R"({"dim":1e9})", "c.json"); },
+                   "c.json: config.dim is not a valid size");
+  ExpectInputError([] { ModelConfigFromJson(R"({"dim":65536,"heads":1})", "c.json"); },
+                   "c.json: config: dim is 65536 (expected 1 to 2048)");
+  ExpectInputError([] { ModelConfigFromJson(R"({"workspace_grid":100000})", "c.json"); },
+                   "c.json: config: workspace_grid is 100000 (expected 1 to 128)");
+  ExpectInputError([] { ModelConfigFromJson(R"({"dim":1e400})", "c.json"); },
+                   "c.json: line 1: number 1e400 is out of range");
+  // Every field in range, together too large.
+  ExpectInputError(
+      [] {
+        ModelConfigFromJson(
+            R"({"image_size_px":1024,"grid_patch_px":8,"dim":2048,"heads":64,"mlp_ratio":16,)"
+            R"("per_view_layers":16,"cross_view_layers":16,"layers_per_block":16})",
+            "c.json");
+      },
+      "GFLOPs per sample (at most 600)");
+  // Head counts derived from the width must divide it (GosNetImpl aborted otherwise).
+  ExpectInputError([] { ModelConfigFromJson(R"({"text_dim":100})", "c.json"); },
+                   "c.json: config: text_dim is not a multiple of its head count");
+  ExpectInputError([] { ModelConfigFromJson(R"({"mask_encoder_dim":65})", "c.json"); },
+                   "c.json: config: mask_encoder_dim is not a multiple of its head count");
+  // Both shipped configs pass, with room.
+  EXPECT_NO_THROW(ValidateModelConfig(SmallConfig(), "small"));
+  EXPECT_NO_THROW(ValidateModelConfig(PaperConfig(), "paper"));
+}
+
+TEST_F(CheckpointTest, DeeplyNestedMetadataIsRefused) {
+  ExpectInputError(
+      [] {
+        ParseCheckpointMetadataJson(
+            R"({"format":"gos-checkpoint-1","training":)" + std::string(100000, '['), "deep.ckpt");
+      },
+      "deep.ckpt: checkpoint metadata: JSON nested deeper than 64 levels");
+  ExpectInputError([] { ModelConfigFromJson(std::string(100000, '{') + "\"a\":", "deep.json"); },
+                   "deep.json: JSON nested deeper than 64 levels");
 }
 
 TEST_F(CheckpointTest, ConfigsTheNetworkCannotBeBuiltWithAreRefused) {
