@@ -2,7 +2,8 @@
 //
 // Sections: helpers (shaders, maths, tint) | construction (geometry, textures, program) |
 // atlas (framebuffer and readback buffers, recreated only when camera sizes change) |
-// Render (one pass per camera tile, one glReadPixels per target, split into frames).
+// Render (one pass per camera tile, one glReadPixels per target and atlas page, split into
+// frames).
 #include "engine/renderer.h"
 
 #define GL_GLEXT_PROTOTYPES
@@ -15,8 +16,8 @@
 #include <cstring>
 #include <map>
 
-#include "engine/embedded_shaders.h"
 #include "base/error.h"
+#include "engine/embedded_shaders.h"
 
 namespace gos {
 namespace {
@@ -24,7 +25,12 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
+// One atlas page: tiles are packed into shelves up to this width, shelves up to this height.
+// Cameras that do not fit one page go to the next, rendered and read back in turn, so that the
+// framebuffer stays within GL_MAX_RENDERBUFFER_SIZE (16384 on llvmpipe: six 3000 px cameras
+// stacked in one atlas need 18000) and its readback within 4096^2 pixels.
 constexpr int kMaxAtlasWidth = 4096;
+constexpr int kMaxAtlasHeight = 4096;
 
 // Interleaved static vertex: 36 bytes.
 struct Vertex {
@@ -216,14 +222,20 @@ struct Renderer::Impl {
   std::vector<PartDraw> part_draws;
   std::vector<GLuint> textures;
 
-  // The atlas: every camera its tile.
+  // The atlas: every camera its tile on one of the pages; one framebuffer holds the largest
+  // page, pages are drawn one after the other.
   struct Tile {
-    int x, y, width, height;
+    int page, x, y, width, height;
   };
+  struct Page {
+    int width, height;
+  };
+  int max_framebuffer_side = 0;  // the GL's renderbuffer and viewport limit
   GLuint framebuffer = 0;
   GLuint color_buffer = 0, depth_m_buffer = 0, part_id_buffer = 0, z_buffer = 0;
-  int atlas_width = 0, atlas_height = 0;
+  int atlas_width = 0, atlas_height = 0;  // the framebuffer: the largest page
   std::vector<Tile> tiles;
+  std::vector<Page> pages;
   std::vector<uint8_t> color_readback;  // [atlas_height * atlas_width * 4]
   std::vector<float> depth_readback;    // [atlas_height * atlas_width]
   std::vector<uint32_t> id_readback;    // [atlas_height * atlas_width]
@@ -232,6 +244,9 @@ struct Renderer::Impl {
   void UploadModel();
   void EnsureAtlas(const std::vector<Camera>& cameras);
   void DeleteAtlas();
+  // Clears the framebuffer and draws the tiles of `page`; reads them back into their frames.
+  void DrawPage(int page, const RenderPose& pose, const std::vector<Camera>& cameras);
+  void ReadPage(int page, std::vector<RgbdFrame>* frames);
 };
 
 Renderer::Impl::~Impl() {
@@ -401,6 +416,10 @@ std::unique_ptr<Renderer> Renderer::Create(std::shared_ptr<const RenderModel> mo
   if (major * 10 + minor < 33) {
     throw RenderSystemError("GL: OpenGL 3.3 core is required, got '" + impl->gl_version + "'");
   }
+  GLint max_renderbuffer = 0, max_viewport[2] = {0, 0};
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_viewport);
+  impl->max_framebuffer_side = std::min({max_renderbuffer, max_viewport[0], max_viewport[1]});
 
   for (const bool textured : {false, true}) {
     Impl::Program& program = textured ? impl->textured : impl->untextured;
@@ -438,6 +457,7 @@ void Renderer::Impl::DeleteAtlas() {
   framebuffer = color_buffer = depth_m_buffer = part_id_buffer = z_buffer = 0;
   atlas_width = atlas_height = 0;
   tiles.clear();
+  pages.clear();
 }
 
 void Renderer::Impl::EnsureAtlas(const std::vector<Camera>& cameras) {
@@ -448,24 +468,40 @@ void Renderer::Impl::EnsureAtlas(const std::vector<Camera>& cameras) {
   if (same) return;
   DeleteAtlas();
 
-  // Shelf packing: tiles left to right, a new shelf when the row is full.
+  // Shelf packing: tiles left to right, a new shelf when the row is full, a new page when the
+  // page is.
+  const int page_width = std::min(kMaxAtlasWidth, max_framebuffer_side);
+  const int page_height = std::min(kMaxAtlasHeight, max_framebuffer_side);
   int x = 0, y = 0, shelf_height = 0;
+  pages.push_back({0, 0});
   for (const Camera& camera : cameras) {
-    if (camera.width <= 0 || camera.height <= 0 || camera.width > kMaxAtlasWidth) {
-      throw RenderSystemError("Renderer: camera '" + camera.name + "' has unsupported size " +
-                              std::to_string(camera.width) + "x" + std::to_string(camera.height));
+    if (camera.width <= 0 || camera.height <= 0 || camera.width > page_width ||
+        camera.height > page_height) {
+      const std::string size = std::to_string(camera.width) + "x" + std::to_string(camera.height);
+      DeleteAtlas();
+      throw RenderSystemError("Renderer: camera '" + camera.name + "' is " + size +
+                              " px; cameras of 1x1 to " + std::to_string(page_width) + "x" +
+                              std::to_string(page_height) + " px are supported (GL limit " +
+                              std::to_string(max_framebuffer_side) + " px)");
     }
-    if (x + camera.width > kMaxAtlasWidth) {
+    if (x + camera.width > page_width) {
       x = 0;
       y += shelf_height;
       shelf_height = 0;
     }
-    tiles.push_back({x, y, camera.width, camera.height});
+    if (y + camera.height > page_height) {
+      pages.push_back({0, 0});
+      x = y = shelf_height = 0;
+    }
+    Page& page = pages.back();
+    tiles.push_back({static_cast<int>(pages.size()) - 1, x, y, camera.width, camera.height});
     x += camera.width;
-    atlas_width = std::max(atlas_width, x);
     shelf_height = std::max(shelf_height, camera.height);
+    page.width = std::max(page.width, x);
+    page.height = std::max(page.height, y + shelf_height);
+    atlas_width = std::max(atlas_width, page.width);
+    atlas_height = std::max(atlas_height, page.height);
   }
-  atlas_height = y + shelf_height;
 
   glGenFramebuffers(1, &framebuffer);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
@@ -508,16 +544,29 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
   impl.context->MakeCurrent();
   impl.EnsureAtlas(cameras);
 
-  // Pass: all tiles into the atlas.
+  // Pass per page: its tiles into the atlas, then one readback per target.
   glBindFramebuffer(GL_FRAMEBUFFER, impl.framebuffer);
-  glViewport(0, 0, impl.atlas_width, impl.atlas_height);
-  glDisable(GL_SCISSOR_TEST);
-  glDisable(GL_CULL_FACE);  // per range below: only closed meshes are culled
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
+  glBindVertexArray(impl.vao);
+  glActiveTexture(GL_TEXTURE0);
+  // The projection flips image y into GL's window y, so outward faces wind clockwise there.
+  glFrontFace(GL_CW);
+  glCullFace(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  for (size_t page = 0; page < impl.pages.size(); ++page) {
+    impl.DrawPage(static_cast<int>(page), pose, cameras);
+    impl.ReadPage(static_cast<int>(page), frames);
+  }
+}
+
+void Renderer::Impl::DrawPage(int page, const RenderPose& pose,
+                              const std::vector<Camera>& cameras) {
+  glDisable(GL_SCISSOR_TEST);
+  glViewport(0, 0, atlas_width, atlas_height);
   const GLfloat background[4] = {Renderer::kBackgroundGray / 255.0f,
                                  Renderer::kBackgroundGray / 255.0f,
                                  Renderer::kBackgroundGray / 255.0f, 1.0f};
@@ -530,19 +579,16 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
   glClearBufferfv(GL_DEPTH, 0, &far_depth);
   glEnable(GL_SCISSOR_TEST);  // keeps every tile's pixels inside its tile
 
-  glBindVertexArray(impl.vao);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, 0);
-  // The projection flips image y into GL's window y, so outward faces wind clockwise there.
-  glFrontFace(GL_CW);
-  glCullFace(GL_BACK);
   GLuint bound_texture = 0;
+  glBindTexture(GL_TEXTURE_2D, 0);
   bool culling = false;
-  const Impl::Program* bound_program = nullptr;
+  glDisable(GL_CULL_FACE);  // per range below: only closed meshes are culled
+  const Program* bound_program = nullptr;
 
   for (size_t c = 0; c < cameras.size(); ++c) {
     const Camera& camera = cameras[c];
-    const Impl::Tile& tile = impl.tiles[c];
+    const Tile& tile = tiles[c];
+    if (tile.page != page) continue;
     glViewport(tile.x, tile.y, tile.width, tile.height);
     glScissor(tile.x, tile.y, tile.width, tile.height);
     const Eigen::Isometry3d X_CameraWorld = camera.X_WorldCamera.inverse();
@@ -554,7 +600,7 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
         Eigen::Vector3d(-camera.fx, 0, camera.width - camera.cx).normalized(),
         Eigen::Vector3d(0, camera.fy, camera.cy).normalized(),
         Eigen::Vector3d(0, -camera.fy, camera.height - camera.cy).normalized()};
-    for (const Impl::PartDraw& draw : impl.part_draws) {
+    for (const PartDraw& draw : part_draws) {
       const Eigen::Isometry3d& X_WorldPart = pose.X_WorldPart[draw.part_index];
       const Eigen::Isometry3d X_CameraPart = X_CameraWorld * X_WorldPart;
       // Frustum culling with the part's bounding sphere saves llvmpipe the vertex work.
@@ -566,8 +612,8 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
       const Eigen::Matrix4f clip_from_part =
           (clip_from_camera * X_CameraPart.matrix()).cast<float>();
       const Eigen::Matrix4f world_from_part = X_WorldPart.matrix().cast<float>();
-      for (const Impl::DrawRange& range : draw.ranges) {
-        const Impl::Program& program = range.texture ? impl.textured : impl.untextured;
+      for (const DrawRange& range : draw.ranges) {
+        const Program& program = range.texture ? textured : untextured;
         if (&program != bound_program) {
           glUseProgram(program.id);
           bound_program = &program;
@@ -592,23 +638,22 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
     }
   }
   glDisable(GL_SCISSOR_TEST);
+}
 
-  // Readback: one glReadPixels per target for the whole atlas.
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+void Renderer::Impl::ReadPage(int page, std::vector<RgbdFrame>* frames) {
+  const int width = pages[page].width, height = pages[page].height;
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, impl.atlas_width, impl.atlas_height, GL_RGBA, GL_UNSIGNED_BYTE,
-               impl.color_readback.data());
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, color_readback.data());
   glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, impl.atlas_width, impl.atlas_height, GL_RED, GL_FLOAT,
-               impl.depth_readback.data());
+  glReadPixels(0, 0, width, height, GL_RED, GL_FLOAT, depth_readback.data());
   glReadBuffer(GL_COLOR_ATTACHMENT2);
-  glReadPixels(0, 0, impl.atlas_width, impl.atlas_height, GL_RED_INTEGER, GL_UNSIGNED_INT,
-               impl.id_readback.data());
+  glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, id_readback.data());
   ThrowOnGlError("Renderer::Render");
 
-  // Split: atlas row (tile.y + v) holds image row v (the projection already flipped y).
-  for (size_t c = 0; c < cameras.size(); ++c) {
-    const Impl::Tile& tile = impl.tiles[c];
+  // Split: page row (tile.y + v) holds image row v (the projection already flipped y).
+  for (size_t c = 0; c < tiles.size(); ++c) {
+    const Tile& tile = tiles[c];
+    if (tile.page != page) continue;
     RgbdFrame& frame = (*frames)[c];
     const size_t pixels = static_cast<size_t>(tile.width) * tile.height;
     frame.width = tile.width;
@@ -617,18 +662,18 @@ void Renderer::Render(const RenderPose& pose, const std::vector<Camera>& cameras
     frame.depth_m.resize(pixels);
     frame.part_id.resize(pixels);
     for (int v = 0; v < tile.height; ++v) {
-      const size_t atlas_offset = static_cast<size_t>(tile.y + v) * impl.atlas_width + tile.x;
+      const size_t atlas_offset = static_cast<size_t>(tile.y + v) * width + tile.x;
       const size_t frame_offset = static_cast<size_t>(v) * tile.width;
-      const uint8_t* rgba = impl.color_readback.data() + atlas_offset * 4;
+      const uint8_t* rgba = color_readback.data() + atlas_offset * 4;
       uint8_t* rgb = frame.rgb.data() + frame_offset * 3;
       for (int u = 0; u < tile.width; ++u) {
         rgb[3 * u + 0] = rgba[4 * u + 0];
         rgb[3 * u + 1] = rgba[4 * u + 1];
         rgb[3 * u + 2] = rgba[4 * u + 2];
       }
-      std::memcpy(frame.depth_m.data() + frame_offset, impl.depth_readback.data() + atlas_offset,
+      std::memcpy(frame.depth_m.data() + frame_offset, depth_readback.data() + atlas_offset,
                   tile.width * sizeof(float));
-      std::memcpy(frame.part_id.data() + frame_offset, impl.id_readback.data() + atlas_offset,
+      std::memcpy(frame.part_id.data() + frame_offset, id_readback.data() + atlas_offset,
                   tile.width * sizeof(uint32_t));
     }
   }

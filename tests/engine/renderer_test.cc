@@ -284,6 +284,53 @@ TEST(RendererTest, Deterministic) {
   }
 }
 
+// Cameras that do not fit one atlas page go to the next: `gos render --size 3000` stacked six
+// 3000 px tiles into an 18000 px atlas, beyond llvmpipe's 16384 px renderbuffers ("atlas
+// framebuffer incomplete"). Here three 2100 px cameras take two pages; each frame equals the
+// camera rendered alone.
+TEST(RendererTest, CamerasBeyondOnePageRenderAsAlone) {
+  Scene scene = MakeScene(2100);
+  auto renderer = MakeRenderer(scene.model);
+  std::vector<RgbdFrame> together;
+  renderer->Render(scene.pose, scene.cameras, &together);
+  ASSERT_EQ(together.size(), 3u);
+  for (size_t c = 0; c < scene.cameras.size(); ++c) {
+    std::vector<RgbdFrame> alone;
+    renderer->Render(scene.pose, {scene.cameras[c]}, &alone);
+    ASSERT_EQ(alone.size(), 1u);
+    EXPECT_EQ(together[c].width, scene.cameras[c].width);
+    EXPECT_EQ(together[c].height, scene.cameras[c].height);
+    EXPECT_TRUE(together[c].rgb == alone[0].rgb) << scene.cameras[c].name;
+    EXPECT_TRUE(together[c].part_id == alone[0].part_id) << scene.cameras[c].name;
+    EXPECT_TRUE(together[c].depth_m == alone[0].depth_m) << scene.cameras[c].name;
+    // Something was drawn (not only the clear colour).
+    EXPECT_GT(std::count(alone[0].part_id.begin(), alone[0].part_id.end(), kBoxId), 1000);
+  }
+}
+
+// A camera larger than a page is refused up front with the limit, not a GL status code.
+TEST(RendererTest, CameraBeyondTheLimitIsRefusedWithTheLimit) {
+  Scene scene = MakeScene();
+  auto renderer = MakeRenderer(scene.model);
+  std::vector<Camera> cameras = {scene.cameras[0]};
+  cameras[0].width = 5000;
+  std::vector<RgbdFrame> frames;
+  try {
+    renderer->Render(scene.pose, cameras, &frames);
+    FAIL() << "no error";
+  } catch (const RenderSystemError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.rfind("Renderer: camera 'front' is 5000x160 px; cameras of 1x1 to "
+                            "4096x4096 px are supported (GL limit ",
+                            0),
+              0u)
+        << message;
+  }
+  // The renderer still works afterwards.
+  renderer->Render(scene.pose, scene.cameras, &frames);
+  EXPECT_EQ(frames.size(), scene.cameras.size());
+}
+
 // Steady state does not reallocate the caller's frames.
 TEST(RendererTest, ReusesFrameStorage) {
   Scene scene = MakeScene();
