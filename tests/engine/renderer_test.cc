@@ -286,7 +286,7 @@ TEST(RendererTest, Deterministic) {
 
 // Cameras that do not fit one atlas page go to the next: `gos render --size 3000` stacked six
 // 3000 px tiles into an 18000 px atlas, beyond llvmpipe's 16384 px renderbuffers ("atlas
-// framebuffer incomplete"). Here three 2100 px cameras take two pages; each frame equals the
+// framebuffer incomplete"). Here three 2100 px cameras take two pages; each frame matches the
 // camera rendered alone.
 TEST(RendererTest, CamerasBeyondOnePageRenderAsAlone) {
   Scene scene = MakeScene(2100);
@@ -300,9 +300,23 @@ TEST(RendererTest, CamerasBeyondOnePageRenderAsAlone) {
     ASSERT_EQ(alone.size(), 1u);
     EXPECT_EQ(together[c].width, scene.cameras[c].width);
     EXPECT_EQ(together[c].height, scene.cameras[c].height);
-    EXPECT_TRUE(together[c].rgb == alone[0].rgb) << scene.cameras[c].name;
+    // Equal up to the rounding of window coordinates far from the page's origin (a tile's
+    // offset moves llvmpipe's fixed-point vertex positions by a fraction of a subpixel): the
+    // same parts everywhere, colour within one level at a few samples, depth within 0.1 mm.
     EXPECT_TRUE(together[c].part_id == alone[0].part_id) << scene.cameras[c].name;
-    EXPECT_TRUE(together[c].depth_m == alone[0].depth_m) << scene.cameras[c].name;
+    int rgb_differ = 0, rgb_max = 0;
+    for (size_t i = 0; i < alone[0].rgb.size(); ++i) {
+      const int d = std::abs(int(together[c].rgb[i]) - int(alone[0].rgb[i]));
+      rgb_differ += d > 0;
+      rgb_max = std::max(rgb_max, d);
+    }
+    EXPECT_LE(rgb_max, 1) << scene.cameras[c].name;
+    EXPECT_LE(rgb_differ, static_cast<int>(alone[0].rgb.size() / 10000)) << scene.cameras[c].name;
+    float depth_max = 0;
+    for (size_t i = 0; i < alone[0].depth_m.size(); ++i) {
+      depth_max = std::max(depth_max, std::abs(together[c].depth_m[i] - alone[0].depth_m[i]));
+    }
+    EXPECT_LE(depth_max, 1e-4f) << scene.cameras[c].name;
     // Something was drawn (not only the clear colour).
     EXPECT_GT(std::count(alone[0].part_id.begin(), alone[0].part_id.end(), kBoxId), 1000);
   }
