@@ -72,7 +72,7 @@ ModelConfig ModelConfigFromJson(const std::string& text, const std::string& sour
       if (key == candidate.name) field = &candidate;
     }
     if (field == nullptr)
-      throw InputError(source_name + ": config has an unknown field '" + key + "'");
+      throw InputError(source_name + ": config has an unknown field '" + key.substr(0, 80) + "'");
     // Ranges are ValidateModelConfig's; this only keeps the value an int.
     if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 1 << 20) {
       throw InputError(source_name + ": config." + key + " is not a valid size (" +
