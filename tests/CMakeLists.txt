@@ -26,11 +26,15 @@ function(gos_add_test_folder folder library)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+# The fuzz targets' entry functions; gos_fuzz_tests replays the committed corpora.
+add_subdirectory(fuzz)
+
 gos_add_test_folder(base gos_base)
 gos_add_test_folder(engine gos_engine)
 gos_add_test_folder(scenes gos_scenes)
 gos_add_test_folder(policy gos_policy)
 gos_add_test_folder(studio gos_studio)
+gos_add_test_folder(fuzz gos_fuzz_entries)
 
 # The CLI tests run the real `gos` binary.
 if(TARGET gos_studio_tests)

@@ -1,0 +1,27 @@
+# Fuzzing (docs/RELIABILITY.md). The entry functions are built in every build: the ordinary
+# test suite replays the committed corpora through them (gos_fuzz_tests). With
+# -DGOS_BUILD_FUZZERS=ON (clang only; scripts/fuzz.sh sets it up, with
+# -fsanitize=fuzzer-no-link,address,undefined for all code) one libFuzzer executable per
+# target is added: gos_fuzz_<target>.
+
+add_library(gos_fuzz_entries STATIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_entries.cc)
+target_include_directories(gos_fuzz_entries PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gos_fuzz_entries
+  PUBLIC gos_policy gos_scenes gos_engine gos_base
+  PRIVATE gos_warnings PkgConfig::TINYXML)
+
+if(GOS_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GOS_BUILD_FUZZERS needs clang (libFuzzer)")
+  endif()
+  set(GOS_FUZZ_TARGETS urdf mesh png dataset_meta dataset_observation trace checkpoint_meta
+                       eval_results)
+  set(GOS_FUZZ_ENTRIES FuzzUrdf FuzzMesh FuzzPng FuzzDatasetMeta FuzzDatasetObservation
+                       FuzzTrace FuzzCheckpointMeta FuzzEvalResults)
+  foreach(target entry IN ZIP_LISTS GOS_FUZZ_TARGETS GOS_FUZZ_ENTRIES)
+    add_executable(gos_fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_main.cc)
+    target_compile_definitions(gos_fuzz_${target} PRIVATE GOS_FUZZ_ENTRY=${entry})
+    target_link_libraries(gos_fuzz_${target} PRIVATE gos_fuzz_entries)
+    target_link_options(gos_fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
