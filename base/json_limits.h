@@ -7,9 +7,12 @@
 // The parse sites use ParseJsonChecked<Json>(text, source_name) in place of Json::parse(text).
 #pragma once
 
+#include <cstdint>
 #include <exception>
+#include <limits>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "base/error.h"
 
@@ -38,6 +41,25 @@ JsonT ParseJsonChecked(std::string_view text, const std::string& source_name) {
     return JsonT::parse(text);
   } catch (const std::exception& error) {
     throw InputError(source_name + ": " + DescribeJsonParseError(error.what()));
+  }
+}
+
+// False when `value` (a nlohmann JSON value) is a number that the integer type T cannot hold: a
+// fraction or exponent form (1e300), or an integer out of T's range. nlohmann's get<int>() of
+// such a value converts out of range (for a double: undefined behaviour). True for every value
+// when T is not an integer, and for values that are not numbers (get<T> reports their type).
+template <typename T, typename JsonT>
+bool JsonNumberFits(const JsonT& value) {
+  if constexpr (!std::is_integral_v<T> || std::is_same_v<T, bool>) {
+    return true;
+  } else {
+    if (!value.is_number()) return true;
+    if (value.is_number_float()) return false;
+    constexpr uint64_t kMax = static_cast<uint64_t>(std::numeric_limits<T>::max());
+    if (value.is_number_unsigned()) return value.template get<uint64_t>() <= kMax;
+    const int64_t number = value.template get<int64_t>();
+    return number >= static_cast<int64_t>(std::numeric_limits<T>::min()) &&
+           (number < 0 || static_cast<uint64_t>(number) <= kMax);
   }
 }
 

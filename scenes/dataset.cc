@@ -43,6 +43,9 @@ T Get(const Json& json, const char* key, const std::string& source) {
   if (!json.is_object() || !json.contains(key)) {
     throw InputError(source + ": missing field '" + key + "'");
   }
+  if (!JsonNumberFits<T>(json.at(key))) {
+    throw InputError(source + ": field '" + key + "' is not an integer in range");
+  }
   try {
     return json.at(key).get<T>();
   } catch (const nlohmann::json::exception&) {

@@ -77,5 +77,23 @@ TEST(JsonLimitsTest, ParseErrorsAreOneLineNamingTheFile) {
   EXPECT_LE(DescribeJsonParseError(std::string(5000, 'x').c_str()).size(), 240u);
 }
 
+// nlohmann's get<int>() of 1e300 converts a double out of range (undefined behaviour, found by
+// the dataset_meta fuzzer): readers ask JsonNumberFits first.
+TEST(JsonLimitsTest, IntegerFieldsMustFitTheirType) {
+  const auto fits_int = [](const char* text) {
+    return JsonNumberFits<int>(nlohmann::json::parse(text));
+  };
+  EXPECT_TRUE(fits_int("7"));
+  EXPECT_TRUE(fits_int("-2147483648"));
+  EXPECT_FALSE(fits_int("2147483648"));
+  EXPECT_FALSE(fits_int("1e300"));
+  EXPECT_FALSE(fits_int("3.0"));
+  EXPECT_TRUE(fits_int("\"text\""));  // not a number: get<int> reports the type
+  EXPECT_TRUE(JsonNumberFits<uint64_t>(nlohmann::json::parse("18446744073709551615")));
+  EXPECT_FALSE(JsonNumberFits<uint64_t>(nlohmann::json::parse("-1")));
+  EXPECT_FALSE(JsonNumberFits<uint64_t>(nlohmann::json::parse("1.8446744073709552e19")));
+  EXPECT_TRUE(JsonNumberFits<double>(nlohmann::json::parse("1e300")));
+}
+
 }  // namespace
 }  // namespace gos

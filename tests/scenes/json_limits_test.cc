@@ -31,6 +31,17 @@ TEST(DatasetJsonLimitsTest, MetaJsonRefusesDeepNestingAndHugeNumbers) {
             "meta.json: line 1: number 1e400 is out of range (beyond +-1.8e308)");
 }
 
+// A float where an integer belongs: nlohmann's conversion of 1.8e19 to uint64 was undefined
+// behaviour (found by the dataset_meta fuzzer).
+TEST(DatasetJsonLimitsTest, IntegerFieldsOutOfRangeAreRefused) {
+  EXPECT_EQ(ErrorOf([] {
+              ParseDemoEpisodeJson(R"({"format": "gos-demo-1", "task": "open_oven", )"
+                                   R"("variant": "canonical", "seed": 1.8446744073709552e19})",
+                                   "meta.json");
+            }),
+            "meta.json: field 'seed' is not an integer in range");
+}
+
 TEST(DatasetJsonLimitsTest, CamerasAndSegmentsJsonRefuseDeepNesting) {
   gos::testing::TempDir dir;
   dir.Write("obs/cameras.json", Deep(R"({"front": {"K": )"));
