@@ -47,7 +47,7 @@ fs::path ResolveAssetPath(const std::string& reference, const fs::path& referrin
     const fs::path canonical_root = Canonical(root);
     if (canonical_root.filename() == package) {
       resolved = canonical_root / inside;
-    } else if (fs::exists(canonical_root / package)) {
+    } else if (std::error_code error; fs::exists(canonical_root / package, error)) {
       resolved = canonical_root / package / inside;
     } else {
       resolved = canonical_root / inside;
@@ -57,8 +57,9 @@ fs::path ResolveAssetPath(const std::string& reference, const fs::path& referrin
     resolved = path.is_absolute() ? path : referring_file.parent_path() / path;
   }
   if (!IsInsideRoot(resolved, root)) {
-    throw InputError(referring_file.string() + ": path '" + reference +
-                     "' escapes the asset root " + Canonical(root).string());
+    throw InputError(referring_file.string() + ": path '" + reference.substr(0, 200) +
+                     (reference.size() > 200 ? "..." : "") + "' escapes the asset root " +
+                     Canonical(root).string());
   }
   return Canonical(resolved);
 }

@@ -58,6 +58,12 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   return X;
 }
 
+// Without throwing: a hostile name (a component longer than NAME_MAX) makes stat fail.
+bool IsFile(const fs::path& path) {
+  std::error_code error;
+  return fs::is_regular_file(path, error);
+}
+
 std::string FormatNumber(double value) {
   char text[32];
   std::snprintf(text, sizeof(text), "%g", value);
@@ -144,7 +150,7 @@ class Loader {
                  FormatNumber(kMaxUrdfMeshScale) + " in magnitude)");
           }
         }
-        if (!fs::is_regular_file(result.mesh_file)) {
+        if (!IsFile(result.mesh_file)) {
           Fail(where + " mesh '" + mesh.filename + "' not found (looked at " +
                result.mesh_file.string() + ")");
         }
@@ -218,7 +224,7 @@ class Loader {
         if (!visual.material->texture_filename.empty()) {
           spec_visual.texture_file = ResolveAssetPath(visual.material->texture_filename,
                                                       fs::path(source_), root_, base_dir_);
-          if (!fs::is_regular_file(spec_visual.texture_file)) {
+          if (!IsFile(spec_visual.texture_file)) {
             Fail(where + " texture '" + visual.material->texture_filename + "' not found");
           }
         }
