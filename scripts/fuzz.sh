@@ -63,9 +63,10 @@ run_target() {
   mkdir -p "$build/corpus/$target" "$build/artifacts/$target" "$build/logs"
   echo "fuzz: $target for ${seconds}s"
   # halt_on_error: the first report ends the run; detect_leaks: LeakSanitizer after each input
-  # that allocated more than it freed.
+  # that allocated more than it freed (third-party leaks: scripts/sanitizers/lsan.supp).
   ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:allocator_may_return_null=1" \
-  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+  LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppressions=0" \
+  UBSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/ubsan.supp:print_stacktrace=1:halt_on_error=1" \
     nice -n 19 "$binary" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 \
       -max_len="$(max_len "$target")" -print_final_stats=1 \
       -artifact_prefix="$build/artifacts/$target/" \

@@ -14,6 +14,15 @@ if(GOS_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "GOS_BUILD_FUZZERS needs clang (libFuzzer)")
   endif()
+  # LibTorch 1.13's headers do not compile as C++20 with clang 14 and libstdc++ 12 (a
+  # std::vector<c10::IValue> of a then incomplete type meets libstdc++'s constexpr vector);
+  # gcc accepts them. The policy files that include them use no C++20 feature that clang lacks
+  # as an extension of C++17, so in this build they are C++17.
+  set(GOS_TORCH_SOURCES checkpoint.cc distributed.cc network.cc token_ops.cc torch_network.cc
+                        training.cc)
+  list(TRANSFORM GOS_TORCH_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/policy/)
+  set_source_files_properties(${GOS_TORCH_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/policy
+                              PROPERTIES COMPILE_OPTIONS "-std=c++17;-Wno-c++20-extensions")
   set(GOS_FUZZ_TARGETS urdf mesh png dataset_meta dataset_observation trace checkpoint_meta
                        eval_results)
   set(GOS_FUZZ_ENTRIES FuzzUrdf FuzzMesh FuzzPng FuzzDatasetMeta FuzzDatasetObservation

@@ -10,7 +10,6 @@
 #include <utility>
 
 #include <tinyxml.h>
-#include <torch/torch.h>
 
 #include "base/error.h"
 #include "engine/image_io.h"
@@ -162,11 +161,6 @@ int FuzzTrace(const uint8_t* data, size_t size) {
 }
 
 int FuzzCheckpointMeta(const uint8_t* data, size_t size) {
-  static const bool one_thread = [] {
-    at::set_num_threads(1);
-    return true;
-  }();
-  (void)one_thread;
   Refusable([&] {
     const CheckpointMetadata meta = ParseCheckpointMetadataJson(Text(data, size), "fuzz.ckpt");
     // Build what LoadCheckpoint builds next, while it is cheap.
