@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -22,6 +23,7 @@
 
 #include "base/error.h"
 #include "engine/asset_path.h"
+#include "engine/xml_limits.h"
 
 namespace gos {
 namespace {
@@ -79,6 +81,33 @@ TriangleMesh MakeLathe(const std::vector<LatheRing>& rings, double z_top, double
   const size_t last = rings.size() - 1;
   for (int s = 0; s < segments; ++s) AddTriangle(&mesh, bottom, at(last, s + 1), at(last, s));
   return mesh;
+}
+
+// What assimp 5.2.5's COLLADA reader cannot survive, refused first: XML that is not text or is
+// nested too deep (engine/xml_limits.h), and an index list (<p>, <v>, <vcount>, <h>) holding
+// anything but digits and white space -- the reader then repeats one index without advancing
+// until the allocation fails (found by the mesh fuzzer: "<p>0 a 1 2</p>" asked for 6 GB).
+void CheckColladaText(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CheckXmlText(text, file.string());
+  for (const char* tag : {"<p>", "<v>", "<vcount>", "<h>", "<p ", "<v ", "<vcount ", "<h "}) {
+    for (size_t at = text.find(tag); at != std::string::npos; at = text.find(tag, at + 1)) {
+      const size_t close = text.find('>', at);
+      if (close == std::string::npos) break;
+      const size_t start = close + 1;
+      const size_t end = std::min(text.find('<', start), text.size());
+      for (size_t k = start; k < end; ++k) {
+        const unsigned char c = static_cast<unsigned char>(text[k]);
+        if (!std::isdigit(c) && !std::isspace(c)) {
+          throw InputError(file.string() + ": COLLADA index list " +
+                           std::string(tag).substr(0, std::strlen(tag) - 1) +
+                           "> holds a character that is not a digit (offset " + std::to_string(k) +
+                           ")");
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -203,6 +232,7 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
   if (!scale.allFinite() || scale.cwiseAbs().minCoeff() == 0) {
     throw InputError(file.string() + ": mesh scale must be finite and non-zero");
   }
+  if (extension == ".dae") CheckColladaText(file);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |

@@ -305,6 +305,33 @@ TEST(MeshTest, NonFiniteAndAbsurdVerticesAreRejectedNamingTheFile) {
                 ": unsupported mesh format '.ply' (expected .obj, .stl or .dae)");
 }
 
+// assimp 5.2.5's COLLADA reader repeats an index it cannot parse until the allocation fails
+// (6 GB for "<p>0 a 1 2</p>", found by the mesh fuzzer); such lists and non-text DAE files are
+// refused before it reads them.
+TEST(MeshTest, ColladaThatAssimpCannotSurviveIsRejected) {
+  const fs::path dir = TempDir("collada");
+  const auto message_of = [&](const std::string& text) {
+    WriteText(dir / "bad.dae", text);
+    try {
+      LoadMeshFile(dir / "bad.dae", dir);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  std::string dae = TriangleDae("Z_UP");
+  EXPECT_EQ(message_of(dae), "accepted");
+  dae.replace(dae.find("<p>0 1 2</p>"), 12, "<p>0 a 1 2</p>");
+  const std::string message = message_of(dae);
+  EXPECT_EQ(message.rfind((dir / "bad.dae").string() + ": COLLADA index list <p> holds a character "
+                                                       "that is not a digit (offset ",
+                          0),
+            0u)
+      << message;
+  EXPECT_NE(message_of("<COLLADA>\xff</COLLADA>").find("not UTF-8 text"), std::string::npos);
+  EXPECT_NE(message_of(std::string(200, '<') + "COLLADA").find("bad.dae: "), std::string::npos);
+}
+
 TEST(MeshTest, TextureOutsideRootIsRejected) {
   const fs::path root = TempDir("root");
   const fs::path inside = root / "meshes";
