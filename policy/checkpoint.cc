@@ -19,6 +19,13 @@ namespace {
 constexpr char kMetaKey[] = "gos_meta";
 constexpr char kOptimizerKey[] = "gos_optimizer";
 
+// The first line of a LibTorch error, without its backtrace, at most 200 characters.
+std::string FirstLine(const std::exception& error) {
+  const auto* torch_error = dynamic_cast<const c10::Error*>(&error);
+  const std::string what = torch_error ? torch_error->what_without_backtrace() : error.what();
+  return what.substr(0, std::min(what.find('\n'), size_t{200}));
+}
+
 // The tokenizer rebuilds <pad>, <unk> and the sorted words from the stored words.
 TextTokenizer TokenizerOf(const std::vector<std::string>& words) {
   std::string joined;
@@ -169,8 +176,9 @@ LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path) {
     }
   } catch (const InputError&) {
     throw;
-  } catch (const std::exception&) {  // c10::Error, and whatever corrupt bytes make LibTorch throw
-    throw InputError(name + ": not a GoS checkpoint (not a LibTorch archive, or truncated)");
+  } catch (const std::exception& error) {  // c10::Error, or what corrupt bytes make LibTorch throw
+    throw InputError(name + ": not a GoS checkpoint, or truncated or corrupt (" + FirstLine(error) +
+                     ")");
   }
   const CheckpointMetadata meta = ParseCheckpointMetadataJson(meta_value.toStringRef(), name);
   Policy policy(meta.variant, meta.config, TokenizerOf(meta.vocabulary), /*seed=*/0);
@@ -182,10 +190,8 @@ LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path) {
   try {
     policy.net().load(archive);
   } catch (const std::exception& error) {
-    const auto* torch_error = dynamic_cast<const c10::Error*>(&error);
-    std::string what = torch_error ? torch_error->what_without_backtrace() : error.what();
-    what = what.substr(0, std::min(what.find('\n'), size_t{200}));
-    throw InputError(name + ": parameters do not fit the stored network (" + what + ")");
+    throw InputError(name + ": parameters do not fit the stored network (" + FirstLine(error) +
+                     ")");
   }
   CheckTensorValues(policy.net(), name);
   policy.net().eval();
