@@ -5,19 +5,23 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <stb/stb_image.h>
+#include <tinyxml.h>
 #include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
 
@@ -83,10 +87,87 @@ TriangleMesh MakeLathe(const std::vector<LatheRing>& rings, double z_top, double
   return mesh;
 }
 
+// A COLLADA count, stride or offset attribute: a decimal integer of at most 9 digits, or
+// `fallback` when the attribute is absent; -1 when it is present but not such a number.
+long long ColladaCount(const TiXmlElement& element, const char* name, long long fallback) {
+  const char* value = element.Attribute(name);
+  if (value == nullptr) return fallback;
+  const std::string text = value;
+  if (text.empty() || text.size() > 9) return -1;
+  for (const char c : text) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) return -1;
+  }
+  return std::stoll(text);
+}
+
+// assimp 5.2.5 reads a data array's values up to its count attribute (none without one), then
+// trusts each <accessor> over it: an accessor reaching past the values is read past the end
+// (a <float_array> without a count made it dereference null; found by the mesh fuzzer). Every
+// data array needs a count and every accessor must fit the array it names.
+void CheckColladaArrays(const std::string& text, const std::filesystem::path& file) {
+  TiXmlDocument document;
+  document.Parse(text.c_str());
+  if (document.Error()) {
+    throw InputError(file.string() + ": not valid XML (" + document.ErrorDesc() + ", line " +
+                     std::to_string(document.ErrorRow()) + ")");
+  }
+  std::map<std::string, long long> array_counts;  // by id; the smallest of duplicates
+  std::vector<const TiXmlElement*> accessors;
+  std::vector<const TiXmlElement*> pending;
+  if (document.RootElement() != nullptr) pending.push_back(document.RootElement());
+  while (!pending.empty()) {  // depth-first, without recursion
+    const TiXmlElement* element = pending.back();
+    pending.pop_back();
+    const std::string name = element->Value();
+    if (name.size() > 6 && name.ends_with("_array")) {
+      const long long count = ColladaCount(*element, "count", -2);
+      const char* id = element->Attribute("id");
+      if (count < 0) {
+        throw InputError(file.string() + ": COLLADA <" + name + "> '" +
+                         std::string(id ? id : "").substr(0, 80) + "' (line " +
+                         std::to_string(element->Row()) + ") " +
+                         (count == -2 ? "has no count" : "has a count that is not a number"));
+      }
+      if (id != nullptr) {
+        const auto [it, added] = array_counts.emplace(id, count);
+        if (!added) it->second = std::min(it->second, count);
+      }
+    } else if (name == "accessor") {
+      accessors.push_back(element);
+    }
+    for (const TiXmlElement* child = element->FirstChildElement(); child != nullptr;
+         child = child->NextSiblingElement()) {
+      pending.push_back(child);
+    }
+  }
+  for (const TiXmlElement* accessor : accessors) {
+    const std::string where =
+        file.string() + ": COLLADA <accessor> (line " + std::to_string(accessor->Row()) + ")";
+    const long long count = ColladaCount(*accessor, "count", 0);
+    const long long stride = ColladaCount(*accessor, "stride", 1);
+    const long long offset = ColladaCount(*accessor, "offset", 0);
+    if (count < 0 || stride < 0 || offset < 0) {
+      throw InputError(where + " has a count, stride or offset that is not a number");
+    }
+    const char* source = accessor->Attribute("source");
+    if (source == nullptr || source[0] != '#') continue;  // assimp refuses it itself
+    const auto array = array_counts.find(source + 1);
+    if (array == array_counts.end()) continue;  // likewise
+    // The last element starts at offset + (count - 1) * stride and reads `stride` values.
+    if (count > 0 && offset + count * std::max(stride, 1LL) > array->second) {
+      throw InputError(where + " reads " + std::to_string(count) + " x " + std::to_string(stride) +
+                       " values from offset " + std::to_string(offset) + " of '" +
+                       std::string(source + 1).substr(0, 80) + "', which holds " +
+                       std::to_string(array->second));
+    }
+  }
+}
+
 // What assimp 5.2.5's COLLADA reader cannot survive, refused first: XML that is not text or is
-// nested too deep (engine/xml_limits.h), and an index list (<p>, <v>, <vcount>, <h>) holding
+// nested too deep (engine/xml_limits.h), an index list (<p>, <v>, <vcount>, <h>) holding
 // anything but digits and white space -- the reader then repeats one index without advancing
-// until the allocation fails (found by the mesh fuzzer: "<p>0 a 1 2</p>" asked for 6 GB).
+// until the allocation fails (found by the mesh fuzzer: "<p>0 a 1 2</p>" asked for 6 GB) --
+// and data arrays that accessors overrun (CheckColladaArrays).
 void CheckColladaText(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -108,6 +189,7 @@ void CheckColladaText(const std::filesystem::path& file) {
       }
     }
   }
+  CheckColladaArrays(text, file);
 }
 
 }  // namespace

@@ -305,6 +305,48 @@ TEST(MeshTest, NonFiniteAndAbsurdVerticesAreRejectedNamingTheFile) {
                 ": unsupported mesh format '.ply' (expected .obj, .stl or .dae)");
 }
 
+// assimp 5.2.5 trusts an <accessor> over the data array it names: a <float_array> without a
+// count (the mesh fuzzer's crash: a null dereference) or an accessor reaching past the values
+// is refused before assimp reads the file, naming the line.
+TEST(MeshTest, ColladaAccessorsOverrunningTheirArraysAreRejected) {
+  const fs::path dir = TempDir("collada_arrays");
+  const auto message_of = [&](const std::string& text) {
+    WriteText(dir / "bad.dae", text);
+    try {
+      LoadMeshFile(dir / "bad.dae", dir);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string prefix = (dir / "bad.dae").string() + ": COLLADA ";
+  const std::string good = TriangleDae("Z_UP");
+  EXPECT_EQ(message_of(good), "accepted");
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string dae = good;
+    dae.replace(dae.find(from), from.size(), to);
+    return dae;
+  };
+  EXPECT_EQ(message_of(with("count=\"9\"", "cstepount=\"9\"")),
+            prefix + "<float_array> 'tri-pos-array' (line 10) has no count");
+  EXPECT_EQ(message_of(with("count=\"9\"", "count=\"9x\"")),
+            prefix + "<float_array> 'tri-pos-array' (line 10) has a count that is not a number");
+  EXPECT_EQ(message_of(with("count=\"9\"", "count=\"6\"")),
+            prefix +
+                "<accessor> (line 11) reads 3 x 3 values from offset 0 of 'tri-pos-array', "
+                "which holds 6");
+  EXPECT_EQ(message_of(with("stride=\"3\"", "stride=\"3\" offset=\"1\"")),
+            prefix +
+                "<accessor> (line 11) reads 3 x 3 values from offset 1 of 'tri-pos-array', "
+                "which holds 9");
+  EXPECT_EQ(message_of(with("count=\"3\" stride", "count=\"-3\" stride")),
+            prefix + "<accessor> (line 11) has a count, stride or offset that is not a number");
+  // An array holding more values than its accessor reads is fine.
+  EXPECT_EQ(
+      message_of(with("count=\"9\">0 0 0 1 0 0 0 1 0", "count=\"12\">0 0 0 1 0 0 0 1 0 5 5 5")),
+      "accepted");
+}
+
 // assimp 5.2.5's COLLADA reader repeats an index it cannot parse until the allocation fails
 // (6 GB for "<p>0 a 1 2</p>", found by the mesh fuzzer); such lists and non-text DAE files are
 // refused before it reads them.
