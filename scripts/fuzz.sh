@@ -71,7 +71,7 @@ run_target() {
       -max_len="$(max_len "$target")" -print_final_stats=1 \
       -artifact_prefix="$build/artifacts/$target/" \
       "$build/corpus/$target" "tests/fuzz/$target" 2>&1 | tee "$build/logs/$target.log" |
-    grep -E "^#[0-9]+ +(INITED|DONE)|ERROR|SUMMARY|Done [0-9]+ runs|stat::" || true
+    grep -aE "^#[0-9]+[[:space:]]+(INITED|DONE)|ERROR|SUMMARY|Done [0-9]+ runs|stat::" || true
   if grep -qE "ERROR: (AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|libFuzzer)|runtime error:|Test unit written" \
       "$build/logs/$target.log"; then
     echo "fuzz: $target FAILED (see $build/logs/$target.log, $build/artifacts/$target/)"
@@ -79,18 +79,31 @@ run_target() {
   fi
 }
 
+# The committed corpus of a target: the hand-written seeds, named for what they hold, and at
+# most 40 files and 32 KB of what fuzzing found beyond them, named by SHA-1 (the smallest
+# inputs first, so each reaches something the seeds do not; the rest stays in build-fuzz/).
 minimise() {
   local target=$1
   local binary="$build/tests/fuzz/gos_fuzz_$target"
-  local merged="$build/merged/$target"
+  local dir="tests/fuzz/$target" merged="$build/merged/$target"
+  local found='.*/[0-9a-f]{40}'
   rm -rf "$merged"
   mkdir -p "$merged"
-  # -merge=1 keeps the smallest set of inputs that covers everything both corpora cover.
-  nice -n 19 "$binary" -merge=1 -max_len="$(max_len "$target")" "$merged" "tests/fuzz/$target" \
-    "$build/corpus/$target" 2>&1 | grep -E "MERGE-OUTER: [0-9]+ new files" || true
-  rm -f "tests/fuzz/$target"/*
-  cp "$merged"/* "tests/fuzz/$target/"
-  echo "fuzz: tests/fuzz/$target now holds $(ls "tests/fuzz/$target" | wc -l) files"
+  find "$dir" -maxdepth 1 -type f -regextype posix-extended ! -regex "$found" -exec cp {} "$merged/" \;
+  local seeds
+  seeds=$(find "$merged" -type f | wc -l)
+  # -merge=1 counts what the first directory covers, then copies into it the smallest inputs
+  # of the others that reach features it does not (named by their SHA-1).
+  nice -n 19 "$binary" -merge=1 -max_len="$(max_len "$target")" "$merged" "$dir" \
+    "$build/corpus/$target" 2>&1 | grep -aE "MERGE-OUTER: [0-9]+ new files" || true
+  find "$dir" -maxdepth 1 -type f -regextype posix-extended -regex "$found" -delete
+  local size path total=0 kept=0
+  while read -r size path; do
+    ((kept == 40 || total + size > 32768)) && break
+    cp "$path" "$dir/"
+    total=$((total + size)) kept=$((kept + 1))
+  done < <(find "$merged" -maxdepth 1 -type f -regextype posix-extended -regex "$found" -printf '%s %p\n' | sort -n)
+  echo "fuzz: $dir holds $seeds seeds and $kept found inputs ($((total / 1024)) KB)"
 }
 
 case "${1:-all}" in
