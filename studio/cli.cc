@@ -1,5 +1,8 @@
 // The `gos` command line: parses verbs and flags with CLI11 and dispatches to commands.h.
 // Every error is one line on stderr and a non-zero exit; --help works on every verb.
+#include <cctype>
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -25,6 +28,59 @@ void AddRobotFlags(CLI::App* command, std::filesystem::path* urdf, std::filesyst
   command->add_option("--robot-root", *root,
                       "asset root for --robot-urdf: package:// and relative paths must stay "
                       "inside it (default: the URDF's folder)");
+}
+
+// CLI11 2.1 converts integers with strtoull / strtoll in base 0: a seed of -1 became 2^64 - 1,
+// 2^64 and beyond saturated there, and "010" was octal. Every integer flag takes decimal digits
+// (a sign for signed types) within its type; leading zeros are dropped (so "010" is 10).
+// Returns the refusal, or "" with `text` made plain for CLI11.
+std::string CheckDecimalInteger(std::string& text, bool is_signed) {
+  const std::string shown = "'" + text.substr(0, 40) + (text.size() > 40 ? "...'" : "'");
+  const std::string refusal = shown + (is_signed ? " is not a decimal whole number"
+                                                 : " is not a whole number from 0 to "
+                                                   "18446744073709551615");
+  const bool negative = is_signed && !text.empty() && text[0] == '-';
+  const size_t first = is_signed && !text.empty() && (text[0] == '-' || text[0] == '+') ? 1 : 0;
+  if (first == text.size()) return refusal;
+  for (size_t k = first; k < text.size(); ++k) {
+    if (!std::isdigit(static_cast<unsigned char>(text[k]))) return refusal;
+  }
+  const size_t nonzero = std::min(text.find_first_not_of('0', first), text.size() - 1);
+  std::string digits = (negative ? "-" : "") + text.substr(nonzero);
+  std::errc error;
+  if (is_signed) {
+    int64_t value = 0;
+    error = std::from_chars(digits.data(), digits.data() + digits.size(), value).ec;
+  } else {
+    uint64_t value = 0;
+    error = std::from_chars(digits.data(), digits.data() + digits.size(), value).ec;
+  }
+  if (error != std::errc()) return is_signed ? shown + " is out of range" : refusal;
+  text = std::move(digits);
+  return "";
+}
+
+// Applies CheckDecimalInteger to every integer option of `app` and its subcommands (a
+// transform: it runs before their checks, such as ranges, and may rewrite the text).
+void RequireDecimalIntegers(CLI::App* app) {
+  for (CLI::Option* option : app->get_options()) {
+    const std::string type = option->get_type_name();
+    const bool is_unsigned = type.rfind("UINT", 0) == 0;
+    if (!is_unsigned && type.rfind("INT", 0) != 0) continue;
+    option->transform(CLI::Validator(
+        [is_unsigned](std::string& text) { return CheckDecimalInteger(text, !is_unsigned); }, ""));
+  }
+  for (CLI::App* command : app->get_subcommands([](CLI::App*) { return true; })) {
+    RequireDecimalIntegers(command);
+  }
+}
+
+// Seeds first .. first + count - 1 must not wrap past 2^64 - 1.
+void CheckSeedRange(uint64_t first, int count) {
+  if (count > 0 && first > UINT64_MAX - static_cast<uint64_t>(count - 1)) {
+    throw InputError("--seed " + std::to_string(first) + " with --episodes " +
+                     std::to_string(count) + " runs past the last seed, 18446744073709551615");
+  }
 }
 
 int Main(int argc, char** argv) {
@@ -330,6 +386,8 @@ int Main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(240, 8192));
 
+  RequireDecimalIntegers(&app);
+
   // A clearer message than CLI11's for a verb we do not have.
   if (argc >= 2 && argv[1][0] != '-') {
     const std::set<std::string> verbs = {"render", "robot",    "bench", "demos", "replay",
@@ -365,9 +423,15 @@ int Main(int argc, char** argv) {
   try {
     if (render_command->parsed())
       return render.task.empty() ? RunRender(render) : RunRenderTask(render);
-    if (demos_command->parsed()) return RunDemos(demos);
+    if (demos_command->parsed()) {
+      CheckSeedRange(demos.seed, demos.episodes);
+      return RunDemos(demos);
+    }
     if (replay_command->parsed()) return RunReplay(replay);
-    if (eval_command->parsed()) return RunEval(eval);
+    if (eval_command->parsed()) {
+      CheckSeedRange(eval.seed, eval.episodes);
+      return RunEval(eval);
+    }
     if (eval_merge_command->parsed()) return RunEvalMerge(eval_merge);
     if (fk_command->parsed()) return RunRobotFk(fk);
     if (bench_command->parsed()) return RunBench(bench);

@@ -30,6 +30,54 @@ TEST(CliTest, UnknownVerbsAndFlagsAreOneLineErrors) {
   ExpectOneLineError(RunGos(""), "");
 }
 
+// CLI11 read "-1" and 2^64 as the seed 2^64 - 1, and "010" as octal 8; a seed range past
+// 2^64 - 1 wrapped to 0. All are refused before any work, exit 2, naming the flag.
+TEST(CliTest, IntegerFlagsAreDecimalNumbersWithinTheirType) {
+  const std::string unsigned_range = "is not a whole number from 0 to 18446744073709551615";
+  for (const char* seed : {"-1", "18446744073709551616", "99999999999999999999999", "010x", "0x10",
+                           "1e3", "1.5", "' '"}) {
+    const RunResult result = RunGos(std::string("render --out /tmp/gos_never --seed ") + seed);
+    EXPECT_EQ(result.exit_code, 2) << seed;
+    ExpectOneLineError(result, "--seed: ");
+    EXPECT_NE(result.stderr_text.find(unsigned_range), std::string::npos) << result.stderr_text;
+  }
+  ExpectOneLineError(RunGos("render --out /tmp/gos_never --seed -1"),
+                     "--seed: '-1' " + unsigned_range);
+  // Leading zeros are decimal, not octal: 010 is seed 10 (it was 8).
+  gos::testing::TempDir render_dir;
+  const RunResult zeros =
+      RunGos("render --size 8 --seed 010 --out " + (render_dir.path() / "r").string());
+  EXPECT_EQ(zeros.exit_code, 0) << zeros.stderr_text;
+  EXPECT_NE(zeros.stdout_text.find("panda_table seed 10,"), std::string::npos) << zeros.stdout_text;
+  // Signed flags take a sign, but neither hex nor a value beyond their type.
+  ExpectOneLineError(RunGos("render --out /tmp/gos_never --size 0x100"), "--size: ");
+  ExpectOneLineError(RunGos("train --data /nowhere --out /tmp/gos_never.ckpt --warmup "
+                            "9223372036854775808"),
+                     "--warmup");
+  ExpectOneLineError(RunGos("eval --expert --task all --episodes 99999999999 --out /tmp/x.json"),
+                     "--episodes");
+  // The largest seed itself is fine; a sweep from it may not wrap.
+  gos::testing::TempDir dir;
+  const std::string out = (dir.path() / "demos").string();
+  const RunResult wraps =
+      RunGos("demos --task all --episodes 2 --seed 18446744073709551615 --out " + out);
+  EXPECT_EQ(wraps.exit_code, 2);
+  ExpectOneLineError(wraps,
+                     "--seed 18446744073709551615 with --episodes 2 runs past the last seed, "
+                     "18446744073709551615");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const RunResult eval_wraps = RunGos(
+      "eval --expert --task all --episodes 3 --seed 18446744073709551614 --out " + out + ".json");
+  ExpectOneLineError(eval_wraps, "runs past the last seed");
+  const RunResult largest = RunGos(
+      "eval --checkpoint /nowhere/p.ckpt --task all --episodes 1 "
+      "--seed 18446744073709551615 --out " +
+      out + ".json");
+  EXPECT_NE(largest.exit_code, 0);
+  EXPECT_EQ(largest.stderr_text.find("seed"), std::string::npos) << largest.stderr_text;
+  EXPECT_NE(largest.stderr_text.find("/nowhere/p.ckpt"), std::string::npos) << largest.stderr_text;
+}
+
 TEST(CliTest, HelpWorksOnEveryVerb) {
   for (const char* verb : {"", "render", "robot", "robot fk", "bench"}) {
     const RunResult result = RunGos(std::string(verb) + " --help");
