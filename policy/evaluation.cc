@@ -17,6 +17,7 @@
 #include "base/json_limits.h"
 #include "policy/observation.h"
 #include "scenes/expert.h"
+#include "scenes/task.h"
 #include "scenes/variants.h"
 
 namespace gos {
@@ -387,6 +388,12 @@ std::string EvalResultsJson(const EvalResults& results) {
   json["shard"] = results.shard;
   json["max_steps"] = results.max_steps;
   json["camera_size_px"] = results.camera_size_px;
+  if (results.sweep) {
+    json["sweep"] = {{"tasks", results.sweep->tasks},
+                     {"variant", VariantName(results.sweep->variant)},
+                     {"episodes_per_task", results.sweep->episodes_per_task},
+                     {"seed", results.sweep->seed}};
+  }
   Json episodes = Json::array();
   for (const EvalEpisodeResult& episode : sorted) {
     episodes.push_back({{"task", episode.task},
@@ -422,6 +429,29 @@ EvalResults ParseEvalResultsJson(const std::string& text, const std::string& sou
   results.shard = StringField(json, "shard", source_name);
   results.max_steps = IntField(json, "max_steps", source_name);
   results.camera_size_px = IntField(json, "camera_size_px", source_name);
+  if (json.contains("sweep")) {
+    const std::string where = source_name + ": sweep";
+    const Json& item = json["sweep"];
+    if (!item.is_object()) throw InputError(where + ": not an object");
+    EvalSweep sweep;
+    const Json& tasks = Field(item, "tasks", where);
+    if (!tasks.is_array() || tasks.empty()) throw InputError(where + ": 'tasks' is not a list");
+    for (const Json& task : tasks) {
+      if (!task.is_string()) throw InputError(where + ": 'tasks' holds a non-string");
+      sweep.tasks.push_back(task.get<std::string>());
+    }
+    try {
+      sweep.variant = ParseVariant(StringField(item, "variant", where));
+    } catch (const InputError& error) {
+      throw InputError(where + ": " + error.what());
+    }
+    sweep.episodes_per_task = IntField(item, "episodes_per_task", where);
+    const Json& seed = Field(item, "seed", where);
+    if (!seed.is_number_unsigned())
+      throw InputError(where + ": 'seed' is not a non-negative integer");
+    sweep.seed = seed.get<uint64_t>();
+    results.sweep = std::move(sweep);
+  }
   const Json& episodes = Field(json, "episodes", source_name);
   if (!episodes.is_array()) throw InputError(source_name + ": 'episodes' is not a list");
   for (size_t i = 0; i < episodes.size(); ++i) {
@@ -446,6 +476,10 @@ EvalResults ParseEvalResultsJson(const std::string& text, const std::string& sou
     episode.success = success.get<bool>();
     episode.reason = StringField(item, "reason", where);
     episode.steps = IntField(item, "steps", where);
+    if (episode.steps > results.max_steps) {
+      throw InputError(where + ": " + std::to_string(episode.steps) +
+                       " steps, more than max_steps " + std::to_string(results.max_steps));
+    }
     episode.physics_steps = IntField(item, "physics_steps", where);
     episode.wall_s = NonNegativeNumber(item, "wall_s", where);
     episode.action_s = NonNegativeNumber(item, "action_s", where);
@@ -478,21 +512,61 @@ EvalResults MergeEvalResults(const std::vector<EvalResults>& parts,
   merged.checkpoint = parts[0].checkpoint;
   merged.max_steps = parts[0].max_steps;
   merged.camera_size_px = parts[0].camera_size_px;
+  merged.sweep = parts[0].sweep;
+  const auto sweep_text = [](const std::optional<EvalSweep>& sweep) {
+    if (!sweep) return std::string("not recorded");
+    std::string tasks;
+    for (const std::string& task : sweep->tasks) tasks += (tasks.empty() ? "" : ",") + task;
+    return "--task " + tasks + " --variant " + VariantName(sweep->variant) + " --episodes " +
+           std::to_string(sweep->episodes_per_task) + " --seed " + std::to_string(sweep->seed);
+  };
   std::map<std::tuple<std::string, Variant, uint64_t>, size_t> owner;
+  const auto shard_of = [&](size_t i) {
+    if (parts[i].shard == "merged") {
+      throw InputError(names[i] + ": already a merge (eval-merge joins the shards of one sweep)");
+    }
+    try {
+      return ParseShard(parts[i].shard);
+    } catch (const InputError&) {
+      throw InputError(names[i] + ": shard '" + parts[i].shard.substr(0, 40) + "' is not I/N");
+    }
+  };
+  const Shard first_shard = shard_of(0);
+  std::map<int, size_t> shard_owner;  // shard index -> part
   for (size_t i = 0; i < parts.size(); ++i) {
     const EvalResults& part = parts[i];
     const auto differs = [&](const char* what, const std::string& a, const std::string& b) {
       if (a != b) {
-        throw InputError(names[i] + ": " + what + " '" + b + "' differs from " + names[0] + "'s '" +
-                         a + "'");
+        throw InputError(names[i] + ": " + what + " '" + b.substr(0, 300) + "' differs from " +
+                         names[0] + "'s '" + a.substr(0, 300) + "'");
       }
     };
     differs("model", merged.model, part.model);
     differs("config", merged.config, part.config);
+    differs("checkpoint", merged.checkpoint, part.checkpoint);
+    differs("sweep", sweep_text(merged.sweep), sweep_text(part.sweep));
     differs("max_steps", std::to_string(merged.max_steps), std::to_string(part.max_steps));
     differs("camera_size_px", std::to_string(merged.camera_size_px),
             std::to_string(part.camera_size_px));
+    const Shard shard = shard_of(i);
+    if (shard.count != first_shard.count) {
+      throw InputError(names[i] + ": shard " + part.shard + " is not one of " + names[0] + "'s " +
+                       std::to_string(first_shard.count) + " shards");
+    }
+    if (const auto [it, added] = shard_owner.emplace(shard.index, i); !added) {
+      throw InputError(names[i] + ": shard " + part.shard + " is also in " + names[it->second]);
+    }
     for (const EvalEpisodeResult& episode : part.episodes) {
+      try {
+        FindTask(episode.task);
+      } catch (const InputError& error) {
+        throw InputError(names[i] + ": " + error.what());
+      }
+      if (episode.steps > part.max_steps) {
+        throw InputError(names[i] + ": episode " + episode.task + " seed " +
+                         std::to_string(episode.seed) + " took " + std::to_string(episode.steps) +
+                         " steps, more than max_steps " + std::to_string(part.max_steps));
+      }
       const auto key = std::make_tuple(episode.task, episode.variant, episode.seed);
       const auto [it, inserted] = owner.emplace(key, i);
       if (!inserted) {
@@ -501,6 +575,46 @@ EvalResults MergeEvalResults(const std::vector<EvalResults>& parts,
                          " is also in " + names[it->second]);
       }
       merged.episodes.push_back(episode);
+    }
+  }
+  if (static_cast<int>(shard_owner.size()) != first_shard.count) {
+    std::string missing;
+    for (int index = 0; index < first_shard.count && missing.size() < 200; ++index) {
+      if (shard_owner.count(index) == 0) {
+        missing += (missing.empty() ? "" : ", ") + std::to_string(index) + "/" +
+                   std::to_string(first_shard.count);
+      }
+    }
+    throw InputError("eval-merge: incomplete shard set: " + missing + " missing (" +
+                     std::to_string(shard_owner.size()) + " of " +
+                     std::to_string(first_shard.count) + " given)");
+  }
+  if (merged.sweep) {
+    // Every episode of the sweep, and nothing else.
+    const EvalSweep& sweep = *merged.sweep;
+    size_t planned = 0;
+    for (const EvalEpisodeSpec& spec :
+         PlanEvalEpisodes(sweep.tasks, sweep.variant, sweep.episodes_per_task, sweep.seed)) {
+      ++planned;
+      if (owner.count(std::make_tuple(spec.task, spec.variant, spec.seed)) == 0) {
+        throw InputError("eval-merge: episode " + spec.task + " " + VariantName(spec.variant) +
+                         " seed " + std::to_string(spec.seed) + " of the sweep (" +
+                         sweep_text(merged.sweep) + ") is in none of the shards");
+      }
+    }
+    if (owner.size() != planned) {
+      for (const auto& [key, part] : owner) {
+        const auto& [task, variant, seed] = key;
+        const bool in_sweep =
+            std::find(sweep.tasks.begin(), sweep.tasks.end(), task) != sweep.tasks.end() &&
+            variant == sweep.variant && seed >= sweep.seed &&
+            seed - sweep.seed < static_cast<uint64_t>(sweep.episodes_per_task);
+        if (!in_sweep) {
+          throw InputError(names[part] + ": episode " + task + " " + VariantName(variant) +
+                           " seed " + std::to_string(seed) + " is not in the sweep (" +
+                           sweep_text(merged.sweep) + ")");
+        }
+      }
     }
   }
   SortEpisodes(&merged.episodes);

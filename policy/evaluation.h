@@ -206,6 +206,7 @@ inline constexpr const char* kEvalResultsFormat = "gos-eval-1";
 // What one `gos eval` run (or a merge) produced. JSON layout (EvalResultsJson):
 //   {"format": "gos-eval-1", "model": "gos", "config": "small", "checkpoint": "...",
 //    "shard": "0/1" (a merge: "merged"), "max_steps": 25, "camera_size_px": 192,
+//    "sweep": {"tasks": [...], "variant": "canonical", "episodes_per_task": 30, "seed": 1000},
 //    "episodes": [{"task", "variant", "seed", "success", "reason", "steps", "physics_steps",
 //                  "wall_s", "action_s", "execute_s"}, ...],                       sorted by task
 //                  (paper order), variant, seed
@@ -213,11 +214,22 @@ inline constexpr const char* kEvalResultsFormat = "gos-eval-1";
 //                   "variants": {variant: {"overall": S, "tasks": {task: S, ...}}, ...}}}
 // where S = {"episodes", "successes", "success_rate", "ci95": [low, high], "mean_wall_s"} and
 // mean_task_success_rate is the unweighted mean of the tasks' rates (the paper's average).
+// The sweep a run (or a merge) covers: PlanEvalEpisodes(tasks, variant, episodes_per_task,
+// seed), of which `shard` holds a part.
+struct EvalSweep {
+  std::vector<std::string> tasks;
+  Variant variant = Variant::kCanonical;
+  int episodes_per_task = 0;
+  uint64_t seed = 0;
+  bool operator==(const EvalSweep&) const = default;
+};
+
 struct EvalResults {
   std::string model;       // the variant's name ("gos") or the source's
   std::string config;      // "small", "paper"; empty for a recorded source
   std::string checkpoint;  // as given
   std::string shard = "0/1";
+  std::optional<EvalSweep> sweep;  // absent in files written before it was recorded
   int max_steps = 25;
   int camera_size_px = 192;
   std::vector<EvalEpisodeResult> episodes;
@@ -235,9 +247,13 @@ EvalResults ReadEvalResults(const std::filesystem::path& path);
 // Written atomically; InputError when the folder is not writable.
 void WriteEvalResults(const std::filesystem::path& path, const EvalResults& results);
 
-// Joins shards: the episodes of all, sorted; shard "merged". Throws InputError naming both
-// sources for an episode (task, variant, seed) in two of them, and for results of different
-// models, configs, max_steps or camera sizes. `names[i]` names parts[i] in messages.
+// Joins the shards of one sweep: the episodes of all, sorted; shard "merged". Throws InputError
+// naming the sources for an episode (task, variant, seed) or a shard in two of them; for
+// results of different models, configs, checkpoints, sweeps, max_steps or camera sizes; for a
+// part that is not a shard ("merged"), shards of different counts or an incomplete set (0/2
+// without 1/2); for an unknown task or more steps than max_steps; and, where the sweep is
+// recorded, for an episode outside it or one of its episodes in no shard. `names[i]` names
+// parts[i] in messages.
 EvalResults MergeEvalResults(const std::vector<EvalResults>& parts,
                              const std::vector<std::string>& names);
 

@@ -25,6 +25,8 @@
 //   gos eval-merge results/canonical_*.json --out results/canonical.json
 //
 // Any other scheduler works the same way: run shard I/N anywhere, then merge the files.
+// eval-merge refuses a set that is not all N shards of one sweep (each file records its sweep:
+// tasks, variant, episodes, first seed) from one model, config and checkpoint path.
 
 #include <chrono>
 #include <cstdio>
@@ -76,6 +78,7 @@ int RunEval(const EvalArgs& args) {
   EvalResults results;
   results.checkpoint = args.checkpoint.string();
   results.shard = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  results.sweep = EvalSweep{tasks, variant, args.episodes, args.seed};
   results.max_steps = args.max_steps;
   results.camera_size_px = args.size_px;
   std::unique_ptr<Policy> policy;

@@ -345,6 +345,97 @@ TEST(EvaluationTest, MergedShardsGiveTheSameResultsAsOneRun) {
   EXPECT_THROW(MergeEvalResults({parts[0], other}, {"a.json", "b.json"}), InputError);
 }
 
+// eval-merge used to join shards of different checkpoints, a half set (only 0/2), mixed shard
+// counts, steps beyond max_steps and unknown tasks. Now only all N shards of one recorded
+// sweep merge.
+TEST(EvaluationTest, MergeRefusesIncompleteMixedOrForeignShardSets) {
+  const EvalSweep sweep{{"open_oven", "close_grill"}, Variant::kCanonical, 4, 10};
+  const std::vector<EvalEpisodeSpec> plan =
+      PlanEvalEpisodes(sweep.tasks, sweep.variant, sweep.episodes_per_task, sweep.seed);
+  const auto shard_of = [&](int index, int count) {
+    std::vector<EvalEpisodeResult> episodes;
+    for (const EvalEpisodeSpec& spec : SelectShard(plan, Shard{index, count})) {
+      EvalEpisodeResult episode;
+      episode.task = spec.task;
+      episode.variant = spec.variant;
+      episode.seed = spec.seed;
+      episode.reason = "done";
+      episode.steps = 3;
+      episodes.push_back(episode);
+    }
+    EvalResults results = ResultsOf(episodes, std::to_string(index) + "/" + std::to_string(count));
+    results.sweep = sweep;
+    // Through the file text, so the sweep is what a file records.
+    return ParseEvalResultsJson(EvalResultsJson(results), "shard.json");
+  };
+  const auto message_of = [](const std::vector<EvalResults>& parts) {
+    std::vector<std::string> names;
+    for (size_t i = 0; i < parts.size(); ++i) names.push_back(std::string(1, 'a' + i) + ".json");
+    try {
+      MergeEvalResults(parts, names);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  const EvalResults first = shard_of(0, 2), second = shard_of(1, 2);
+  ASSERT_TRUE(first.sweep.has_value());
+  EXPECT_EQ(*first.sweep, sweep);
+  const EvalResults merged = MergeEvalResults({second, first}, {"b.json", "a.json"});
+  EXPECT_EQ(merged.episodes.size(), 8u);
+  EXPECT_EQ(merged.sweep, sweep);
+  EXPECT_EQ(merged.checkpoint, "policy.ckpt");
+
+  const std::string sweep_text = "--task open_oven,close_grill --variant canonical --episodes 4";
+  EXPECT_EQ(message_of({first}), "eval-merge: incomplete shard set: 1/2 missing (1 of 2 given)");
+  EXPECT_EQ(message_of({first, shard_of(1, 3)}),
+            "b.json: shard 1/3 is not one of a.json's 2 shards");
+  EXPECT_EQ(message_of({first, second, first}), "c.json: shard 0/2 is also in a.json");
+  EvalResults other = second;
+  other.checkpoint = "other.ckpt";
+  EXPECT_EQ(message_of({first, other}),
+            "b.json: checkpoint 'other.ckpt' differs from a.json's 'policy.ckpt'");
+  other = second;
+  other.sweep->seed = 11;
+  EXPECT_EQ(message_of({first, other}), "b.json: sweep '" + sweep_text +
+                                            " --seed 11' differs from a.json's '" + sweep_text +
+                                            " --seed 10'");
+  other = second;
+  other.sweep.reset();
+  EXPECT_EQ(message_of({first, other}),
+            "b.json: sweep 'not recorded' differs from a.json's '" + sweep_text + " --seed 10'");
+  other = second;
+  other.episodes.pop_back();
+  EXPECT_EQ(message_of({first, other}),
+            "eval-merge: episode close_grill canonical seed 13 of the sweep (" + sweep_text +
+                " --seed 10) is in none of the shards");
+  other = second;
+  other.episodes.push_back(other.episodes.back());
+  other.episodes.back().seed = 99;
+  EXPECT_EQ(message_of({first, other}),
+            "b.json: episode close_grill canonical seed 99 is not in "
+            "the sweep (" +
+                sweep_text + " --seed 10)");
+  other = second;
+  other.episodes[0].task = "fly";
+  EXPECT_EQ(message_of({first, other}).rfind("b.json: unknown task 'fly' (known: ", 0), 0u)
+      << message_of({first, other});
+  other = second;
+  other.episodes[0].steps = 30;
+  EXPECT_EQ(message_of({first, other}), "b.json: episode " + other.episodes[0].task + " seed " +
+                                            std::to_string(other.episodes[0].seed) +
+                                            " took 30 steps, more than max_steps 25");
+  EXPECT_EQ(message_of({merged, first}),
+            "a.json: already a merge (eval-merge joins the shards of one sweep)");
+  // Files from before the sweep was recorded still merge when the shard set is complete.
+  EvalResults old_first = first, old_second = second;
+  old_first.sweep.reset();
+  old_second.sweep.reset();
+  EXPECT_EQ(message_of({old_first, old_second}), "accepted");
+  EXPECT_EQ(message_of({old_first}),
+            "eval-merge: incomplete shard set: 1/2 missing (1 of 2 given)");
+}
+
 TEST(EvaluationTest, MalformedResultsAreRefusedNamingTheFile) {
   const std::string good = EvalResultsJson(ResultsOf(SyntheticEpisodes(), "0/1"));
   const auto message_of = [](const std::string& text) {
@@ -369,6 +460,14 @@ TEST(EvaluationTest, MalformedResultsAreRefusedNamingTheFile) {
   json = nlohmann::json::parse(good);
   json["episodes"][1]["seed"] = -3;
   EXPECT_EQ(message_of(json.dump()), "bad.json: episodes[1]: 'seed' is not a non-negative integer");
+  json = nlohmann::json::parse(good);
+  json["episodes"][2]["steps"] = 26;
+  EXPECT_EQ(message_of(json.dump()), "bad.json: episodes[2]: 26 steps, more than max_steps 25");
+  json = nlohmann::json::parse(good);
+  json["sweep"] = {
+      {"tasks", {"open_oven"}}, {"variant", "hard"}, {"episodes_per_task", 1}, {"seed", 0}};
+  EXPECT_EQ(message_of(json.dump()).rfind("bad.json: sweep: unknown variant 'hard'", 0), 0u)
+      << message_of(json.dump());
 
   gos::testing::TempDir dir;
   EXPECT_THROW(ReadEvalResults(dir.path() / "missing.json"), InputError);
