@@ -1,6 +1,10 @@
 #include "studio/output_paths.h"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <exception>
 #include <string>
@@ -24,6 +28,19 @@ void CheckWritableOutputFile(const std::filesystem::path& out) {
   }
   if (::access(parent.c_str(), W_OK) != 0) {
     throw InputError("--out " + out.string() + ": folder " + parent.string() + " is not writable");
+  }
+  // access() says yes to root for any folder (/proc included): create a file there to be sure.
+  const std::filesystem::path probe = parent / (".gos-write-probe-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    const int code = errno;
+    if (code != EEXIST) {
+      throw InputError("--out " + out.string() + ": cannot create a file in " + parent.string() +
+                       " (" + std::strerror(code) + ")");
+    }
+  } else {
+    ::close(fd);
+    ::unlink(probe.c_str());
   }
 }
 

@@ -6,7 +6,8 @@
 
 namespace gos {
 
-// --out names a file: its folder must exist and be writable, and it must not be a folder.
+// --out names a file: its folder must exist and be writable (a file can be created there), and
+// it must not be a folder.
 void CheckWritableOutputFile(const std::filesystem::path& out);
 
 // --out names a folder: created (with `subfolder` inside, when not empty) if missing; refused

@@ -2,9 +2,10 @@
 // epoch, --resume, and data-parallel ranks (policy/distributed.h).
 //
 // Checks, in order, so that bad input fails before any rank waits for the others: the flags,
-// the config, the dataset (a folder with samples of the asked tasks), the checkpoint at --out
-// (must exist with --resume and hold the same model and config; must not exist without it, so a
-// trained checkpoint is never overwritten by accident); then the group joins and training runs.
+// the config, --out's folder (on rank 0: a file can be created there), the dataset (a folder
+// with samples of the asked tasks), the checkpoint at --out (must exist with --resume and hold
+// the same model and config; must not exist without it, so a trained checkpoint is never
+// overwritten by accident); then the group joins and training runs.
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -27,6 +28,7 @@
 #include "policy/training_data.h"
 #include "scenes/task.h"
 #include "studio/commands.h"
+#include "studio/output_paths.h"
 
 namespace gos {
 
@@ -84,6 +86,8 @@ int RunTrain(const TrainArgs& args) {
   }
   const std::vector<std::string> tasks = SplitTasks(args.tasks);
   const bool talk = args.rank == 0;
+  // Rank 0 writes the checkpoint: an unwritable --out fails here, not after the first epoch.
+  if (args.rank == 0) CheckWritableOutputFile(args.out);
 
   // 2. The dataset.
   if (!fs::is_directory(args.data)) {

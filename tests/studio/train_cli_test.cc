@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -148,6 +149,20 @@ TEST(TrainCliTest, BadFlagsAndDataGiveOneLineErrors) {
                      "neither small, paper nor a JSON file");
   ExpectOneLineError(RunGos("train --data " + Data() + " --model gpt --out " + out.string()),
                      "unknown model 'gpt'");
+  // An --out that cannot be written fails at the start (it failed after the first epoch), even
+  // for root, before the dataset is read; nothing is left behind.
+  const auto started = std::chrono::steady_clock::now();
+  ExpectOneLineError(RunGos(TrainArgs("/proc/gos_train.ckpt", "--epochs 50")),
+                     "--out /proc/gos_train.ckpt: cannot create a file in /proc (");
+  ExpectOneLineError(RunGos(TrainArgs(dir.path() / "absent" / "gos.ckpt")),
+                     "--out " + (dir.path() / "absent" / "gos.ckpt").string() + ": folder " +
+                         (dir.path() / "absent").string() + " does not exist");
+  ExpectOneLineError(RunGos(TrainArgs(dir.path())), "is a folder, not a file");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 60);
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".gos-write-probe"), std::string::npos);
+  }
 }
 
 TEST(TrainCliTest, BadCheckpointsGiveOneLineErrors) {
