@@ -15,6 +15,12 @@ namespace gos {
 
 int RunSnapshot(const SnapshotArgs& args) {
   CheckWritableOutputFile(args.out);
+  // --out naming the trace itself (or a link to it) would overwrite the input with the page.
+  std::error_code same_error;
+  if (std::filesystem::equivalent(args.trace, args.out, same_error)) {
+    throw InputError("--out " + args.out.string() + ": is the trace " + args.trace.string() +
+                     " itself (it would be overwritten)");
+  }
   const EpisodeTrace trace = ReadTrace(args.trace);
   WriteSnapshot(args.out, trace);
   std::error_code error;

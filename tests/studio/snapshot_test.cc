@@ -262,6 +262,16 @@ TEST(SnapshotCliTest, UnwritableOutputIsAOneLineError) {
   const fs::path file = dir.Write("plain_file", "x");
   ExpectBadInput("--trace " + trace + " --out " + (file / "o.html").string(), file.string());
   ExpectBadInput("--trace " + trace + " --out " + dir.path().string(), dir.path().string());
+  // The trace itself, by its name or through a link: refused, the trace left as it was.
+  const fs::path own = dir.path() / "own.json";
+  fs::copy_file(kFrozenTrace, own);
+  ExpectBadInput("--trace " + own.string() + " --out " + own.string(),
+                 "--out " + own.string() + ": is the trace " + own.string() +
+                     " itself (it would be overwritten)");
+  const fs::path link = dir.path() / "link.json";
+  fs::create_symlink(own, link);
+  ExpectBadInput("--trace " + own.string() + " --out " + link.string(), "is the trace");
+  EXPECT_EQ(fs::file_size(own), fs::file_size(kFrozenTrace));
   // A read-only folder (root may write anywhere, so only checked for other users).
   if (::geteuid() != 0) {
     const fs::path locked = dir.path() / "locked";
