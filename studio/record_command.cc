@@ -1,7 +1,8 @@
 // gos record: one closed-loop episode (a policy, or the scripted expert) recorded for people:
 // DIR/frames/step_NNN.png (ComposeDebugFrame), DIR/episode.mp4 (H.264), DIR/trace.json (every
-// step, schema 2) and DIR/snapshot.html. Every file appears atomically; the frames and the trace
-// are written as the episode runs, so an interrupted run keeps the steps it finished.
+// step, schema 2) and DIR/snapshot.html; an earlier recording's files there are removed first.
+// Every file appears atomically; the frames and the trace are written as the episode runs, so an
+// interrupted run keeps the steps it finished.
 #include <unistd.h>
 
 #include <chrono>
@@ -19,9 +20,9 @@
 #include <opencv2/videoio.hpp>
 
 #include "base/duration_text.h"
-#include "engine/egl_context.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "engine/egl_context.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
 #include "policy/checkpoint.h"
@@ -93,6 +94,31 @@ void WriteFrame(const std::filesystem::path& path, const RgbImage& frame) {
   WritePng8Rgb(path, frame.width, frame.height, frame.rgb.data());
 }
 
+// What an earlier recording left in `out` (its frames, video, trace, page and a killed run's
+// partial video), removed before this one writes anything: the folder then holds one run,
+// complete or, after a kill, a consistent part. Other files are left alone.
+void RemoveEarlierRecording(const std::filesystem::path& out) {
+  std::error_code error;
+  for (const char* name : {"episode.mp4", "trace.json", "snapshot.html"}) {
+    std::filesystem::remove(out / name, error);
+  }
+  const auto ours = [](const std::string& name, const std::string& prefix,
+                       const std::string& suffix) {
+    return name.size() >= prefix.size() + suffix.size() && name.starts_with(prefix) &&
+           name.ends_with(suffix);
+  };
+  std::vector<std::filesystem::path> stale;
+  for (const auto& entry : std::filesystem::directory_iterator(out, error)) {
+    if (ours(entry.path().filename().string(), ".episode.partial-", ".mp4")) {
+      stale.push_back(entry.path());
+    }
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(out / "frames", error)) {
+    if (ours(entry.path().filename().string(), "step_", ".png")) stale.push_back(entry.path());
+  }
+  for (const std::filesystem::path& path : stale) std::filesystem::remove(path, error);
+}
+
 // H.264 in MP4 through OpenCV's FFmpeg backend, into a temporary file renamed at the end.
 // Throws InputError naming the codec when this OpenCV cannot encode it.
 void WriteVideo(const std::filesystem::path& path, const std::vector<RgbImage>& frames, int fps) {
@@ -147,6 +173,7 @@ int RunRecord(const RecordArgs& args) {
     policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
   }
   PrepareOutputFolder(args.out, "frames");
+  RemoveEarlierRecording(args.out);
   const auto start = std::chrono::steady_clock::now();
 
   std::unique_ptr<ActionSource> source;

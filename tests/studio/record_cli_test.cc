@@ -1,6 +1,7 @@
 // `gos record` run as a user would: frames, an H.264 video, the episode's trace and the HTML
 // snapshot; --frames-only; one-line errors for bad input.
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -78,6 +79,26 @@ TEST(RecordCliTest, ExpertEpisodeWritesFramesVideoTraceAndSnapshot) {
   for (const auto& entry : fs::directory_iterator(out)) {
     EXPECT_EQ(entry.path().filename().string().find("partial"), std::string::npos) << entry.path();
   }
+
+  // A second, shorter recording into the same folder leaves nothing of the first (its frames
+  // 1 and 2, its video and page stood beside the new trace); other files stay.
+  std::ofstream(out / "frames" / "notes.txt") << "mine";
+  std::ofstream(out / ".episode.partial-1.mp4") << "killed";
+  const RunResult again = RunGos(
+      "record --expert --task open_oven --variant canonical --seed 1 --max-steps 1 "
+      "--frames-only --out " +
+      out.string());
+  ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
+  EXPECT_EQ(CountPngs(out / "frames"), 1);
+  EXPECT_EQ(ReadTrace(out / "trace.json").steps.size(), 1u);
+  EXPECT_FALSE(fs::exists(out / "episode.mp4"));
+  EXPECT_FALSE(fs::exists(out / "snapshot.html"));
+  EXPECT_FALSE(fs::exists(out / ".episode.partial-1.mp4"));
+  EXPECT_TRUE(fs::exists(out / "frames" / "notes.txt"));
+  // Bad input refuses before anything is removed.
+  ExpectOneLineError(RunGos("record --expert --task open_fridge --out " + out.string()),
+                     "open_fridge");
+  EXPECT_EQ(CountPngs(out / "frames"), 1);
 }
 
 TEST(RecordCliTest, PolicyEpisodeTracesItsBlocksAndFramesOnlySkipsVideoAndHtml) {
