@@ -83,6 +83,7 @@ int RunDemos(const DemosArgs& args) {
   plan.tasks = TaskNamesOf(args.task);
   plan.variant = ParseVariant(args.variant);
   if (args.episodes < 1) throw InputError("--episodes must be at least 1");
+  CheckSeedRange(args.seed, args.episodes);
   plan.out = args.out;
   plan.episodes = args.episodes;
   plan.first_seed = args.seed;

@@ -155,11 +155,13 @@ int RunEval(const EvalArgs& args) {
   } else {
     CheckCheckpointOrExpert(args.checkpoint, args.expert);
   }
+  CheckSeedRange(args.sweep.seed, args.sweep.episodes);
   CheckWritableOutputFile(args.out);
 
   EvalResults results;
   results.checkpoint = args.checkpoint.string();
   results.shard = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  results.sweep = EvalSweep{tasks, variant, args.sweep.episodes, args.sweep.seed};
   results.max_steps = args.sweep.max_steps;
   results.camera_size_px = args.size_px;
   std::unique_ptr<Policy> policy;

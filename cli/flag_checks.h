@@ -2,9 +2,14 @@
 // naming the flag.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace gos {
 
@@ -16,5 +21,13 @@ void CheckCheckpointOrExpert(const std::filesystem::path& checkpoint, bool exper
 
 // --task: one task's name, or "all" for every task in the paper's order (AllTasks()).
 std::vector<std::string> TaskNamesOf(const std::string& task_or_all);
+
+// CLI11 2.1 converts integers with strtoull / strtoll in base 0: a seed of -1 became 2^64 - 1,
+// 2^64 and beyond saturated there, and "010" was octal. Makes every integer flag of `app` and its
+// subcommands take decimal digits (a sign for signed types) within its type.
+void RequireDecimalIntegers(CLI::App* app);
+
+// --seed S with --episodes N: seeds S .. S + N - 1 must not wrap past 2^64 - 1.
+void CheckSeedRange(uint64_t first, int count);
 
 }  // namespace gos

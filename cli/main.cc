@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "base/error.h"
+#include "cli/flag_checks.h"
 #include "cli/verbs.h"
 
 namespace gos {
@@ -81,6 +82,7 @@ int Main(int argc, char** argv) {
     CLI::App* command = app.add_subcommand(verb.name, verb.help);
     commands.emplace_back(command, verb.add_flags(command));
   }
+  RequireDecimalIntegers(&app);
   // A clearer message than CLI11's for a verb we do not have.
   if (argc >= 2 && argv[1][0] != '-' && !IsVerb(argv[1])) {
     std::fprintf(stderr, "gos: unknown command '%s' (commands: %s; see gos --help)\n", argv[1],

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -43,6 +45,31 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// What an earlier recording left in `out` (its frames, video, trace, page and a killed run's
+// partial video), removed before this one writes anything: the folder then holds one run,
+// complete or, after a kill, a consistent part. Other files are left alone.
+void RemoveEarlierRecording(const std::filesystem::path& out) {
+  std::error_code error;
+  for (const char* name : {"episode.mp4", "trace.json", "snapshot.html"}) {
+    std::filesystem::remove(out / name, error);
+  }
+  const auto ours = [](const std::string& name, const std::string& prefix,
+                       const std::string& suffix) {
+    return name.size() >= prefix.size() + suffix.size() && name.starts_with(prefix) &&
+           name.ends_with(suffix);
+  };
+  std::vector<std::filesystem::path> stale;
+  for (const auto& entry : std::filesystem::directory_iterator(out, error)) {
+    if (ours(entry.path().filename().string(), ".episode.partial-", ".mp4")) {
+      stale.push_back(entry.path());
+    }
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(out / "frames", error)) {
+    if (ours(entry.path().filename().string(), "step_", ".png")) stale.push_back(entry.path());
+  }
+  for (const std::filesystem::path& path : stale) std::filesystem::remove(path, error);
+}
+
 int RunRecord(const RecordArgs& args) {
   // Everything that can be refused is refused before the episode starts.
   CheckCheckpointOrExpert(args.checkpoint, args.expert);
@@ -55,6 +82,7 @@ int RunRecord(const RecordArgs& args) {
     policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
   }
   PrepareOutputFolder(args.out, "frames");
+  RemoveEarlierRecording(args.out);
   const Clock::time_point start = Clock::now();
 
   options.seed = args.seed;

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "cli/output_paths.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
@@ -237,6 +238,8 @@ int RunTrain(const TrainArgs& args) {
   const DataParallelOptions parallel_options = CheckParallelFlags(args);
   const std::vector<std::string> tasks = SplitTasks(args.tasks);
   const bool talk = args.rank == 0;
+  // Rank 0 writes the checkpoint: an unwritable --out fails here, not after the first epoch.
+  if (args.rank == 0) CheckWritableOutputFile(args.out);
   if (!fs::is_directory(args.data)) {
     throw InputError("--data " + args.data.string() + ": no such dataset folder");
   }

@@ -5,23 +5,29 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <stb/stb_image.h>
+#include <tinyxml.h>
 #include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
 
-#include "engine/asset_path.h"
 #include "base/error.h"
+#include "engine/asset_path.h"
+#include "engine/xml_limits.h"
 
 namespace gos {
 namespace {
@@ -79,6 +85,111 @@ TriangleMesh MakeLathe(const std::vector<LatheRing>& rings, double z_top, double
   const size_t last = rings.size() - 1;
   for (int s = 0; s < segments; ++s) AddTriangle(&mesh, bottom, at(last, s + 1), at(last, s));
   return mesh;
+}
+
+// A COLLADA count, stride or offset attribute: a decimal integer of at most 9 digits, or
+// `fallback` when the attribute is absent; -1 when it is present but not such a number.
+long long ColladaCount(const TiXmlElement& element, const char* name, long long fallback) {
+  const char* value = element.Attribute(name);
+  if (value == nullptr) return fallback;
+  const std::string text = value;
+  if (text.empty() || text.size() > 9) return -1;
+  for (const char c : text) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) return -1;
+  }
+  return std::stoll(text);
+}
+
+// assimp 5.2.5 reads a data array's values up to its count attribute (none without one), then
+// trusts each <accessor> over it: an accessor reaching past the values is read past the end
+// (a <float_array> without a count made it dereference null; found by the mesh fuzzer). Every
+// data array needs a count and every accessor must fit the array it names.
+void CheckColladaArrays(const std::string& text, const std::filesystem::path& file) {
+  TiXmlDocument document;
+  document.Parse(text.c_str());
+  if (document.Error()) {
+    throw InputError(file.string() + ": not valid XML (" + document.ErrorDesc() + ", line " +
+                     std::to_string(document.ErrorRow()) + ")");
+  }
+  std::map<std::string, long long> array_counts;  // by id; the smallest of duplicates
+  std::vector<const TiXmlElement*> accessors;
+  std::vector<const TiXmlElement*> pending;
+  if (document.RootElement() != nullptr) pending.push_back(document.RootElement());
+  while (!pending.empty()) {  // depth-first, without recursion
+    const TiXmlElement* element = pending.back();
+    pending.pop_back();
+    const std::string name = element->Value();
+    if (name.size() > 6 && name.ends_with("_array")) {
+      const long long count = ColladaCount(*element, "count", -2);
+      const char* id = element->Attribute("id");
+      if (count < 0) {
+        throw InputError(file.string() + ": COLLADA <" + name + "> '" +
+                         std::string(id ? id : "").substr(0, 80) + "' (line " +
+                         std::to_string(element->Row()) + ") " +
+                         (count == -2 ? "has no count" : "has a count that is not a number"));
+      }
+      if (id != nullptr) {
+        const auto [it, added] = array_counts.emplace(id, count);
+        if (!added) it->second = std::min(it->second, count);
+      }
+    } else if (name == "accessor") {
+      accessors.push_back(element);
+    }
+    for (const TiXmlElement* child = element->FirstChildElement(); child != nullptr;
+         child = child->NextSiblingElement()) {
+      pending.push_back(child);
+    }
+  }
+  for (const TiXmlElement* accessor : accessors) {
+    const std::string where =
+        file.string() + ": COLLADA <accessor> (line " + std::to_string(accessor->Row()) + ")";
+    const long long count = ColladaCount(*accessor, "count", 0);
+    const long long stride = ColladaCount(*accessor, "stride", 1);
+    const long long offset = ColladaCount(*accessor, "offset", 0);
+    if (count < 0 || stride < 0 || offset < 0) {
+      throw InputError(where + " has a count, stride or offset that is not a number");
+    }
+    const char* source = accessor->Attribute("source");
+    if (source == nullptr || source[0] != '#') continue;  // assimp refuses it itself
+    const auto array = array_counts.find(source + 1);
+    if (array == array_counts.end()) continue;  // likewise
+    // The last element starts at offset + (count - 1) * stride and reads `stride` values.
+    if (count > 0 && offset + count * std::max(stride, 1LL) > array->second) {
+      throw InputError(where + " reads " + std::to_string(count) + " x " + std::to_string(stride) +
+                       " values from offset " + std::to_string(offset) + " of '" +
+                       std::string(source + 1).substr(0, 80) + "', which holds " +
+                       std::to_string(array->second));
+    }
+  }
+}
+
+// What assimp 5.2.5's COLLADA reader cannot survive, refused first: XML that is not text or is
+// nested too deep (engine/xml_limits.h), an index list (<p>, <v>, <vcount>, <h>) holding
+// anything but digits and white space -- the reader then repeats one index without advancing
+// until the allocation fails (found by the mesh fuzzer: "<p>0 a 1 2</p>" asked for 6 GB) --
+// and data arrays that accessors overrun (CheckColladaArrays).
+void CheckColladaText(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CheckXmlText(text, file.string());
+  for (const char* tag : {"<p>", "<v>", "<vcount>", "<h>", "<p ", "<v ", "<vcount ", "<h "}) {
+    for (size_t at = text.find(tag); at != std::string::npos; at = text.find(tag, at + 1)) {
+      const size_t close = text.find('>', at);
+      if (close == std::string::npos) break;
+      const size_t start = close + 1;
+      const size_t end = std::min(text.find('<', start), text.size());
+      for (size_t k = start; k < end; ++k) {
+        const unsigned char c = static_cast<unsigned char>(text[k]);
+        if (!std::isdigit(c) && !std::isspace(c)) {
+          throw InputError(file.string() + ": COLLADA index list " +
+                           std::string(tag).substr(0, std::strlen(tag) - 1) +
+                           "> holds a character that is not a digit (offset " + std::to_string(k) +
+                           ")");
+        }
+      }
+    }
+  }
+  CheckColladaArrays(text, file);
 }
 
 }  // namespace
@@ -192,6 +303,18 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
   if (std::filesystem::file_size(file, ec) == 0) {
     throw InputError(file.string() + ": mesh file is empty");
   }
+  std::string extension = file.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  // assimp picks its importer by extension, and by sniffing the bytes with every importer it
+  // has when the extension is unknown: only the three formats we support reach it.
+  if (extension != ".obj" && extension != ".stl" && extension != ".dae") {
+    throw InputError(file.string() + ": unsupported mesh format '" + extension +
+                     "' (expected .obj, .stl or .dae)");
+  }
+  if (!scale.allFinite() || scale.cwiseAbs().minCoeff() == 0) {
+    throw InputError(file.string() + ": mesh scale must be finite and non-zero");
+  }
+  if (extension == ".dae") CheckColladaText(file);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
@@ -208,8 +331,6 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
   // assimp turns every COLLADA file Y-up (a Z_UP file's +z becomes +y). ROS tools read DAE
   // meshes in the file's declared up axis mapped to +z, so rotate +90 deg about x:
   // (x, y, z) -> (x, -z, y). Net effect: Z_UP files unchanged, Y_UP files get +y -> +z.
-  std::string extension = file.extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const bool collada = extension == ".dae";
   const auto to_z_up = [collada](const aiVector3D& v) {
     return collada ? Eigen::Vector3f(v.x, -v.z, v.y) : Eigen::Vector3f(v.x, v.y, v.z);
@@ -224,7 +345,17 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
     mesh->normals.reserve(in->mNumVertices);
     const bool has_uv = in->HasTextureCoords(0);
     for (unsigned v = 0; v < in->mNumVertices; ++v) {
-      mesh->positions.push_back(to_z_up(in->mVertices[v]).cwiseProduct(scale_f));
+      const Eigen::Vector3f position = to_z_up(in->mVertices[v]).cwiseProduct(scale_f);
+      // (maxCoeff alone may skip a NaN.)
+      if (!position.allFinite() || position.cwiseAbs().maxCoeff() > kMaxMeshCoordinate_m) {
+        char where[160];
+        std::snprintf(where, sizeof(where),
+                      ": mesh %u vertex %u is (%g, %g, %g) m after scaling (expected finite "
+                      "coordinates within %g m)",
+                      m, v, position.x(), position.y(), position.z(), kMaxMeshCoordinate_m);
+        throw InputError(file.string() + where);
+      }
+      mesh->positions.push_back(position);
       Eigen::Vector3f n(0, 0, 1);
       if (in->HasNormals()) {
         n = to_z_up(in->mNormals[v]).cwiseProduct(normal_scale);
@@ -233,12 +364,24 @@ std::vector<MeshPiece> LoadMeshFile(const std::filesystem::path& file,
       }
       mesh->normals.push_back(n);
       if (has_uv) {
-        mesh->uvs.emplace_back(in->mTextureCoords[0][v].x, in->mTextureCoords[0][v].y);
+        const Eigen::Vector2f uv(in->mTextureCoords[0][v].x, in->mTextureCoords[0][v].y);
+        if (!uv.allFinite()) {
+          throw InputError(file.string() + ": mesh " + std::to_string(m) + " vertex " +
+                           std::to_string(v) + " has a texture coordinate that is not finite");
+        }
+        mesh->uvs.push_back(uv);
       }
     }
     for (unsigned f = 0; f < in->mNumFaces; ++f) {
       const aiFace& face = in->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines left by Triangulate
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= in->mNumVertices) {
+          throw InputError(file.string() + ": mesh " + std::to_string(m) + " face " +
+                           std::to_string(f) + " names vertex " + std::to_string(face.mIndices[k]) +
+                           " of " + std::to_string(in->mNumVertices));
+        }
+      }
       if (mirrored) {
         AddTriangle(mesh.get(), face.mIndices[0], face.mIndices[2], face.mIndices[1]);
       } else {

@@ -12,6 +12,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/json_limits.h"
 #include "engine/image_io.h"
 #include "engine/panda.h"
 #include "engine/renderer.h"
@@ -41,6 +42,9 @@ template <typename T>
 T Get(const Json& json, const char* key, const std::string& source) {
   if (!json.is_object() || !json.contains(key)) {
     throw InputError(source + ": missing field '" + key + "'");
+  }
+  if (!JsonNumberFits<T>(json.at(key))) {
+    throw InputError(source + ": field '" + key + "' is not an integer in range");
   }
   try {
     return json.at(key).get<T>();
@@ -78,6 +82,7 @@ std::string ReadTextFile(const fs::path& path) {
 
 Json ParseJsonFile(const fs::path& path) {
   const std::string text = ReadTextFile(path);
+  CheckJsonText(text, path.string());
   try {
     return Json::parse(text);
   } catch (const nlohmann::json::exception&) {
@@ -221,6 +226,7 @@ std::string DemoEpisodeJson(const DemoEpisode& episode) {
 }
 
 DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& source) {
+  CheckJsonText(text, source);
   Json json;
   try {
     json = Json::parse(text);

@@ -26,12 +26,16 @@ function(gos_add_test_folder folder library)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+# The fuzz targets' entry functions; gos_fuzz_tests replays the committed corpora.
+add_subdirectory(fuzz)
+
 gos_add_test_folder(base gos_base)
 gos_add_test_folder(engine gos_engine)
 gos_add_test_folder(scenes gos_scenes)
 gos_add_test_folder(policy gos_policy)
 gos_add_test_folder(studio gos_studio)
 gos_add_test_folder(cli gos_cli)
+gos_add_test_folder(fuzz gos_fuzz_entries)
 
 # The CLI tests run the real `gos` binary.
 if(TARGET gos_cli_tests)
@@ -43,4 +47,6 @@ endif()
 add_executable(gos_egl_probe engine/egl_probe_main.cc)
 target_link_libraries(gos_egl_probe PRIVATE gos_engine gos_warnings)
 add_dependencies(gos_engine_tests gos_egl_probe)
+# tests/engine/xml_limits_test.cc compares the XML depth count with TinyXML's own tree.
+target_link_libraries(gos_engine_tests PRIVATE PkgConfig::TINYXML)
 target_compile_definitions(gos_engine_tests PRIVATE GOS_EGL_PROBE="$<TARGET_FILE:gos_egl_probe>")

@@ -258,6 +258,122 @@ TEST(MeshTest, BadFilesThrowInputErrorNamingTheFile) {
   expect_error(dir / "nothing.obj");
 }
 
+// NaN, infinite or absurd vertices in any of the three formats are refused, naming the file.
+TEST(MeshTest, NonFiniteAndAbsurdVerticesAreRejectedNamingTheFile) {
+  const fs::path dir = TempDir("non_finite");
+  const auto message_of = [&](const std::string& name, const std::string& text,
+                              const Eigen::Vector3d& scale = Eigen::Vector3d::Ones()) {
+    WriteText(dir / name, text);
+    try {
+      LoadMeshFile(dir / name, dir, scale);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string tetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n";
+  for (const char* bad : {"nan", "inf", "-inf", "1e300"}) {
+    std::string obj = tetra;
+    obj.replace(obj.find("v 1 0 0"), 7, std::string("v 1 ") + bad + " 0");
+    const std::string message = message_of("bad.obj", obj);
+    EXPECT_EQ(message.rfind((dir / "bad.obj").string() + ": mesh 0 vertex ", 0), 0u) << message;
+    EXPECT_NE(message.find("(expected finite coordinates within 1000 m)"), std::string::npos)
+        << message;
+  }
+  // Within range before scaling, beyond it after.
+  EXPECT_NE(message_of("scaled.obj", tetra, Eigen::Vector3d(1, 1, 1e4)).find("after scaling"),
+            std::string::npos);
+  EXPECT_EQ(message_of("fine.obj", tetra), "accepted");
+  const std::string stl =
+      "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n"
+      "  vertex 1 0 0\n  vertex 0 nan 0\n endloop\nendfacet\nendsolid t\n";
+  EXPECT_EQ(message_of("bad.stl", stl).rfind((dir / "bad.stl").string() + ": mesh 0 vertex ", 0),
+            0u)
+      << message_of("bad.stl", stl);
+  // assimp's COLLADA reader drops non-finite floats itself; a node transform can still blow
+  // the vertices up.
+  std::string dae = TriangleDae("Z_UP");
+  dae.replace(dae.find("<node id=\"n\">"), 13,
+              "<node id=\"n\"><matrix>1e30 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</matrix>");
+  EXPECT_EQ(message_of("bad.dae", dae).rfind((dir / "bad.dae").string() + ": mesh 0 vertex ", 0),
+            0u)
+      << message_of("bad.dae", dae);
+  // Only the three supported formats reach assimp (it would sniff the bytes with every
+  // importer it has otherwise).
+  EXPECT_EQ(message_of("tetra.ply", tetra),
+            (dir / "tetra.ply").string() +
+                ": unsupported mesh format '.ply' (expected .obj, .stl or .dae)");
+}
+
+// assimp 5.2.5 trusts an <accessor> over the data array it names: a <float_array> without a
+// count (the mesh fuzzer's crash: a null dereference) or an accessor reaching past the values
+// is refused before assimp reads the file, naming the line.
+TEST(MeshTest, ColladaAccessorsOverrunningTheirArraysAreRejected) {
+  const fs::path dir = TempDir("collada_arrays");
+  const auto message_of = [&](const std::string& text) {
+    WriteText(dir / "bad.dae", text);
+    try {
+      LoadMeshFile(dir / "bad.dae", dir);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string prefix = (dir / "bad.dae").string() + ": COLLADA ";
+  const std::string good = TriangleDae("Z_UP");
+  EXPECT_EQ(message_of(good), "accepted");
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string dae = good;
+    dae.replace(dae.find(from), from.size(), to);
+    return dae;
+  };
+  EXPECT_EQ(message_of(with("count=\"9\"", "cstepount=\"9\"")),
+            prefix + "<float_array> 'tri-pos-array' (line 10) has no count");
+  EXPECT_EQ(message_of(with("count=\"9\"", "count=\"9x\"")),
+            prefix + "<float_array> 'tri-pos-array' (line 10) has a count that is not a number");
+  EXPECT_EQ(message_of(with("count=\"9\"", "count=\"6\"")),
+            prefix +
+                "<accessor> (line 11) reads 3 x 3 values from offset 0 of 'tri-pos-array', "
+                "which holds 6");
+  EXPECT_EQ(message_of(with("stride=\"3\"", "stride=\"3\" offset=\"1\"")),
+            prefix +
+                "<accessor> (line 11) reads 3 x 3 values from offset 1 of 'tri-pos-array', "
+                "which holds 9");
+  EXPECT_EQ(message_of(with("count=\"3\" stride", "count=\"-3\" stride")),
+            prefix + "<accessor> (line 11) has a count, stride or offset that is not a number");
+  // An array holding more values than its accessor reads is fine.
+  EXPECT_EQ(
+      message_of(with("count=\"9\">0 0 0 1 0 0 0 1 0", "count=\"12\">0 0 0 1 0 0 0 1 0 5 5 5")),
+      "accepted");
+}
+
+// assimp 5.2.5's COLLADA reader repeats an index it cannot parse until the allocation fails
+// (6 GB for "<p>0 a 1 2</p>", found by the mesh fuzzer); such lists and non-text DAE files are
+// refused before it reads them.
+TEST(MeshTest, ColladaThatAssimpCannotSurviveIsRejected) {
+  const fs::path dir = TempDir("collada");
+  const auto message_of = [&](const std::string& text) {
+    WriteText(dir / "bad.dae", text);
+    try {
+      LoadMeshFile(dir / "bad.dae", dir);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  std::string dae = TriangleDae("Z_UP");
+  EXPECT_EQ(message_of(dae), "accepted");
+  dae.replace(dae.find("<p>0 1 2</p>"), 12, "<p>0 a 1 2</p>");
+  const std::string message = message_of(dae);
+  EXPECT_EQ(message.rfind((dir / "bad.dae").string() + ": COLLADA index list <p> holds a character "
+                                                       "that is not a digit (offset ",
+                          0),
+            0u)
+      << message;
+  EXPECT_NE(message_of("<COLLADA>\xff</COLLADA>").find("not UTF-8 text"), std::string::npos);
+  EXPECT_NE(message_of(std::string(200, '<') + "COLLADA").find("bad.dae: "), std::string::npos);
+}
+
 TEST(MeshTest, TextureOutsideRootIsRejected) {
   const fs::path root = TempDir("root");
   const fs::path inside = root / "meshes";
