@@ -6,7 +6,9 @@ include(GoogleTest)
 file(GLOB GOS_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
 add_library(gos_test_support STATIC ${GOS_TEST_SUPPORT_SOURCES})
 target_include_directories(gos_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gos_test_support PUBLIC gos_engine GTest::gtest PRIVATE gos_warnings)
+# The golden harness calls studio/golden.h (the comparison `gos golden` uses).
+target_link_libraries(gos_test_support PUBLIC gos_studio GTest::gtest nlohmann_json::nlohmann_json
+  PRIVATE gos_warnings)
 target_compile_definitions(gos_test_support PUBLIC
   GOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GOS_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
