@@ -37,6 +37,7 @@
 #include <CLI/CLI.hpp>
 
 #include "base/duration_text.h"
+#include "cli/eval_junit.h"
 #include "cli/eval_summary.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
@@ -60,6 +61,7 @@ struct EvalArgs {
   int size_px = 192;               // camera size (the demos' default)
   int max_steps = 25;              // keyframe steps per episode
   std::string segments = "parts";  // parts | auto
+  std::filesystem::path junit;     // JUnit XML, one test case per episode; empty: none
 };
 
 // The policy of --checkpoint (kept in *policy), or the scripted expert; names it in *results.
@@ -109,6 +111,7 @@ int RunEval(const EvalArgs& args) {
   CheckSegmentsFlag(args.segments);
   CheckCheckpointOrExpert(args.checkpoint, args.expert);
   CheckWritableOutputFile(args.out);
+  if (!args.junit.empty()) CheckWritableOutputFile(args.junit, "--junit");
 
   EvalResults results;
   results.checkpoint = args.checkpoint.string();
@@ -133,6 +136,7 @@ int RunEval(const EvalArgs& args) {
     }
   }
   WriteEvalResults(args.out, results);
+  if (!args.junit.empty()) WriteEvalJunit(args.junit, results);
   PrintEvalSummary("eval", results, args.out);
   return 0;
 }
@@ -167,6 +171,7 @@ VerbRunner AddEvalFlags(CLI::App* command) {
       ->check(CLI::Range(1, 1000));
   command->add_option("--segments", args->segments, "segment source: parts or auto")
       ->capture_default_str();
+  command->add_option("--junit", args->junit, "JUnit XML file: one test case per episode");
   return [args] { return RunEval(*args); };
 }
 

@@ -11,19 +11,21 @@
 
 namespace gos {
 
-void CheckWritableOutputFile(const std::filesystem::path& out) {
-  if (out.empty()) throw InputError("--out: no file given");
+void CheckWritableOutputFile(const std::filesystem::path& out, const char* flag) {
+  const std::string name = flag;
+  if (out.empty()) throw InputError(name + ": no file given");
   std::error_code error;
   if (std::filesystem::is_directory(out, error)) {
-    throw InputError("--out " + out.string() + ": is a folder, not a file");
+    throw InputError(name + " " + out.string() + ": is a folder, not a file");
   }
   const std::filesystem::path parent =
       out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path();
   if (!std::filesystem::is_directory(parent, error)) {
-    throw InputError("--out " + out.string() + ": folder " + parent.string() + " does not exist");
+    throw InputError(name + " " + out.string() + ": folder " + parent.string() + " does not exist");
   }
   if (::access(parent.c_str(), W_OK) != 0) {
-    throw InputError("--out " + out.string() + ": folder " + parent.string() + " is not writable");
+    throw InputError(name + " " + out.string() + ": folder " + parent.string() +
+                     " is not writable");
   }
 }
 

@@ -7,7 +7,8 @@
 namespace gos {
 
 // --out names a file: its folder must exist and be writable, and it must not be a folder.
-void CheckWritableOutputFile(const std::filesystem::path& out);
+// `flag` names the flag in the message ("--junit").
+void CheckWritableOutputFile(const std::filesystem::path& out, const char* flag = "--out");
 
 // --out names a folder: created (with `subfolder` inside, when not empty) if missing; refused
 // when it is a file or is not writable.
