@@ -25,5 +25,7 @@ Verb DiagnoseVerb();   // diagnose_verb.cc
 Verb RecordVerb();     // record_verb.cc
 Verb SnapshotVerb();   // snapshot_verb.cc
 Verb StudioVerb();     // studio_verb.cc
+Verb GoldenVerb();     // golden_verb.cc
+Verb CheckVerb();      // check_verb.cc
 
 }  // namespace gos

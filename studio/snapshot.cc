@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/error.h"
 #include "base/file_io.h"
 #include "base/html_escape.h"
 #include "engine/image_io.h"
@@ -136,7 +137,8 @@ std::string SnapshotTraceJson(const EpisodeTrace& trace, const std::string& titl
   return EscapeJsonForScript(json.dump(-1, ' ', false, Json::error_handler_t::replace));
 }
 
-std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& title) {
+std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& title,
+                              const std::string& checks_html) {
   const std::string_view page = SnapshotViewerHtml();
   const std::pair<std::string_view, std::string> replacements[] = {
       {kTitlePlaceholder, EscapeHtml(title)},
@@ -166,13 +168,18 @@ std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& titl
     html.append(found->second);
     position = next + found->first.size();
   }
+  if (!checks_html.empty()) {
+    const size_t body = html.find("<body>");
+    GOS_CHECK(body != std::string::npos);
+    html.insert(body + std::string_view("<body>").size(), "\n" + checks_html);
+  }
   return html;
 }
 
 void WriteSnapshot(const std::filesystem::path& out, const EpisodeTrace& trace,
-                   const std::string& title) {
-  WriteTextFileAtomically(out,
-                          BuildSnapshotHtml(trace, title.empty() ? DefaultTitle(trace) : title));
+                   const std::string& title, const std::string& checks_html) {
+  WriteTextFileAtomically(
+      out, BuildSnapshotHtml(trace, title.empty() ? DefaultTitle(trace) : title, checks_html));
 }
 
 }  // namespace gos

@@ -26,12 +26,15 @@ namespace gos {
 std::string SnapshotTraceJson(const EpisodeTrace& trace, const std::string& title);
 
 // The whole page. `title` (any text; escaped) names it in the tab and the header.
-std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& title);
+// `checks_html`, when not empty, is a section placed first in the <body>, above the viewer:
+// `gos check`'s results (studio/snapshot_checks.h), markup the caller has escaped.
+std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& title,
+                              const std::string& checks_html = "");
 
-// Writes BuildSnapshotHtml(trace, title) to `out` atomically; title "" means one made from
-// the task, variant and seed. Throws InputError when the file cannot be written.
+// Writes BuildSnapshotHtml(trace, title, checks_html) to `out` atomically; title "" means one
+// made from the task, variant and seed. Throws InputError when the file cannot be written.
 void WriteSnapshot(const std::filesystem::path& out, const EpisodeTrace& trace,
-                   const std::string& title = "");
+                   const std::string& title = "", const std::string& checks_html = "");
 
 // The viewer's sources, generated from studio/snapshot_viewer.* (studio/snapshot.cmake).
 std::string_view SnapshotViewerHtml();
