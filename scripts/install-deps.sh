@@ -20,6 +20,8 @@ packages=(
   # fixed font for the HTML snapshot test (OpenCV's VideoWriter encodes H.264 through
   # libavcodec59's libx264, which libopencv-dev already pulls in)
   libimgui-dev libglfw3-dev chromium fonts-dejavu-core
+  # CI reports: the JUnit files of gos golden / check / eval are tested with a real consumer
+  python3-junitparser
 )
 
 missing=()
