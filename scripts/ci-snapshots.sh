@@ -29,6 +29,7 @@
 #   GOS_CI_MAX_CHANNEL_DIFF default 24, GOS_CI_MAX_DIFF_FRACTION default 0.01 (gos golden)
 #   GOS_CI_JOBS             default 2 (episodes recorded at once, one thread each)
 #   GOS                     default build/gos
+#   UPDATE_GOLDEN=1         as --update-golden
 #
 # Layout of OUT: episodes/<name>/{frames/,trace.json}, snapshots/<name>.html (with the checks
 # at the top), golden/{actual/,report/report.html}, junit/*.xml, summary.txt. <name> is
@@ -64,7 +65,9 @@ max_channel_diff=${GOS_CI_MAX_CHANNEL_DIFF:-24}
 max_diff_fraction=${GOS_CI_MAX_DIFF_FRACTION:-0.01}
 jobs=${GOS_CI_JOBS:-2}
 gos=${GOS:-build/gos}
+# UPDATE_GOLDEN=1, the project's one command for goldens, works here too.
 update_golden=0
+if [ -n "${UPDATE_GOLDEN:-}" ] && [ "${UPDATE_GOLDEN}" != 0 ]; then update_golden=1; fi
 while [ $# -gt 0 ]; do
   case $1 in
     --policy-episodes) policy_episodes=${2?}; shift 2 ;;
