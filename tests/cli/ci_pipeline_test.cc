@@ -53,6 +53,20 @@ TEST(CiPipelineTest, CiRunRunsTheReadmeTestCommandThenThePipelineOnTheShippedChe
   EXPECT_TRUE(fs::exists(kSource / "assets/policy/gos_small.ckpt"));
 }
 
+// The paths they upload are the ones CiPipelineRunTest sees the script write.
+TEST(CiPipelineTest, ExampleWorkflowsInstallRunUploadAndPublishWhatTheScriptWrites) {
+  for (const char* workflow : {"docs/ci/github-actions.yml", "docs/ci/gitlab-ci.yml"}) {
+    const std::string text = gos::testing::ReadFile(kSource / workflow);
+    for (const char* fragment :
+         {"scripts/install-deps.sh && scripts/build.sh",
+          "scripts/ci-snapshots.sh \"$CKPT\" \"$OUT\"", "/snapshots/", "/episodes/*/frames/",
+          "/golden/report/", "/junit/*.xml", "CKPT: assets/policy/gos_small.ckpt"}) {
+      EXPECT_NE(text.find(fragment), std::string::npos) << workflow << " lacks " << fragment;
+    }
+    EXPECT_EQ(text.find('\t'), std::string::npos) << workflow << ": YAML has no tabs";
+  }
+}
+
 class CiPipelineRunTest : public ::testing::Test {
  protected:
   void SetUp() override {
