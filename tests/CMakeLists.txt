@@ -23,7 +23,9 @@ function(gos_add_test_folder folder library)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${library} gos_test_support GTest::gtest_main
                         gos_warnings nlohmann_json::nlohmann_json)
-  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
+  # Listing the tests loads LibTorch: on a loaded 2-core machine that takes longer than the
+  # default 5 s.
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES TIMEOUT 600)
 endfunction()
