@@ -39,6 +39,7 @@
 
 #include "base/duration_text.h"
 #include "base/error.h"
+#include "cli/eval_junit.h"
 #include "cli/eval_summary.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
@@ -60,6 +61,7 @@ struct EvalArgs {
   int size_px = 192;          // camera size (the demos' default)
   bool oracle = false;        // the expert's reference through the policy's decoding
   double oracle_noise_m = 0;  // with --oracle: noise on the decoded target
+  std::filesystem::path junit;  // JUnit XML, one test case per episode; empty: none
 };
 
 // The policy of --checkpoint (kept in *policy), or the scripted expert; names it in *results.
@@ -157,6 +159,7 @@ int RunEval(const EvalArgs& args) {
   }
   CheckSeedRange(args.sweep.seed, args.sweep.episodes);
   CheckWritableOutputFile(args.out);
+  if (!args.junit.empty()) CheckWritableOutputFile(args.junit, "--junit");
 
   EvalResults results;
   results.checkpoint = args.checkpoint.string();
@@ -184,6 +187,7 @@ int RunEval(const EvalArgs& args) {
     }
   }
   WriteEvalResults(args.out, results);
+  if (!args.junit.empty()) WriteEvalJunit(args.junit, results);
   PrintEvalSummary("eval", results, args.out);
   return 0;
 }
@@ -215,6 +219,7 @@ VerbRunner AddEvalFlags(CLI::App* command) {
       ->capture_default_str()
       ->check(CLI::Range(8, 4096));
   AddEpisodeSweepFlags(command, &args->sweep);
+  command->add_option("--junit", args->junit, "JUnit XML file: one test case per episode");
   return [args] { return RunEval(*args); };
 }
 

@@ -15,19 +15,21 @@
 
 namespace gos {
 
-void CheckWritableOutputFile(const std::filesystem::path& out) {
-  if (out.empty()) throw InputError("--out: no file given");
+void CheckWritableOutputFile(const std::filesystem::path& out, const char* flag) {
+  const std::string name = flag;
+  if (out.empty()) throw InputError(name + ": no file given");
   std::error_code error;
   if (std::filesystem::is_directory(out, error)) {
-    throw InputError("--out " + out.string() + ": is a folder, not a file");
+    throw InputError(name + " " + out.string() + ": is a folder, not a file");
   }
   const std::filesystem::path parent =
       out.parent_path().empty() ? std::filesystem::path(".") : out.parent_path();
   if (!std::filesystem::is_directory(parent, error)) {
-    throw InputError("--out " + out.string() + ": folder " + parent.string() + " does not exist");
+    throw InputError(name + " " + out.string() + ": folder " + parent.string() + " does not exist");
   }
   if (::access(parent.c_str(), W_OK) != 0) {
-    throw InputError("--out " + out.string() + ": folder " + parent.string() + " is not writable");
+    throw InputError(name + " " + out.string() + ": folder " + parent.string() +
+                     " is not writable");
   }
   // access() says yes to root for any folder (/proc included): create a file there to be sure.
   const std::filesystem::path probe = parent / (".gos-write-probe-" + std::to_string(::getpid()));
@@ -35,7 +37,7 @@ void CheckWritableOutputFile(const std::filesystem::path& out) {
   if (fd < 0) {
     const int code = errno;
     if (code != EEXIST) {
-      throw InputError("--out " + out.string() + ": cannot create a file in " + parent.string() +
+      throw InputError(name + " " + out.string() + ": cannot create a file in " + parent.string() +
                        " (" + std::strerror(code) + ")");
     }
   } else {

@@ -6,7 +6,9 @@ include(GoogleTest)
 file(GLOB GOS_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
 add_library(gos_test_support STATIC ${GOS_TEST_SUPPORT_SOURCES})
 target_include_directories(gos_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gos_test_support PUBLIC gos_engine GTest::gtest PRIVATE gos_warnings)
+# The golden harness calls studio/golden.h (the comparison `gos golden` uses).
+target_link_libraries(gos_test_support PUBLIC gos_studio GTest::gtest nlohmann_json::nlohmann_json
+  PRIVATE gos_warnings)
 target_compile_definitions(gos_test_support PUBLIC
   GOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GOS_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
@@ -21,7 +23,9 @@ function(gos_add_test_folder folder library)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${library} gos_test_support GTest::gtest_main
                         gos_warnings nlohmann_json::nlohmann_json)
-  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
+  # Listing the tests loads LibTorch: on a loaded 2-core machine that takes longer than the
+  # default 5 s.
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES TIMEOUT 600)
 endfunction()
