@@ -5,11 +5,14 @@
 #include <memory>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "base/error.h"
 #include "cli/output_paths.h"
 #include "cli/verbs.h"
+#include "policy/influence.h"
 #include "policy/trace.h"
 #include "studio/snapshot.h"
 
@@ -17,14 +20,30 @@ namespace gos {
 namespace {
 
 struct SnapshotArgs {
-  std::filesystem::path trace;  // a trace file (gos infer --trace, gos record)
-  std::filesystem::path out;    // the HTML file
+  // One trace file (gos infer --trace, gos record), or two shown side by side.
+  std::vector<std::filesystem::path> traces;
+  std::filesystem::path influence;  // gos influence's report of the first trace, optional
+  std::filesystem::path out;        // the HTML file
 };
 
 int RunSnapshot(const SnapshotArgs& args) {
+  if (args.traces.size() > 2) throw InputError("--trace: give one trace, or two to compare");
   CheckWritableOutputFile(args.out);
-  const EpisodeTrace trace = ReadTrace(args.trace);
-  WriteSnapshot(args.out, trace);
+  const EpisodeTrace trace = ReadTrace(args.traces[0]);
+  SnapshotExtras extras;
+  EpisodeTrace compare;
+  if (args.traces.size() == 2) {
+    compare = ReadTrace(args.traces[1]);
+    extras.name = args.traces[0].filename().string();
+    extras.compare = &compare;
+    extras.compare_name = args.traces[1].filename().string();
+  }
+  InfluenceReport influence;
+  if (!args.influence.empty()) {
+    influence = ReadInfluenceReport(args.influence);
+    extras.influence = &influence;
+  }
+  WriteSnapshot(args.out, trace, "", extras);
   std::error_code error;
   const auto bytes = std::filesystem::file_size(args.out, error);
   std::printf("gos snapshot: %zu steps, %zu views -> %s (%.2f MB)\n", trace.steps.size(),
@@ -35,7 +54,13 @@ int RunSnapshot(const SnapshotArgs& args) {
 
 VerbRunner AddSnapshotFlags(CLI::App* command) {
   const auto args = std::make_shared<SnapshotArgs>();
-  command->add_option("--trace", args->trace, "trace JSON (gos infer, gos record)")->required();
+  command
+      ->add_option("--trace", args->traces,
+                   "trace JSON (gos infer, gos record); twice: two traces side by side with one "
+                   "step and block cursor")
+      ->required();
+  command->add_option("--influence", args->influence,
+                      "gos influence's report of the (first) trace: a bar per segment");
   command->add_option("--out", args->out, "HTML file to write")->required();
   return [args] { return RunSnapshot(*args); };
 }

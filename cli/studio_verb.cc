@@ -23,7 +23,8 @@ namespace gos {
 namespace {
 
 struct StudioArgs {
-  std::filesystem::path trace;  // load this trace at start
+  std::filesystem::path trace;    // load this trace at start
+  std::filesystem::path compare;  // and show this one beside it (same step index and block)
   // Or: one forward pass of this checkpoint on a task scene's first observation (gos infer).
   std::filesystem::path checkpoint;
   std::string task;
@@ -32,7 +33,7 @@ struct StudioArgs {
   bool headless = false;  // draw offscreen (EGL); needs --script and --out
   std::filesystem::path script;
   std::filesystem::path out;
-  int width = 1280, height = 800;  // the UI's framebuffer, px
+  int width = 1600, height = 900;  // the UI's framebuffer, px: every panel fits
 };
 
 std::shared_ptr<const EpisodeTrace> LoadTrace(const std::filesystem::path& path) {
@@ -69,6 +70,10 @@ int RunStudio(const StudioArgs& args) {
                              args.variant + " seed " + std::to_string(args.seed);
     SelectTrace(InferTrace(args), name, &selection);
   }
+  if (!args.compare.empty()) {
+    selection.compare = LoadTrace(args.compare);
+    selection.compare_name = args.compare.string();
+  }
   if (!args.headless) {
     RunStudioWindow(selection, args.width, args.height);
     return 0;
@@ -89,6 +94,11 @@ int RunStudio(const StudioArgs& args) {
 VerbRunner AddStudioFlags(CLI::App* command) {
   const auto args = std::make_shared<StudioArgs>();
   CLI::Option* trace = command->add_option("--trace", args->trace, "trace JSON to open");
+  command
+      ->add_option("--compare", args->compare,
+                   "a second trace shown beside the first (the same step and block): two "
+                   "variants on one scene, or a policy and the expert")
+      ->check(CLI::ExistingFile);
   CLI::Option* checkpoint =
       command
           ->add_option("--checkpoint", args->checkpoint,

@@ -13,6 +13,7 @@
 #include "engine/egl_context.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
+#include "policy/influence.h"
 #include "policy/observation.h"
 #include "policy/trace.h"
 #include "studio/overlay.h"
@@ -104,7 +105,7 @@ class Recording {
 
   // EvalOptions::on_step: the step's trace, its frame, the trace file kept current (an
   // interrupted run keeps its steps).
-  void AddStep(const EvalStep& step) {
+  void AddStep(const TaskScene& task_scene, const EvalStep& step) {
     const ProposedAction& proposed = step.proposed;
     GOS_CHECK(proposed.sample != nullptr);
     Trace step_trace;
@@ -125,7 +126,16 @@ class Recording {
     captions_.push_back({options_.task, language, step.step, StatusText(step)});
     frames_.push_back(ComposeDebugFrame(trace_.steps.back(), options_.block, captions_.back()));
     WriteFrame(FramePath(options_.out, step.step), frames_.back());
+    if (!options_.frames_only) {
+      FrameCaption after = captions_.back();
+      after.status = "after the action: " + after.status;
+      after_frames_.push_back(
+          ComposeMotionFrame(trace_.steps.back(), RenderScene(task_scene), after));
+    }
     WriteTrace(trace_path_, trace_);
+    // The pass's cameras and proprio, for re-running it from the trace (gos influence).
+    inputs_.steps.push_back(StepInputOfSample(*proposed.sample, step.step));
+    WriteEpisodeInputs(options_.out / "inputs.json", inputs_);
     if (options_.on_step) options_.on_step(step.step, captions_.back().status);
   }
 
@@ -137,7 +147,19 @@ class Recording {
     WriteFrame(FramePath(options_.out, trace_.steps.back().step), frames_.back());
     WriteTrace(trace_path_, trace_);
     if (!options_.frames_only) {
-      WriteVideo(options_.out / "episode.mp4", frames_, options_.fps);
+      // Per step: the keyframe's debug frame, then the scene as its action left it (the last
+      // one is the episode's final state, captioned with the outcome).
+      after_frames_.back() =
+          ComposeMotionFrame(trace_.steps.back(), last_render_,
+                             {captions_.back().task, captions_.back().language,
+                              captions_.back().step, "final state: " + captions_.back().status});
+      std::vector<RgbImage> video;
+      video.reserve(frames_.size() + after_frames_.size());
+      for (size_t i = 0; i < frames_.size(); ++i) {
+        video.push_back(frames_[i]);
+        if (i < after_frames_.size()) video.push_back(after_frames_[i]);
+      }
+      WriteVideo(options_.out / "episode.mp4", video, options_.fps);
       WriteSnapshot(options_.out / "snapshot.html", trace_);
     }
   }
@@ -150,8 +172,27 @@ class Recording {
   const std::string segment_source_;
   const std::filesystem::path trace_path_;
   EpisodeTrace trace_;
+  EpisodeInputs inputs_;
+  // The task scene's cameras now, as images (for the frames after each action).
+  std::vector<RgbImage> RenderScene(const TaskScene& task_scene) {
+    const Scene& scene = *task_scene.scene;
+    if (!renderer_) renderer_ = Renderer::Create(scene.render_model());
+    RenderPose pose;
+    scene.CalcRenderPose(&pose);
+    renderer_->Render(pose, scene.Cameras(), &rendered_);
+    last_render_.clear();
+    for (const RgbdFrame& frame : rendered_) {
+      last_render_.push_back({frame.width, frame.height, frame.rgb});
+    }
+    return last_render_;
+  }
+
   std::vector<FrameCaption> captions_;
   std::vector<RgbImage> frames_;
+  std::vector<RgbImage> after_frames_;  // the scene after each step's action (video only)
+  std::unique_ptr<Renderer> renderer_;
+  std::vector<RgbdFrame> rendered_;
+  std::vector<RgbImage> last_render_;
 };
 
 }  // namespace
@@ -175,7 +216,9 @@ EpisodeRecording RecordEpisode(const Policy* policy, const EpisodeRecordingOptio
                                       : policy                   ? kPolicyRenderSizePx
                                                                  : kExpertImageSizePx;
   Recording recording(policy, options);
-  eval_options.on_step = [&](const TaskScene&, const EvalStep& step) { recording.AddStep(step); };
+  eval_options.on_step = [&](const TaskScene& task_scene, const EvalStep& step) {
+    recording.AddStep(task_scene, step);
+  };
   EpisodeRecording result;
   result.result = RunEvalEpisode(EvalEpisodeSpec{options.task, options.variant, options.seed},
                                  *source, eval_options);

@@ -1,8 +1,12 @@
 // One closed-loop episode (a policy, or the scripted expert) recorded for people, as
 // `gos record` writes it into a folder OUT:
 //   OUT/frames/step_NNN.png   one debug frame per step (ComposeDebugFrame, studio/overlay.h)
-//   OUT/trace.json            every step's trace (schema 2) and the outcome
-//   OUT/episode.mp4           the frames as H.264 (studio/video.h), the last one held
+//   OUT/trace.json            every step's trace (schema 3, with its result) and the outcome
+//   OUT/inputs.json           per step the pass's cameras and proprio (policy/influence.h), so
+//                             that gos influence can re-run it from the trace
+//   OUT/episode.mp4           the frames as H.264 (studio/video.h): per step its debug frame,
+//                             then the scene as the step's action left it (the cameras
+//                             rendered after the executor settled; the last: the final state)
 //   OUT/snapshot.html         the HTML snapshot of the trace (studio/snapshot.h)
 // Every file appears atomically; the frames and the trace are written as the episode runs, so
 // an interrupted run keeps the steps it finished. The last frame says how the episode ended.

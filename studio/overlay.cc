@@ -1,6 +1,7 @@
 // Overlays and debug frames (studio/overlay.h). Sections:
-//   1. Token groups     - GroupsAfterBlock: the view's blocks replayed up to block k
-//   2. Palette          - TokenColour (studio/snapshot_viewer.js holds a copy of the table)
+//   1. Token groups     - GroupsAfterBlock: the view's blocks replayed up to block k, with
+//                         each token's lineage (whose colour it carries)
+//   2. Palette          - TokenColour, GroupColour (the colours are studio/visual_style.h's)
 //   3. One view         - the images decoded, scaled and overlaid (DrawView)
 //   4. The debug frame  - the grid of views, the legends, the caption (ComposeDebugFrame)
 #include "studio/overlay.h"
@@ -8,11 +9,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
+#include <optional>
 
 #include "base/error.h"
 #include "engine/image_io.h"
 #include "studio/frame_text.h"
+#include "studio/trace_review.h"
+#include "studio/visual_style.h"
 
 namespace gos {
 
@@ -26,6 +31,50 @@ std::string ViewLabel(const TraceView& view) { return "trace view '" + view.came
 
 // ---------------------------------------------------------------------------------------------
 // 1. Token groups
+
+std::vector<int> TokenLineage(const TraceView& view, int block) {
+  const int num_blocks = static_cast<int>(view.blocks.size());
+  GOS_CHECK(block >= 0 && block <= num_blocks);
+  // Block 0: token i is segment i. Then per block: a merge group's token takes the lineage of
+  // its input with the largest weight (the first on a tie); every other token is an input
+  // passed on untouched (same members) and keeps its lineage.
+  std::vector<int> lineage(view.segments.size());
+  std::iota(lineage.begin(), lineage.end(), 0);
+  std::vector<std::vector<int>> members(view.segments.size());
+  for (size_t s = 0; s < members.size(); ++s) members[s] = {static_cast<int>(s)};
+  for (int b = 0; b < block; ++b) {
+    const TraceBlock& next = view.blocks[b];
+    std::map<std::vector<int>, int> previous_of_members;
+    for (size_t t = 0; t < members.size(); ++t) previous_of_members.emplace(members[t], t);
+    std::vector<int> next_lineage(next.tokens.size(), -1);
+    for (const TraceMergeGroup& group : next.groups) {
+      if (group.token < 0 || group.token >= static_cast<int>(next_lineage.size())) continue;
+      int best = -1;
+      for (size_t i = 0; i < group.inputs.size(); ++i) {
+        const int input = group.inputs[i];
+        if (input < 0 || input >= static_cast<int>(lineage.size())) continue;
+        const double weight = i < group.weights.size() ? group.weights[i] : 0.0;
+        if (best < 0 || weight > group.weights[best]) best = static_cast<int>(i);
+      }
+      if (best >= 0) next_lineage[group.token] = lineage[group.inputs[best]];
+    }
+    for (size_t t = 0; t < next.tokens.size(); ++t) {
+      if (next_lineage[t] >= 0) continue;
+      const auto it = previous_of_members.find(next.tokens[t].members);
+      if (it != previous_of_members.end()) {
+        next_lineage[t] = lineage[it->second];
+      } else if (!next.tokens[t].members.empty()) {  // not in the rules: its first member
+        next_lineage[t] = next.tokens[t].members.front();
+      } else {
+        next_lineage[t] = 0;
+      }
+    }
+    lineage = std::move(next_lineage);
+    members.clear();
+    for (const TraceToken& token : next.tokens) members.push_back(token.members);
+  }
+  return lineage;
+}
 
 SegmentGroups GroupsAfterBlock(const TraceView& view, int block) {
   const int num_blocks = static_cast<int>(view.blocks.size());
@@ -53,6 +102,7 @@ SegmentGroups GroupsAfterBlock(const TraceView& view, int block) {
       }
     }
   }
+  groups.token_lineage = TokenLineage(view, block);
   if (block == 0) {  // before the first block every segment is its own token
     std::iota(groups.token_of_segment.begin(), groups.token_of_segment.end(), 0);
     groups.token_attention.assign(num_segments, 0.0);
@@ -71,46 +121,14 @@ SegmentGroups GroupsAfterBlock(const TraceView& view, int block) {
 
 // ---------------------------------------------------------------------------------------------
 // 2. Palette
-//
-// Tokens 0..19 take this table (sRGB), Sasha Trubetskoy's "20 distinct colours" with its grey
-// replaced by dark green, since grey means pruned here:
-//    0 (230, 25, 75) red        1 (60, 180, 75) green      2 (255, 225, 25) yellow
-//    3 (67, 99, 216) blue       4 (245, 130, 49) orange    5 (145, 30, 180) purple
-//    6 (66, 212, 244) cyan      7 (240, 50, 230) magenta   8 (191, 239, 69) lime
-//    9 (250, 190, 212) pink    10 (70, 153, 144) teal     11 (220, 190, 255) lavender
-//   12 (154, 99, 36) brown     13 (255, 250, 200) beige   14 (128, 0, 0) maroon
-//   15 (170, 255, 195) mint    16 (128, 128, 0) olive     17 (255, 216, 177) apricot
-//   18 (0, 0, 117) navy        19 (0, 100, 0) dark green
-// Token n >= 20 walks the hue circle by the golden ratio, in doubles, as JavaScript computes it:
-//   h = (0.1 + (n - 20) * 0.6180339887498949) % 1.0,  s = 0.65,  v = 0.95
-//   i = floor(h * 6), f = h * 6 - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 -
-//   f)) (r, g, b) = [(v,t,p), (q,v,p), (p,v,t), (p,q,v), (t,p,v), (v,p,q)][i % 6] each channel
-//   floor(x * 255 + 0.5).
-// A negative token (pruned) is (128, 128, 128).
-namespace {
 
-constexpr std::array<Colour, 20> kTokenPalette = {{
-    {230, 25, 75},   {60, 180, 75},   {255, 225, 25},  {67, 99, 216},   {245, 130, 49},
-    {145, 30, 180},  {66, 212, 244},  {240, 50, 230},  {191, 239, 69},  {250, 190, 212},
-    {70, 153, 144},  {220, 190, 255}, {154, 99, 36},   {255, 250, 200}, {128, 0, 0},
-    {170, 255, 195}, {128, 128, 0},   {255, 216, 177}, {0, 0, 117},     {0, 100, 0},
-}};
+std::array<uint8_t, 3> TokenColour(int token) { return PaletteColour(token); }
 
-uint8_t UnitToByte(double x) { return static_cast<uint8_t>(std::floor(x * 255 + 0.5)); }
-
-}  // namespace
-
-std::array<uint8_t, 3> TokenColour(int token) {
-  if (token < 0) return {128, 128, 128};
-  if (token < static_cast<int>(kTokenPalette.size())) return kTokenPalette[token];
-  const double h = std::fmod(0.1 + (token - 20) * 0.6180339887498949, 1.0);
-  const double s = 0.65, v = 0.95;
-  const double i = std::floor(h * 6);
-  const double f = h * 6 - i;
-  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
-  const double* chosen = rgb[static_cast<int>(i) % 6];
-  return {UnitToByte(chosen[0]), UnitToByte(chosen[1]), UnitToByte(chosen[2])};
+std::array<uint8_t, 3> GroupColour(const SegmentGroups& groups, int token) {
+  if (token < 0 || token >= static_cast<int>(groups.token_lineage.size())) {
+    return PaletteColour(-1);
+  }
+  return PaletteColour(groups.token_lineage[token]);
 }
 
 const char* OverlayKindName(OverlayKind kind) {
@@ -140,10 +158,7 @@ OverlayKind ParseOverlayKind(const std::string& name) {
 
 namespace {
 
-constexpr int kBlendTokenPercent = 55;  // token colour over the image
-constexpr int kHatchPeriodPx = 5;       // output pixels between the hatch lines of a pruned segment
-constexpr Colour kMarkerColour = {0, 255, 255};  // cyan: not on the heatmap ramp
-constexpr Colour kMarkerOutline = {0, 0, 0};
+constexpr Colour kMarkerColour = kPredictedColour;  // cyan: not on the heatmap ramp
 
 // The view's RGB image, [height * width * 3], or empty when the trace has none.
 std::vector<uint8_t> DecodeViewRgb(const TraceView& view) {
@@ -245,7 +260,7 @@ RgbImage DrawGroups(const TraceView& view, int block, int scale) {
       const int label = label_at(x, y);
       uint8_t* pixel = &out.rgb[(static_cast<size_t>(y) * out.width + x) * 3];
       if (label >= 0 && groups.token_of_segment[label] >= 0) {
-        const Colour colour = TokenColour(groups.token_of_segment[label]);
+        const Colour colour = GroupColour(groups, groups.token_of_segment[label]);
         for (int c = 0; c < 3; ++c) pixel[c] = Mix(colour[c], pixel[c], kBlendTokenPercent);
       } else if (label >= 0 && groups.pruned_in_block[label] > 0) {
         // Greyed (luma, lifted towards mid grey) and hatched with darker diagonals.
@@ -263,38 +278,6 @@ RgbImage DrawGroups(const TraceView& view, int block, int scale) {
     }
   }
   return out;
-}
-
-// The heat ramp, t in [0, 1]: black - purple - red - orange - pale yellow (inferno-like).
-Colour HeatColour(double t) {
-  constexpr Colour kStops[] = {
-      {0, 0, 4}, {87, 16, 110}, {188, 55, 84}, {249, 142, 9}, {252, 255, 164}};
-  const double position = std::clamp(t, 0.0, 1.0) * 4;
-  const int low = std::min(static_cast<int>(position), 3);
-  const double f = position - low;
-  Colour colour;
-  for (int c = 0; c < 3; ++c) {
-    colour[c] = static_cast<uint8_t>(
-        std::lround(kStops[low][c] + f * (kStops[low + 1][c] - kStops[low][c])));
-  }
-  return colour;
-}
-
-// The ramp in 256 steps, with its opacity over the image (0.15 .. 0.8, out of 256).
-struct HeatLevel {
-  Colour colour;
-  int alpha_256;
-};
-const std::array<HeatLevel, 256>& HeatLevels() {
-  static const std::array<HeatLevel, 256> levels = [] {
-    std::array<HeatLevel, 256> table;
-    for (int i = 0; i < 256; ++i) {
-      const double t = i / 255.0;
-      table[i] = {HeatColour(t), static_cast<int>(std::lround(256 * (0.15 + 0.65 * t)))};
-    }
-    return table;
-  }();
-  return levels;
 }
 
 void SetPixel(RgbImage* image, int x, int y, const Colour& colour) {
@@ -324,16 +307,36 @@ void DrawTargetMarker(RgbImage* image, int cx, int cy, int arm_px) {
   }
 }
 
+// An X (outlined in black) inside a square, centred on output pixel (cx, cy): the expert's
+// reference target (DrawTargetMarker's ring is the policy's).
+void DrawReferenceMarker(RgbImage* image, int cx, int cy, int arm_px) {
+  const int box_px = arm_px + 2;
+  for (int dy = -box_px - 1; dy <= box_px + 1; ++dy) {
+    for (int dx = -box_px - 1; dx <= box_px + 1; ++dx) {
+      const int ax = std::abs(dx), ay = std::abs(dy);
+      const bool diagonal = ax == ay && ax <= arm_px;
+      const bool outline = std::abs(ax - ay) <= 1 && std::max(ax, ay) <= arm_px + 1;
+      const bool square = std::max(ax, ay) == box_px;
+      if (diagonal || square) {
+        SetPixel(image, cx + dx, cy + dy, kReferenceColour);
+      } else if (outline || std::max(ax, ay) == box_px + 1) {
+        SetPixel(image, cx + dx, cy + dy, kMarkerOutline);
+      }
+    }
+  }
+}
+
 RgbImage DrawHeatmap(const TraceView& view, int scale) {
   RgbImage out = Upscaled(BaseImage(view), view.width, view.height, scale);
   const int size = view.heatmap_size;
   if (size <= 0 || view.heatmap.size() != static_cast<size_t>(size) * size) return out;
-  // t = (value - min) / max: the peak is 1 when the map is peaked, a flat map (an untrained
-  // network's) stays near 0 instead of its noise being stretched over the whole ramp.
-  const auto [lowest, peak] = std::minmax_element(view.heatmap.begin(), view.heatmap.end());
-  const double floor_value = *lowest, peak_value = *peak;
-  if (peak_value > 0) {
-    // Bilinear between heatmap cell centres; per output column/row: the two cells and weight.
+  // The visual style's normalisation (studio/visual_style.h), per cell, then bilinear between
+  // cell centres (the rule is affine, so this is the level of the interpolated value).
+  const HeatmapRange range = HeatmapRangeOf(view.heatmap);
+  if (range.max_value > 0) {
+    std::vector<double> level(view.heatmap.size());
+    for (size_t i = 0; i < level.size(); ++i) level[i] = HeatmapLevel(view.heatmap[i], range);
+    // Per output column/row: the two cells and the weight.
     struct Tap {
       int low, high;
       double f;
@@ -352,20 +355,16 @@ RgbImage DrawHeatmap(const TraceView& view, int scale) {
     const std::array<HeatLevel, 256>& levels = HeatLevels();
     for (int y = 0; y < out.height; ++y) {
       const Tap& row = rows[y];
-      const double* top = &view.heatmap[static_cast<size_t>(row.low) * size];
-      const double* bottom = &view.heatmap[static_cast<size_t>(row.high) * size];
+      const double* top = &level[static_cast<size_t>(row.low) * size];
+      const double* bottom = &level[static_cast<size_t>(row.high) * size];
       for (int x = 0; x < out.width; ++x) {
         const Tap& column = columns[x];
         const double upper = top[column.low] + column.f * (top[column.high] - top[column.low]);
         const double lower =
             bottom[column.low] + column.f * (bottom[column.high] - bottom[column.low]);
-        const double t = (upper + row.f * (lower - upper) - floor_value) / peak_value;
-        const HeatLevel& heat = levels[std::clamp(static_cast<int>(t * 255 + 0.5), 0, 255)];
+        const HeatLevel& heat = levels[HeatLevelIndex(upper + row.f * (lower - upper))];
         uint8_t* pixel = &out.rgb[(static_cast<size_t>(y) * out.width + x) * 3];
-        for (int c = 0; c < 3; ++c) {
-          pixel[c] = static_cast<uint8_t>(
-              (heat.colour[c] * heat.alpha_256 + pixel[c] * (256 - heat.alpha_256) + 128) >> 8);
-        }
+        for (int c = 0; c < 3; ++c) pixel[c] = BlendHeat(pixel[c], c, heat);
       }
     }
   }
@@ -398,6 +397,30 @@ RgbImage DrawView(const TraceView& view, OverlayKind kind, int block, int scale)
   return {};
 }
 
+void DrawStepTargets(RgbImage* image, const Trace& step, const TraceView& view, int scale,
+                     bool predicted) {
+  const auto marker_at = [&](const Eigen::Vector3d& p_W, int* cx, int* cy) {
+    const std::optional<std::array<double, 2>> pixel = ProjectToView(view, p_W);
+    if (!pixel) return false;
+    *cx = static_cast<int>(std::floor((*pixel)[0] * scale));
+    *cy = static_cast<int>(std::floor((*pixel)[1] * scale));
+    return *cx >= 0 && *cy >= 0 && *cx < image->width && *cy < image->height;
+  };
+  const int arm_px = 2 + 2 * scale;
+  int cx = 0, cy = 0;
+  const bool expert = step.model == kExpertTraceModel;
+  if (predicted && !expert && marker_at(step.action.target_W, &cx, &cy)) {
+    DrawTargetMarker(image, cx, cy, arm_px);
+  }
+  // The reference; an expert step's own action is its reference.
+  const std::optional<TraceAction>& reference =
+      expert ? std::optional<TraceAction>(step.action)
+             : (step.result ? step.result->reference : std::nullopt);
+  if (reference && marker_at(reference->target_W, &cx, &cy)) {
+    DrawReferenceMarker(image, cx, cy, arm_px);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // 4. The debug frame
 //
@@ -417,7 +440,7 @@ namespace {
 
 constexpr int kTargetPanelPx = 192;  // views are scaled up (integer) to about this
 constexpr int kMarginPx = 8;
-constexpr int kCaptionHeightPx = 24;
+constexpr int kCaptionHeightPx = 52;  // three lines: the step, the status, the result
 constexpr int kTitleHeightPx = 14;
 constexpr int kPanelGapPx = 4;   // between a view's groups and heatmap panels
 constexpr int kLegendGapPx = 8;  // before the legend
@@ -434,8 +457,9 @@ constexpr Colour kDimText = {150, 150, 150};
 constexpr Colour kPrunedText = {135, 135, 135};
 constexpr Colour kBarBackground = {60, 60, 60};
 constexpr Colour kPrunedBar = {110, 110, 110};
-constexpr Colour kSuccess = {90, 220, 90};
-constexpr Colour kFailure = {240, 80, 80};
+constexpr Colour kSuccess = kSuccessColour;
+constexpr Colour kFailure = kFailureColour;
+constexpr Colour kWarning = kWarningColour;
 
 void FillRect(RgbImage* image, int x0, int y0, int width, int height, const Colour& colour) {
   for (int y = std::max(y0, 0); y < std::min(y0 + height, image->height); ++y) {
@@ -491,7 +515,7 @@ std::vector<LegendEntry> LegendEntries(const TraceView& view, const SegmentGroup
     const std::vector<int> members = groups.block == 0
                                          ? std::vector<int>{token}
                                          : view.blocks[groups.block - 1].tokens[token].members;
-    entries.push_back({TokenColour(token), false,
+    entries.push_back({GroupColour(groups, token), false,
                        std::to_string(token) + " " + MemberNames(view, members),
                        groups.token_attention[token]});
   }
@@ -552,86 +576,154 @@ Colour StatusColour(const std::string& status) {
   return kText;
 }
 
-void DrawCaption(RgbImage* frame, const FrameCaption& caption) {
+// Three lines, each as wide as the frame: the step, task and goal; the status (green on
+// success, red on failure); the step's result against the reference (amber when the step
+// fails or is stuck). A line longer than the frame ends in "..".
+void DrawCaption(RgbImage* frame, const FrameCaption& caption, const Trace& step) {
   FillRect(frame, 0, 0, frame->width, kCaptionHeightPx, kCaptionBackground);
-  const int baseline = 17;
-  const std::string status = FitText(caption.status, frame->width / 3, TextSize::kLarge);
-  const int status_width = TextWidthPx(status, TextSize::kLarge);
-  DrawText(frame, frame->width - kMarginPx - status_width, baseline, status,
+  const int width = frame->width - 2 * kMarginPx;
+  const std::string first = "step " + std::to_string(caption.step) + "   " + caption.task +
+                            "   \"" + caption.language + "\"";
+  DrawText(frame, kMarginPx, 15, FitText(first, width, TextSize::kLarge), kText, TextSize::kLarge);
+  DrawText(frame, kMarginPx, 31, FitText(caption.status, width, TextSize::kLarge),
            StatusColour(caption.status), TextSize::kLarge);
-  const std::string left = "step " + std::to_string(caption.step) + "   " + caption.task + "   \"" +
-                           caption.language + "\"";
-  DrawText(frame, kMarginPx, baseline,
-           FitText(left, frame->width - 3 * kMarginPx - status_width, TextSize::kLarge), kText,
-           TextSize::kLarge);
+  const std::string result = StepResultLine(step);
+  const bool bad = step.result && (StepFails(*step.result) || step.result->stuck);
+  DrawText(frame, kMarginPx, 47,
+           FitText(result.empty() ? "no step result (not a closed-loop step)" : result, width,
+                   TextSize::kLarge),
+           result.empty() ? kDimText : (bad ? kWarning : kText), TextSize::kLarge);
 }
 
 }  // namespace
 
-RgbImage ComposeDebugFrame(const Trace& step, int block, const FrameCaption& caption) {
+DebugFrameLayout DebugFrameLayoutOf(const Trace& step) {
   int view_side_px = 1;
   for (const TraceView& view : step.views) {
     view_side_px = std::max({view_side_px, view.width, view.height});
   }
-  const int scale = std::max(1, kTargetPanelPx / view_side_px);
-  const int panel = view_side_px * scale;
+  DebugFrameLayout layout;
+  layout.scale = std::max(1, kTargetPanelPx / view_side_px);
+  const int panel = view_side_px * layout.scale;
   const int cell_width = 2 * panel + kPanelGapPx + kLegendGapPx + kLegendWidthPx;
   const int cell_height = kTitleHeightPx + panel;
   const int num_views = static_cast<int>(step.views.size());
   const int columns = std::clamp(num_views, 1, kCellsPerRow);
   const int rows = (num_views + kCellsPerRow - 1) / kCellsPerRow;
-
-  RgbImage frame;
-  frame.width = 2 * kMarginPx + columns * cell_width + (columns - 1) * kCellGapXPx;
-  frame.height =
+  layout.width = 2 * kMarginPx + columns * cell_width + (columns - 1) * kCellGapXPx;
+  layout.height =
       kCaptionHeightPx + 2 * kMarginPx + rows * cell_height + std::max(rows - 1, 0) * kCellGapYPx;
-  frame.width += frame.width % 2;  // H.264 wants even sizes
-  frame.height += frame.height % 2;
+  layout.width += layout.width % 2;  // H.264 wants even sizes
+  layout.height += layout.height % 2;
+  layout.caption = {0, 0, layout.width, kCaptionHeightPx};
+  for (int v = 0; v < num_views; ++v) {
+    const int x0 = kMarginPx + (v % kCellsPerRow) * (cell_width + kCellGapXPx);
+    const int y0 = kCaptionHeightPx + kMarginPx + (v / kCellsPerRow) * (cell_height + kCellGapYPx);
+    const int panel_y = y0 + kTitleHeightPx;
+    const int second_x = x0 + panel + kPanelGapPx;
+    layout.views.push_back({{x0, y0, cell_width, cell_height},
+                            {x0, panel_y, panel, panel},
+                            {second_x, panel_y, panel, panel},
+                            {second_x + panel + kLegendGapPx, panel_y, kLegendWidthPx, panel}});
+  }
+  return layout;
+}
+
+namespace {
+
+RgbImage BlankFrame(const DebugFrameLayout& layout) {
+  RgbImage frame;
+  frame.width = layout.width;
+  frame.height = layout.height;
   frame.rgb.resize(static_cast<size_t>(frame.width) * frame.height * 3);
   for (size_t p = 0; p < frame.rgb.size(); p += 3) {
     std::copy(kBackground.begin(), kBackground.end(), &frame.rgb[p]);
   }
-  DrawCaption(&frame, caption);
+  return frame;
+}
 
-  for (int v = 0; v < num_views; ++v) {
+}  // namespace
+
+RgbImage ComposeDebugFrame(const Trace& step, int block, const FrameCaption& caption) {
+  const DebugFrameLayout layout = DebugFrameLayoutOf(step);
+  const int scale = layout.scale;
+  RgbImage frame = BlankFrame(layout);
+  DrawCaption(&frame, caption, step);
+  const bool expert = step.model == kExpertTraceModel;
+
+  for (int v = 0; v < static_cast<int>(step.views.size()); ++v) {
     const TraceView& view = step.views[v];
+    const DebugFrameLayout::View& cell = layout.views[v];
     const int view_block = block < 0 ? static_cast<int>(view.blocks.size()) : block;
     const SegmentGroups groups = GroupsAfterBlock(view, view_block);
-    const int x0 = kMarginPx + (v % kCellsPerRow) * (cell_width + kCellGapXPx);
-    const int y0 = kCaptionHeightPx + kMarginPx + (v / kCellsPerRow) * (cell_height + kCellGapYPx);
-    const int panel_y = y0 + kTitleHeightPx;
-    const int title_baseline = y0 + 9;
+    const int title_baseline = cell.cell.y + 9;
+    const int panel = cell.groups.width;
 
-    // The groups overlay, titled with the view and the block (its kind).
-    std::string title = view.camera + "  block " + std::to_string(view_block) + "/" +
-                        std::to_string(view.blocks.size());
-    if (view_block > 0) title += std::string(" ") + BlockKindName(view.blocks[view_block - 1].kind);
-    DrawText(&frame, x0, title_baseline, FitText(title, panel, TextSize::kSmall), kText,
-             TextSize::kSmall);
-    Blit(&frame, DrawView(view, OverlayKind::kGroups, view_block, scale), x0, panel_y);
+    // The groups overlay with both targets, titled with the view, its token and segment
+    // counts and the block (its letter and kind).
+    std::string title = view.camera + ": " + std::to_string(groups.token_attention.size()) +
+                        " tokens of " + std::to_string(view.segments.size()) + " segments";
+    if (view_block > 0) {
+      const BlockKind kind = view.blocks[view_block - 1].kind;
+      title += ", block " + std::to_string(view_block) + "/" + std::to_string(view.blocks.size()) +
+               " " + BlockLetter(kind) + " " + BlockKindName(kind);
+    }
+    DrawText(&frame, cell.groups.x, title_baseline, FitText(title, 2 * panel, TextSize::kSmall),
+             kText, TextSize::kSmall);
+    RgbImage groups_image = DrawView(view, OverlayKind::kGroups, view_block, scale);
+    DrawStepTargets(&groups_image, step, view, scale, /*predicted=*/true);
+    Blit(&frame, groups_image, cell.groups.x, cell.groups.y);
 
-    // Beside it the heatmap with the predicted target, or (no heatmap: the wrist) the depth.
-    const int second_x = x0 + panel + kPanelGapPx;
+    // Beside it the heatmap with its argmax and the reference; without a heatmap (the wrist,
+    // an expert step) the image with the expert's target, or the depth.
     const bool has_heatmap = view.heatmap_size > 0 && !view.heatmap.empty();
-    DrawText(&frame, second_x, title_baseline,
-             FitText(has_heatmap ? "heatmap, predicted target" : "depth (no heatmap)", panel,
-                     TextSize::kSmall),
-             kDimText, TextSize::kSmall);
-    Blit(&frame,
-         DrawView(view, has_heatmap ? OverlayKind::kHeatmap : OverlayKind::kDepth, view_block,
-                  scale),
-         second_x, panel_y);
+    RgbImage second;
+    if (has_heatmap) {
+      second = DrawView(view, OverlayKind::kHeatmap, view_block, scale);
+    } else {
+      second = DrawView(view, expert ? OverlayKind::kRgb : OverlayKind::kDepth, view_block, scale);
+    }
+    DrawStepTargets(&second, step, view, scale, /*predicted=*/false);
+    Blit(&frame, second, cell.second.x, cell.second.y);
 
     // The legend: alive tokens, then the pruned ones ("[bN]": pruned in block N).
     const std::vector<LegendEntry> entries = LegendEntries(view, groups);
     const size_t num_alive = groups.token_attention.size();
-    const int legend_x = second_x + panel + kLegendGapPx;
-    DrawText(&frame, legend_x, title_baseline,
-             FitText("goal attention: " + std::to_string(num_alive) + " tokens, " +
-                         std::to_string(entries.size() - num_alive) + " pruned",
-                     kLegendWidthPx, TextSize::kSmall),
+    const std::string legend_title =
+        expert ? std::string("segments (the expert has no network)")
+               : "goal attention; " + std::to_string(entries.size() - num_alive) + " pruned";
+    DrawText(&frame, cell.legend.x, title_baseline,
+             FitText(legend_title, kLegendWidthPx, TextSize::kSmall), kDimText, TextSize::kSmall);
+    DrawLegend(&frame, entries, cell.legend.x, cell.legend.y, panel);
+  }
+  return frame;
+}
+
+RgbImage ComposeMotionFrame(const Trace& step, const std::vector<RgbImage>& views,
+                            const FrameCaption& caption) {
+  const DebugFrameLayout layout = DebugFrameLayoutOf(step);
+  RgbImage frame = BlankFrame(layout);
+  DrawCaption(&frame, caption, step);
+  for (int v = 0; v < static_cast<int>(layout.views.size()) && v < static_cast<int>(views.size());
+       ++v) {
+    const DebugFrameLayout::View& cell = layout.views[v];
+    const RgbImage& image = views[v];
+    DrawText(&frame, cell.groups.x, cell.cell.y + 9,
+             FitText(step.views[v].camera + ": the executor moving", cell.groups.width * 2,
+                     TextSize::kSmall),
              kDimText, TextSize::kSmall);
-    DrawLegend(&frame, entries, legend_x, panel_y, panel);
+    if (image.width <= 0 || image.height <= 0) continue;
+    // Nearest-neighbour to the panel's side.
+    RgbImage scaled{cell.groups.width, cell.groups.height, {}};
+    scaled.rgb.resize(static_cast<size_t>(scaled.width) * scaled.height * 3);
+    for (int y = 0; y < scaled.height; ++y) {
+      for (int x = 0; x < scaled.width; ++x) {
+        const int sx = x * image.width / scaled.width, sy = y * image.height / scaled.height;
+        std::copy_n(&image.rgb[(static_cast<size_t>(sy) * image.width + sx) * 3], 3,
+                    &scaled.rgb[(static_cast<size_t>(y) * scaled.width + x) * 3]);
+      }
+    }
+    Blit(&frame, scaled, cell.groups.x, cell.groups.y);
   }
   return frame;
 }

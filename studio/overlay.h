@@ -28,13 +28,23 @@ struct SegmentGroups {
   std::vector<int> token_of_segment;    // [segments]: token index alive after block k, -1 pruned
   std::vector<int> pruned_in_block;     // [segments]: the 1-based block that pruned it, 0 if alive
   std::vector<double> token_attention;  // [alive tokens]: goal attention after block k (0 at k=0)
+  std::vector<int> token_lineage;       // [alive tokens]: TokenLineage(view, k)
 };
 // Throws InputError("trace: ...") when k is out of range.
 SegmentGroups GroupsAfterBlock(const TraceView& view, int block);
 
-// A stable colour per token: the same index gives the same colour in every view and block
-// (the HTML snapshot's palette is the same table).
+// Lineage (ToMe's group colouring): per alive token after block k, the segment whose colour it
+// carries. Before the first block token i carries segment i; a merge group's token carries its
+// dominant input's (the largest merge weight, the first on a tie); a token passed on untouched
+// keeps its own. So a token that is never merged keeps one colour through every block, whatever
+// its index, and a merged group shows the colour of the member that dominates it. Aborts when k
+// is out of range (GroupsAfterBlock checks it).
+std::vector<int> TokenLineage(const TraceView& view, int block);
+
+// The palette colour of index n (studio/visual_style.h PaletteColour; negative: pruned grey).
 std::array<uint8_t, 3> TokenColour(int token);
+// The colour alive token `token` shows after groups.block: its lineage's palette colour.
+std::array<uint8_t, 3> GroupColour(const SegmentGroups& groups, int token);
 
 enum class OverlayKind { kGroups, kHeatmap, kRgb, kDepth };
 // "groups" | "heatmap" | "rgb" | "depth"; Parse throws InputError for anything else.
@@ -48,6 +58,13 @@ OverlayKind ParseOverlayKind(const std::string& name);
 // black. Throws InputError naming the view when its images or labels do not decode.
 RgbImage DrawView(const TraceView& view, OverlayKind kind, int block, int scale);
 
+// The step's targets on `image`, a drawing of `view` at `scale`: the expert's reference (a green
+// X in a square; an expert step's own action) and, with `predicted`, the policy's 3D target
+// (a cyan cross in a ring), each projected through the view's rig camera (studio/trace_review.h
+// ProjectToView); nothing where a target does not project into the image (the wrist).
+void DrawStepTargets(RgbImage* image, const Trace& step, const TraceView& view, int scale,
+                     bool predicted);
+
 // What a debug frame says besides the views.
 struct FrameCaption {
   std::string task;
@@ -56,11 +73,34 @@ struct FrameCaption {
   std::string status;  // "running", "success: ...", "failed: ..."
 };
 
-// A `gos record` frame: the views in a grid (groups overlay at `block`, -1 = the last, with
-// the heatmap beside each translation view), a legend per view with the part names of its
-// tokens and goal-attention bars, and a caption line with step, task, language goal and
-// status. Deterministic: the same trace and caption give the same pixels. Width and height are
-// even (H.264 needs them so).
+// A `gos record` frame: a caption of three lines (step, task and language goal; the status;
+// the step's result against the expert's reference, studio/trace_review.h StepResultLine),
+// then the views in a grid: per view the groups overlay at `block` (-1 = the last) with the
+// predicted and reference targets, beside it the heatmap with the reference (the wrist: depth;
+// an expert step: its image with the expert's target), a legend with the part names of its
+// tokens and goal-attention bars. Deterministic: the same trace and caption give the same
+// pixels. Width and height are even (H.264 needs them so).
 RgbImage ComposeDebugFrame(const Trace& step, int block, const FrameCaption& caption);
+
+// Where ComposeDebugFrame puts things, px (x, y of the top-left corner, width, height).
+struct FrameRect {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+struct DebugFrameLayout {
+  int width = 0, height = 0;
+  int scale = 1;  // output pixels per view pixel
+  FrameRect caption;
+  struct View {
+    FrameRect cell, groups, second, legend;
+  };
+  std::vector<View> views;  // in the step's order
+};
+DebugFrameLayout DebugFrameLayoutOf(const Trace& step);
+
+// A frame of the executor's motion between keyframes, the same size as the step's debug frame
+// (so that a video mixes them): the caption, and per view the live image `views[v]` (any size,
+// scaled to the panel) where the debug frame has its groups overlay.
+RgbImage ComposeMotionFrame(const Trace& step, const std::vector<RgbImage>& views,
+                            const FrameCaption& caption);
 
 }  // namespace gos

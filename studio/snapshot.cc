@@ -15,6 +15,8 @@
 #include "engine/image_io.h"
 #include "policy/model_config.h"
 #include "policy/trace_json.h"
+#include "studio/trace_review.h"
+#include "studio/visual_style.h"
 
 namespace gos {
 
@@ -28,19 +30,71 @@ constexpr std::string_view kStylePlaceholder = "/*GOS:STYLE*/";
 constexpr std::string_view kScriptPlaceholder = "/*GOS:SCRIPT*/";
 constexpr std::string_view kTracePlaceholder = "/*GOS:TRACE*/";
 
-// The heatmap as bytes scaled to its maximum: the page only shows it, and 8 bits are a fifth
-// of the JSON numbers' size (a 48 x 48 heatmap: 3 kB of base64 instead of ~23 kB).
-std::vector<uint8_t> QuantiseHeatmap(const std::vector<double>& heatmap, double max_value) {
+// The heatmap as its heat levels (studio/visual_style.h HeatmapLevel, the rule every surface
+// draws with) times 255, rounded: the page only shows it, and 8 bits are a fifth of the JSON
+// numbers' size (a 48 x 48 heatmap: 3 kB of base64 instead of ~23 kB).
+std::vector<uint8_t> QuantiseHeatmap(const std::vector<double>& heatmap) {
+  const HeatmapRange range = HeatmapRangeOf(heatmap);
   std::vector<uint8_t> bytes(heatmap.size(), 0);
-  if (!(max_value > 0)) return bytes;
   for (size_t i = 0; i < heatmap.size(); ++i) {
-    const double scaled = std::clamp(heatmap[i] / max_value, 0.0, 1.0) * 255.0;
-    bytes[i] = static_cast<uint8_t>(std::lround(scaled));
+    bytes[i] = static_cast<uint8_t>(std::lround(HeatmapLevel(heatmap[i], range) * 255.0));
   }
   return bytes;
 }
 
-Json ViewJson(const TraceView& view) {
+Json PixelJson(const std::optional<std::array<double, 2>>& pixel) {
+  if (!pixel) return nullptr;
+  return {(*pixel)[0], (*pixel)[1]};
+}
+
+Json ActionJson(const TraceAction& action) {
+  return {{"target_W", {action.target_W.x(), action.target_W.y(), action.target_W.z()}},
+          {"euler_xyz_deg",
+           {action.euler_xyz_deg.x(), action.euler_xyz_deg.y(), action.euler_xyz_deg.z()}},
+          {"gripper_open", action.gripper_open},
+          {"ignore_collisions", action.ignore_collisions}};
+}
+
+Json ResultJson(const Trace& step) {
+  if (!step.result) return nullptr;
+  const TraceStepResult& r = *step.result;
+  return {{"reference", r.reference ? ActionJson(*r.reference) : Json(nullptr)},
+          {"reference_phase", r.reference_phase},
+          {"translation_error_mm", r.translation_error_mm},
+          {"rotation_error_deg", r.rotation_error_deg},
+          {"gripper_agrees", r.gripper_agrees},
+          {"collision_agrees", r.collision_agrees},
+          {"executor", r.executor},
+          {"executor_error_mm", r.executor_error_mm},
+          {"stuck", r.stuck},
+          {"check", r.check},
+          {"fails", StepFails(r)},
+          {"line", StepResultLine(step)}};
+}
+
+Json GoalPartsJson(const Trace& step, const std::vector<std::string>& parts) {
+  Json tracks = Json::array();
+  for (const GoalPartTrack& track : TrackGoalParts(step, parts)) {
+    Json blocks = Json::array();
+    for (const GoalPartCell& cell : track.blocks) {
+      blocks.push_back({{"state", GoalPartStateName(cell.state)},
+                        {"token", cell.token},
+                        {"with", cell.with},
+                        {"pruned_in_block", cell.pruned_in_block},
+                        {"score", cell.score}});
+    }
+    tracks.push_back({{"part", track.part},
+                      {"camera", track.camera},
+                      {"segments", track.segments},
+                      {"first_background_block", track.first_background_block},
+                      {"pruned_block", track.pruned_block},
+                      {"summary", GoalPartSummary(track)},
+                      {"blocks", blocks}});
+  }
+  return tracks;
+}
+
+Json ViewJson(const Trace& step, const TraceView& view) {
   Json json;
   json["camera"] = view.camera;
   json["width"] = view.width;
@@ -52,18 +106,50 @@ Json ViewJson(const TraceView& view) {
   }
   json["blocks"] = Json::array();
   for (const TraceBlock& block : view.blocks) json["blocks"].push_back(TraceBlockJson(block));
-  const double heatmap_max =
-      view.heatmap.empty() ? 0.0 : *std::max_element(view.heatmap.begin(), view.heatmap.end());
+  const HeatmapRange range = HeatmapRangeOf(view.heatmap);
   json["heatmap_size"] = view.heatmap.empty() ? 0 : view.heatmap_size;
-  json["heatmap_max"] = heatmap_max;
-  json["heatmap_u8"] = EncodeBase64(QuantiseHeatmap(view.heatmap, heatmap_max));
+  json["heatmap_min"] = range.min_value;
+  json["heatmap_max"] = range.max_value;
+  json["heatmap_u8"] = EncodeBase64(QuantiseHeatmap(view.heatmap));
   json["argmax_px"] = view.argmax_px;
+  // The targets where the rig camera sees them (the wrist: null): the policy's 3D target and
+  // the expert's reference; an expert step's own action is its reference.
+  const bool expert = step.model == kExpertTraceModel;
+  json["predicted_px"] =
+      expert ? Json(nullptr) : PixelJson(ProjectToView(view, step.action.target_W));
+  const std::optional<TraceAction> reference =
+      expert ? std::optional<TraceAction>(step.action)
+             : (step.result ? step.result->reference : std::nullopt);
+  json["reference_px"] =
+      reference ? PixelJson(ProjectToView(view, reference->target_W)) : Json(nullptr);
   json["labels"] = RunLengthPairs(view.labels);
   json["rgb_png"] = EncodeBase64(view.rgb_png);
   return json;
 }
 
-Json StepJson(const Trace& step) {
+Json StepInfluenceJson(const StepInfluence& influence) {
+  Json segments = Json::array();
+  for (const SegmentInfluence& s : influence.segments) {
+    segments.push_back({{"camera", s.camera},
+                        {"segment", s.segment},
+                        {"name", s.name},
+                        {"pruned_in_block", s.pruned_in_block},
+                        {"target_shift_mm", s.target_shift_mm},
+                        {"heatmap_change", s.heatmap_change}});
+  }
+  Json pruned = Json::array();
+  for (const SegmentInfluence& s : ListInfluentialPruned(influence)) {
+    pruned.push_back({{"camera", s.camera},
+                      {"segment", s.segment},
+                      {"name", s.name},
+                      {"pruned_in_block", s.pruned_in_block},
+                      {"target_shift_mm", s.target_shift_mm}});
+  }
+  return {{"segments", segments}, {"influential_pruned", pruned}};
+}
+
+Json StepJson(const Trace& step, const std::vector<std::string>& goal_parts,
+              const StepInfluence* influence) {
   Json json;
   json["step"] = step.step;
   json["model"] = step.model;
@@ -74,15 +160,41 @@ Json StepJson(const Trace& step) {
   json["variant"] = step.variant;
   json["language"] = step.language;
   json["seed"] = step.seed;
-  const TraceAction& action = step.action;
-  json["action"] = {
-      {"target_W", {action.target_W.x(), action.target_W.y(), action.target_W.z()}},
-      {"euler_xyz_deg",
-       {action.euler_xyz_deg.x(), action.euler_xyz_deg.y(), action.euler_xyz_deg.z()}},
-      {"gripper_open", action.gripper_open},
-      {"ignore_collisions", action.ignore_collisions}};
+  json["action"] = ActionJson(step.action);
+  json["result"] = ResultJson(step);
+  json["goal_parts"] = GoalPartsJson(step, goal_parts);
+  json["influence"] = influence ? StepInfluenceJson(*influence) : Json(nullptr);
   json["views"] = Json::array();
-  for (const TraceView& view : step.views) json["views"].push_back(ViewJson(view));
+  for (const TraceView& view : step.views) json["views"].push_back(ViewJson(step, view));
+  return json;
+}
+
+// One trace's part of the page: its steps, outcome, first failing step and goal parts.
+Json EpisodeJson(const EpisodeTrace& trace, const std::string& name,
+                 const InfluenceReport* influence) {
+  Json json;
+  json["name"] = name;
+  const std::vector<std::string> goal_parts =
+      trace.steps.empty() ? std::vector<std::string>{} : GoalPartsOfTask(trace.steps[0].task);
+  json["goal_parts"] = goal_parts;
+  json["steps"] = Json::array();
+  for (const Trace& step : trace.steps) {
+    const StepInfluence* step_influence = nullptr;
+    if (influence) {
+      for (const StepInfluence& candidate : influence->steps) {
+        if (candidate.step == step.step) step_influence = &candidate;
+      }
+    }
+    json["steps"].push_back(StepJson(step, goal_parts, step_influence));
+  }
+  if (trace.outcome) {
+    json["outcome"] = {{"success", trace.outcome->success},
+                       {"reason", trace.outcome->reason},
+                       {"steps", trace.outcome->steps}};
+  } else {
+    json["outcome"] = nullptr;
+  }
+  json["first_failing_step"] = FirstFailingStep(trace);
   return json;
 }
 
@@ -120,29 +232,24 @@ std::string DefaultTitle(const EpisodeTrace& trace) {
 
 }  // namespace
 
-std::string SnapshotTraceJson(const EpisodeTrace& trace, const std::string& title) {
-  Json json;
+std::string SnapshotTraceJson(const EpisodeTrace& trace, const std::string& title,
+                              const SnapshotExtras& extras) {
+  Json json = EpisodeJson(trace, extras.name, extras.influence);
   json["title"] = title;
-  json["steps"] = Json::array();
-  for (const Trace& step : trace.steps) json["steps"].push_back(StepJson(step));
-  if (trace.outcome) {
-    json["outcome"] = {{"success", trace.outcome->success},
-                       {"reason", trace.outcome->reason},
-                       {"steps", trace.outcome->steps}};
-  } else {
-    json["outcome"] = nullptr;
-  }
+  json["compare"] =
+      extras.compare ? EpisodeJson(*extras.compare, extras.compare_name, nullptr) : Json(nullptr);
   // Invalid UTF-8 in a part name becomes U+FFFD rather than an exception.
   return EscapeJsonForScript(json.dump(-1, ' ', false, Json::error_handler_t::replace));
 }
 
-std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& title) {
+std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& title,
+                              const SnapshotExtras& extras) {
   const std::string_view page = SnapshotViewerHtml();
   const std::pair<std::string_view, std::string> replacements[] = {
       {kTitlePlaceholder, EscapeHtml(title)},
       {kStylePlaceholder, std::string(SnapshotViewerCss())},
       {kScriptPlaceholder, std::string(SnapshotViewerJs())},
-      {kTracePlaceholder, SnapshotTraceJson(trace, title)},
+      {kTracePlaceholder, SnapshotTraceJson(trace, title, extras)},
   };
   // One pass over the template, so that nothing substituted is searched again.
   std::string html;
@@ -170,9 +277,9 @@ std::string BuildSnapshotHtml(const EpisodeTrace& trace, const std::string& titl
 }
 
 void WriteSnapshot(const std::filesystem::path& out, const EpisodeTrace& trace,
-                   const std::string& title) {
-  WriteTextFileAtomically(out,
-                          BuildSnapshotHtml(trace, title.empty() ? DefaultTitle(trace) : title));
+                   const std::string& title, const SnapshotExtras& extras) {
+  WriteTextFileAtomically(
+      out, BuildSnapshotHtml(trace, title.empty() ? DefaultTitle(trace) : title, extras));
 }
 
 }  // namespace gos

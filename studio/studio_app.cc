@@ -15,6 +15,7 @@
 
 #include "base/error.h"
 #include "studio/studio_app_impl.h"
+#include "studio/visual_style.h"
 
 namespace gos {
 namespace {
@@ -22,32 +23,38 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Layout
 
-// Toolbar across the top; below it three columns: the 3D scene over the block stepper and the
-// timeline, the big view over the token table, the camera grid over the heatmaps.
+// Toolbar across the top; below it four columns: the 3D scene over the block stepper and the
+// timeline, the big view over the token table, the camera grid over the heatmaps, the step
+// review (results against the reference, plots) over the goal-part tracking. At the default
+// window size (gos studio: 1600 x 900) every panel shows its contents without scrolling.
 struct Layout {
-  PanelRect toolbar, scene, view, cameras, blocks, timeline, tokens, heatmaps;
+  PanelRect toolbar, scene, view, cameras, blocks, timeline, tokens, heatmaps, review, goal_parts;
 };
 
 Layout MakeLayout(float width, float height) {
   const float toolbar_height = 54;
   const float body_height = std::max(0.0f, height - toolbar_height);
-  const float top_height = std::round(body_height * 0.58f);
+  const float top_height = std::round(body_height * 0.56f);
   const float bottom_height = body_height - top_height;
-  const float left_width = std::round(width * 0.34f);
-  const float middle_width = std::round(width * 0.33f);
-  const float right_width = width - left_width - middle_width;
+  const float left_width = std::round(width * 0.27f);
+  const float middle_width = std::round(width * 0.26f);
+  const float right_width = std::round(width * 0.22f);
+  const float review_width = width - left_width - middle_width - right_width;
   const float blocks_height = std::round(bottom_height * 0.5f);
   const float top_y = toolbar_height, bottom_y = toolbar_height + top_height;
   const float middle_x = left_width, right_x = left_width + middle_width;
+  const float review_x = right_x + right_width;
   Layout layout;
   layout.toolbar = {{0, 0}, {width, toolbar_height}};
   layout.scene = {{0, top_y}, {left_width, top_height}};
   layout.view = {{middle_x, top_y}, {middle_width, top_height}};
   layout.cameras = {{right_x, top_y}, {right_width, top_height}};
+  layout.review = {{review_x, top_y}, {review_width, top_height}};
   layout.blocks = {{0, bottom_y}, {left_width, blocks_height}};
   layout.timeline = {{0, bottom_y + blocks_height}, {left_width, bottom_height - blocks_height}};
   layout.tokens = {{middle_x, bottom_y}, {middle_width, bottom_height}};
   layout.heatmaps = {{right_x, bottom_y}, {right_width, bottom_height}};
+  layout.goal_parts = {{review_x, bottom_y}, {review_width, bottom_height}};
   return layout;
 }
 
@@ -118,37 +125,10 @@ int TokensAfterBlock(const TraceView& view, int block) {
                     : static_cast<int>(view.blocks[block - 1].tokens.size());
 }
 
-char BlockKindLetter(BlockKind kind) {
-  switch (kind) {
-    case BlockKind::kPlain:
-      return 'A';
-    case BlockKind::kMerge:
-      return 'B';
-    case BlockKind::kPrune:
-      return 'C';
-  }
-  return '?';
-}
-
 namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Caches
-
-// A magma-like ramp for heatmaps: t in [0, 1].
-std::array<uint8_t, 3> HeatColour(double t) {
-  static constexpr double kStops[5][3] = {
-      {0, 0, 4}, {80, 18, 123}, {182, 54, 121}, {251, 136, 97}, {252, 253, 191}};
-  t = std::clamp(t, 0.0, 1.0) * 4.0;
-  const int i = std::min(3, static_cast<int>(t));
-  const double f = t - i;
-  std::array<uint8_t, 3> rgb;
-  for (int c = 0; c < 3; ++c) {
-    rgb[c] =
-        static_cast<uint8_t>(std::lround(kStops[i][c] + f * (kStops[i + 1][c] - kStops[i][c])));
-  }
-  return rgb;
-}
 
 // Nearest-neighbour sampling: scaled views keep their pixel edges, and no filtering differs
 // between GL drivers.
@@ -171,18 +151,19 @@ GlTexture UploadTexture(const RgbImage& image) {
   return texture;
 }
 
-// The heatmap of a view as a colour image (heatmap_size square), stretched from its lowest to
-// its highest value: an untrained network's nearly flat map still shows where it leans.
+// The heatmap of a view as a colour image (heatmap_size square): the visual style's
+// normalisation and ramp (studio/visual_style.h), the same levels as the frames and the
+// snapshot draw, without the image under them.
 RgbImage HeatmapImage(const TraceView& view) {
   RgbImage image;
   const int size = view.heatmap_size;
   if (size <= 0 || view.heatmap.size() != static_cast<size_t>(size) * size) return image;
-  const auto [low, high] = std::minmax_element(view.heatmap.begin(), view.heatmap.end());
-  const double range = *high - *low;
+  const HeatmapRange range = HeatmapRangeOf(view.heatmap);
   image.width = image.height = size;
   image.rgb.resize(static_cast<size_t>(size) * size * 3);
   for (size_t i = 0; i < view.heatmap.size(); ++i) {
-    const std::array<uint8_t, 3> rgb = HeatColour(range > 0 ? (view.heatmap[i] - *low) / range : 0);
+    const StyleColour& rgb =
+        HeatLevels()[HeatLevelIndex(HeatmapLevel(view.heatmap[i], range))].colour;
     std::copy(rgb.begin(), rgb.end(), image.rgb.begin() + i * 3);
   }
   return image;
@@ -198,9 +179,11 @@ constexpr size_t kMaxCachedViews = 512;
 void StudioApp::Impl::ClearCaches() {
   for (auto& [key, drawn] : views) glDeleteTextures(1, &drawn.texture.id);
   for (auto& [key, texture] : heatmaps) glDeleteTextures(1, &texture.id);
+  for (auto& [key, drawn] : compare_views) glDeleteTextures(1, &drawn.texture.id);
   views.clear();
   heatmaps.clear();
   points.clear();
+  compare_views.clear();
 }
 
 void StudioApp::Impl::SyncWithTrace() {
@@ -214,10 +197,11 @@ void StudioApp::Impl::SyncWithTrace() {
   }
   // A long window session fills the cache; it empties only here, at the start of a frame,
   // so no reference into it outlives an entry.
-  if (views.size() >= kMaxCachedViews) ClearCaches();
-  if (cached_trace == selection.trace.get()) return;
+  if (views.size() + compare_views.size() >= kMaxCachedViews) ClearCaches();
+  if (cached_trace == selection.trace.get() && cached_compare == selection.compare.get()) return;
   ClearCaches();
   cached_trace = selection.trace.get();
+  cached_compare = selection.compare.get();
   std::snprintf(trace_path, sizeof(trace_path), "%s", selection.trace_name.c_str());
 }
 
@@ -245,6 +229,33 @@ const GlTexture& StudioApp::Impl::Heatmap(int view_index) {
     it = heatmaps.emplace(key, UploadTexture(HeatmapImage(view(view_index)))).first;
   }
   return it->second;
+}
+
+const Trace* StudioApp::Impl::CompareStep() const {
+  if (!selection.compare || selection.compare->steps.empty()) return nullptr;
+  const int steps = static_cast<int>(selection.compare->steps.size());
+  return &selection.compare->steps[std::clamp(selection.step, 0, steps - 1)];
+}
+
+int StudioApp::Impl::CompareViewCount() const {
+  const Trace* compare = CompareStep();
+  return compare ? static_cast<int>(compare->views.size()) : 0;
+}
+
+const DrawnView& StudioApp::Impl::CompareDrawn(int view_index) {
+  const TraceView& compare_view = CompareStep()->views[view_index];
+  const int block = std::clamp(selection.block, 0, static_cast<int>(compare_view.blocks.size()));
+  const auto key = std::make_tuple(selection.step, view_index, block);
+  auto it = compare_views.find(key);
+  if (it != compare_views.end()) return it->second;
+  DrawnView drawn;
+  try {
+    drawn.image = DrawView(compare_view, selection.overlay, block, 1);
+    drawn.texture = UploadTexture(drawn.image);
+  } catch (const InputError& error) {
+    drawn.error = error.what();
+  }
+  return compare_views.emplace(key, std::move(drawn)).first->second;
 }
 
 const ViewPoints& StudioApp::Impl::Points(int view_index) {
@@ -306,9 +317,16 @@ StudioApp::~StudioApp() = default;
 
 StudioSelection& StudioApp::selection() { return impl_->selection; }
 
+StudioImageRect StudioApp::big_view_image_rect() const {
+  const PanelRect& rect = impl_->big_view_image;
+  return {static_cast<int>(rect.position.x), static_cast<int>(rect.position.y),
+          static_cast<int>(rect.size.x), static_cast<int>(rect.size.y)};
+}
+
 void StudioApp::DrawFrame() {
   Impl& impl = *impl_;
   impl.SyncWithTrace();
+  impl.big_view_image = {};
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   const Layout layout = MakeLayout(display.x, display.y);
   impl.DrawToolbar(layout.toolbar);
@@ -319,6 +337,8 @@ void StudioApp::DrawFrame() {
   impl.DrawTokenTable(layout.tokens);
   impl.DrawHeatmaps(layout.heatmaps);
   impl.DrawTimeline(layout.timeline);
+  impl.DrawReview(layout.review);
+  impl.DrawGoalParts(layout.goal_parts);
 }
 
 }  // namespace gos

@@ -18,6 +18,11 @@ namespace gos {
 // square corners, no imgui.ini, no log file. Call once after ImGui::CreateContext().
 void ConfigureStudioImGui();
 
+// A rectangle of the display, whole pixels (x right, y down from the top-left corner).
+struct StudioImageRect {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
 class StudioApp {
  public:
   explicit StudioApp(StudioSelection selection = {});
@@ -33,6 +38,10 @@ class StudioApp {
   // and keys (when the frame has any) change the selection and the 3D panel's orbit; a
   // headless frame has none, so it is a pure function of the selection.
   void DrawFrame();
+
+  // Where the last frame drew the big view's image (the overlay at a whole scale, pixel for
+  // pixel DrawView's); all zero before a frame or without a trace.
+  StudioImageRect big_view_image_rect() const;
 
  private:
   struct Impl;

@@ -90,7 +90,12 @@ ImVec2 ToImVec(const Eigen::Vector2d& p, const ImVec2& origin);
 std::string JoinSegmentLabels(const TraceView& view, const std::vector<int>& segments);
 // Tokens alive after block k of a view (k = 0: its segments).
 int TokensAfterBlock(const TraceView& view, int block);
-char BlockKindLetter(BlockKind kind);
+
+// The step's targets on a view drawn at `origin` with `pixels_per_view_pixel`: the reference
+// (a green X in a square; an expert step's own action) and with `predicted` the policy's 3D
+// target projected (a cyan cross in a ring), as the frames draw them (studio/overlay.h).
+void DrawTargetsOnView(ImDrawList* draw, const Trace& step, const TraceView& view,
+                       const ImVec2& origin, float pixels_per_view_pixel, bool predicted = true);
 
 // The 3D panel's drawing area: world points seen by the orbit camera, drawn into `draw`.
 struct SceneCanvas {
@@ -118,6 +123,9 @@ struct StudioApp::Impl {
   std::map<std::tuple<int, int, int, int, int>, DrawnView> views;  // step, view, kind, block, scale
   std::map<std::pair<int, int>, GlTexture> heatmaps;               // step, view
   std::map<std::pair<int, int>, ViewPoints> points;                // step, view
+  std::map<std::tuple<int, int, int>, DrawnView> compare_views;    // step, view, block
+  const EpisodeTrace* cached_compare = nullptr;
+  PanelRect big_view_image;  // where the big view's image was last drawn (display px)
 
   ~Impl() { ClearCaches(); }
 
@@ -142,6 +150,12 @@ struct StudioApp::Impl {
   // The selected step's view `view_index` with the selected overlay and block, at `scale`.
   const DrawnView& Drawn(int view_index, int scale);
   const GlTexture& Heatmap(int view_index);
+  // The compared trace (selection.compare): its step at the selected index (clamped), the
+  // number of its views shown in the camera grid, and one of them drawn at the same block.
+  const Trace* CompareStep() const;
+  int CompareViewCount() const;
+  const DrawnView& CompareDrawn(int view_index);
+  void DrawCompareCell(int view_index, const ImVec2& cell, const SquareGrid& grid);
   const ViewPoints& Points(int view_index);
 
   // The widgets change the selection through the script's commands, so both agree on it.
@@ -161,6 +175,13 @@ struct StudioApp::Impl {
   void DrawTokenTable(const PanelRect& rect);
   void DrawHeatmaps(const PanelRect& rect);
   void DrawTimeline(const PanelRect& rect);
+  // The step's result against the reference, both traces' when comparing, and the plots
+  // across steps (studio_review_panels.cc).
+  void DrawReview(const PanelRect& rect);
+  void DrawGoalParts(const PanelRect& rect);
+  // The big view's hover: the segment under the mouse, its token, the members and weights.
+  void DrawViewHover(const TraceView& trace_view, int block, const ImVec2& image_origin,
+                     float pixels_per_view_pixel);
 };
 
 }  // namespace gos

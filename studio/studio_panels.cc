@@ -13,6 +13,8 @@
 #include "policy/backproject.h"
 #include "policy/model_config.h"
 #include "studio/studio_app_impl.h"
+#include "studio/trace_review.h"
+#include "studio/visual_style.h"
 
 namespace gos {
 
@@ -85,27 +87,39 @@ void StudioApp::Impl::DrawBigView(const PanelRect& rect) {
   } else {
     const ImVec2 size(static_cast<float>(drawn.texture.width),
                       static_cast<float>(drawn.texture.height));
-    ImGui::SetCursorPosX(ImGui::GetCursorPosX() + std::max(0.0f, (available.x - size.x) / 2));
+    // Whole pixels, so that the nearest-neighbour texture lands on the display's pixels.
+    ImGui::SetCursorPosX(
+        std::floor(ImGui::GetCursorPosX() + std::max(0.0f, (available.x - size.x) / 2)));
+    const ImVec2 origin(std::floor(ImGui::GetCursorScreenPos().x),
+                        std::floor(ImGui::GetCursorScreenPos().y));
+    ImGui::SetCursorScreenPos(origin);
     ImGui::Image(drawn.texture.imgui_id(), size);
+    big_view_image = {origin, size};
+    DrawTargetsOnView(ImGui::GetWindowDrawList(), step(), trace_view, origin,
+                      static_cast<float>(scale));
+    if (ImGui::IsItemHovered()) {
+      DrawViewHover(trace_view, block, origin, static_cast<float>(scale));
+    }
   }
   const SegmentGroups groups = GroupsAfterBlock(trace_view, block);
   const int pruned = static_cast<int>(std::count_if(
       groups.pruned_in_block.begin(), groups.pruned_in_block.end(), [](int b) { return b > 0; }));
-  ImGui::Text("%zu segments -> %d tokens after block %d, %d segments pruned",
-              trace_view.segments.size(), TokensAfterBlock(trace_view, block), block, pruned);
-  if (trace_view.heatmap_size > 0) {
-    ImGui::Text("predicted target at (%.1f, %.1f) px", trace_view.argmax_px[0],
-                trace_view.argmax_px[1]);
-  } else {
-    ImGui::TextDisabled("no heatmap for this view");
-  }
+  ImGui::Text("%d tokens (of %zu segments) after block %d; %d segments pruned",
+              TokensAfterBlock(trace_view, block), trace_view.segments.size(), block, pruned);
+  ImGui::TextColored(ImVec4(0, 1, 1, 1), "+ predicted");
+  ImGui::SameLine();
+  ImGui::TextColored(ImVec4(0.24f, 1, 0.24f, 1), "x reference (expert)");
+  ImGui::SameLine();
+  ImGui::TextDisabled("hover a segment for its token");
   ImGui::End();
 }
 
 void StudioApp::Impl::DrawCameraGrid(const PanelRect& rect) {
-  BeginPanel("Cameras###cameras", rect);
+  BeginPanel(selection.compare ? "Cameras: A (above), B " + selection.compare_name + "###cameras"
+                               : std::string("Cameras###cameras"),
+             rect);
   if (selection.trace) {
-    const int num_views = static_cast<int>(step().views.size());
+    const int num_views = static_cast<int>(step().views.size()) + CompareViewCount();
     const SquareGrid grid = LayOutSquareGrid(num_views);
     const float side = grid.side;
     ImDrawList* draw = ImGui::GetWindowDrawList();
@@ -117,6 +131,10 @@ void StudioApp::Impl::DrawCameraGrid(const PanelRect& rect) {
         Apply(StudioCommandKind::kView, 0, view(v).camera);
       }
       ImGui::PopID();
+      if (v >= static_cast<int>(step().views.size())) {  // the compared trace's view
+        DrawCompareCell(v - static_cast<int>(step().views.size()), cell, grid);
+        continue;
+      }
       const DrawnView& drawn = Drawn(v, 1);
       const ImVec2 end(cell.x + side, cell.y + side);
       if (drawn.texture.id != 0) {
@@ -130,8 +148,8 @@ void StudioApp::Impl::DrawCameraGrid(const PanelRect& rect) {
       const TraceView& trace_view = view(v);
       ImGui::PushClipRect(cell, ImVec2(cell.x + grid.cell_width - 4, cell.y + grid.cell_height),
                           true);
-      ImGui::Text("%s: %d tokens", trace_view.camera.c_str(),
-                  TokensAfterBlock(trace_view, BlockOf(trace_view)));
+      ImGui::Text("%s: %d tok / %zu seg", trace_view.camera.c_str(),
+                  TokensAfterBlock(trace_view, BlockOf(trace_view)), trace_view.segments.size());
       ImGui::PopClipRect();
     }
   }
@@ -161,6 +179,13 @@ void StudioApp::Impl::DrawBlockStepper(const PanelRect& rect) {
     if (!io.WantTextInput) {
       if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow))) block -= 1;
       if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow))) block += 1;
+      // Up and down move the step (the same time cursor as the snapshot's keys).
+      const int steps = static_cast<int>(selection.trace->steps.size());
+      int step_index = selection.step;
+      if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_UpArrow))) step_index -= 1;
+      if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_DownArrow))) step_index += 1;
+      step_index = std::clamp(step_index, 0, steps - 1);
+      if (step_index != selection.step) Apply(StudioCommandKind::kStep, step_index);
     }
 
     const TraceView& trace_view = view(selection.view);
@@ -173,9 +198,8 @@ void StudioApp::Impl::DrawBlockStepper(const PanelRect& rect) {
       if (k == 0 || k > static_cast<int>(trace_view.blocks.size())) {
         std::snprintf(label, sizeof(label), "in %zu##%d", trace_view.segments.size(), k);
       } else {
-        std::snprintf(label, sizeof(label), "%c%d %d",
-                      BlockKindLetter(trace_view.blocks[k - 1].kind), k,
-                      TokensAfterBlock(trace_view, k));
+        std::snprintf(label, sizeof(label), "%c%d %d", BlockLetter(trace_view.blocks[k - 1].kind),
+                      k, TokensAfterBlock(trace_view, k));
       }
       const float width =
           ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x;
@@ -213,23 +237,34 @@ void StudioApp::Impl::DrawTokenTable(const PanelRect& rect) {
   }
   const TraceView& trace_view = view(selection.view);
   const int block = BlockOf(trace_view);
-  BeginPanel("Tokens: " + trace_view.camera + " after block " + std::to_string(block) + "###tokens",
-             rect);
   const SegmentGroups groups = GroupsAfterBlock(trace_view, block);
-  int num_tokens = static_cast<int>(groups.token_attention.size());
-  for (const int token : groups.token_of_segment) num_tokens = std::max(num_tokens, token + 1);
+  const int num_tokens = static_cast<int>(groups.token_attention.size());
+  BeginPanel("Tokens: " + trace_view.camera + ", " + std::to_string(num_tokens) + " tokens of " +
+                 std::to_string(trace_view.segments.size()) + " segments after block " +
+                 std::to_string(block) + "###tokens",
+             rect);
   std::vector<std::vector<int>> members(num_tokens);
   for (int s = 0; s < static_cast<int>(groups.token_of_segment.size()); ++s) {
-    if (groups.token_of_segment[s] >= 0) members[groups.token_of_segment[s]].push_back(s);
+    const int t = groups.token_of_segment[s];
+    if (t >= 0 && t < num_tokens) members[t].push_back(s);
   }
+  const TraceBlock* this_block = block > 0 ? &trace_view.blocks[block - 1] : nullptr;
+  // The previous block's tokens' members, to name a merge group's inputs.
+  const auto input_members = [&](int input) {
+    if (block <= 1) return std::vector<int>{input};
+    return trace_view.blocks[block - 2].tokens[input].members;
+  };
 
   const ImGuiTableFlags flags = ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg |
                                 ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit;
   if (ImGui::BeginTable("##tokens", 4, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("token", ImGuiTableColumnFlags_WidthFixed, 44);
-    ImGui::TableSetupColumn("members (part names)", ImGuiTableColumnFlags_WidthStretch);
-    ImGui::TableSetupColumn("goal attn", ImGuiTableColumnFlags_WidthFixed, 64);
+    ImGui::TableSetupColumn("members (merge weights in this block)",
+                            ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn(
+        this_block && this_block->kind == BlockKind::kPrune ? "score" : "goal attn",
+        ImGuiTableColumnFlags_WidthFixed, 64);
     ImGui::TableSetupColumn("status", ImGuiTableColumnFlags_WidthFixed, 84);
     ImGui::TableHeadersRow();
     ImDrawList* draw = ImGui::GetWindowDrawList();
@@ -240,47 +275,82 @@ void StudioApp::Impl::DrawTokenTable(const PanelRect& rect) {
       ImGui::SetCursorScreenPos(ImVec2(p.x + swatch + 4, p.y));
       ImGui::TextUnformatted(text);
     };
-    for (int t = 0; t < num_tokens; ++t) {
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      swatch_cell(ToImColour(TokenColour(t)), std::to_string(t).c_str());
-      ImGui::TableNextColumn();
-      ImGui::TextWrapped("%s", JoinSegmentLabels(trace_view, members[t]).c_str());
-      ImGui::TableNextColumn();
-      if (block == 0 || t >= static_cast<int>(groups.token_attention.size())) {
-        ImGui::TextDisabled("-");  // no attention before the first block
-      } else {
-        char text[16];
-        std::snprintf(text, sizeof(text), "%.3f", groups.token_attention[t]);
-        ImGui::ProgressBar(static_cast<float>(groups.token_attention[t]), ImVec2(-FLT_MIN, 0),
-                           text);
+    // One row per token; at a prune block the kept and the pruned tokens of this block are
+    // sorted together by score, so the cut shows where it fell.
+    struct Row {
+      int token = -1;  // alive token, or -1: pruned in this block
+      const TracePrunedToken* pruned = nullptr;
+      int pruned_block = 0;
+      double value = 0;
+    };
+    std::vector<Row> rows;
+    for (int t = 0; t < num_tokens; ++t) rows.push_back({t, nullptr, 0, groups.token_attention[t]});
+    if (this_block && this_block->kind == BlockKind::kPrune) {
+      for (const TracePrunedToken& pruned : this_block->pruned) {
+        rows.push_back({-1, &pruned, block, pruned.score});
       }
-      ImGui::TableNextColumn();
-      if (members[t].size() > 1) {
-        ImGui::Text("merged (%zu)", members[t].size());
-      } else {
-        ImGui::TextUnformatted("kept");
+      std::stable_sort(rows.begin(), rows.end(),
+                       [](const Row& a, const Row& b) { return a.value > b.value; });
+    }
+    for (int b = 0; b + 1 < block; ++b) {  // pruned earlier: at the end
+      for (const TracePrunedToken& pruned : trace_view.blocks[b].pruned) {
+        rows.push_back({-1, &pruned, b + 1, pruned.score});
       }
     }
-    // What the prune blocks so far dropped, with the goal attention they were dropped at.
-    for (int b = 0; b < block; ++b) {
-      for (const TracePrunedToken& pruned : trace_view.blocks[b].pruned) {
-        ImGui::TableNextRow();
+    for (const Row& row : rows) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      if (row.token >= 0) {
+        const int t = row.token;
+        swatch_cell(ToImColour(GroupColour(groups, t)), std::to_string(t).c_str());
         ImGui::TableNextColumn();
-        swatch_cell(IM_COL32(90, 90, 90, 255), "-");
-        ImGui::TableNextColumn();
-        std::vector<int> segments;
-        for (const int id : pruned.members) {
-          for (int s = 0; s < static_cast<int>(trace_view.segments.size()); ++s) {
-            if (trace_view.segments[s].id == id) segments.push_back(s);
+        const TraceMergeGroup* group = nullptr;
+        if (this_block) {
+          for (const TraceMergeGroup& g : this_block->groups) {
+            if (g.token == t) group = &g;
           }
         }
+        if (group) {  // every input of the group and its weight
+          std::string text;
+          for (size_t i = 0; i < group->inputs.size(); ++i) {
+            char weight[24];
+            std::snprintf(weight, sizeof(weight), "%s%.2f: ", i ? "; " : "", group->weights[i]);
+            text += weight + JoinSegmentLabels(trace_view, input_members(group->inputs[i]));
+          }
+          ImGui::TextWrapped("%s", text.c_str());
+        } else {
+          ImGui::TextWrapped("%s", JoinSegmentLabels(trace_view, members[t]).c_str());
+        }
+        ImGui::TableNextColumn();
+        if (block == 0) {
+          ImGui::TextDisabled("-");  // no attention before the first block
+        } else {
+          char text[16];
+          std::snprintf(text, sizeof(text), "%.3f", groups.token_attention[t]);
+          ImGui::ProgressBar(static_cast<float>(groups.token_attention[t]), ImVec2(-FLT_MIN, 0),
+                             text);
+        }
+        ImGui::TableNextColumn();
+        if (group) {
+          ImGui::Text("merged here (%zu)", group->inputs.size());
+        } else if (members[t].size() > 1) {
+          ImGui::Text("merged (%zu)", members[t].size());
+        } else {
+          ImGui::TextUnformatted("kept");
+        }
+      } else {
+        swatch_cell(IM_COL32(90, 90, 90, 255), "-");
+        ImGui::TableNextColumn();
         ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-        ImGui::TextWrapped("%s", JoinSegmentLabels(trace_view, segments).c_str());
+        ImGui::TextWrapped("%s", JoinSegmentLabels(trace_view, row.pruned->members).c_str());
         ImGui::TableNextColumn();
-        ImGui::Text("%.3f", pruned.score);
+        ImGui::Text("%.3f", row.pruned->score);
         ImGui::TableNextColumn();
-        ImGui::Text("pruned @%d", b + 1);
+        if (row.pruned_block == block) {
+          ImGui::TextUnformatted("pruned here");
+        } else {
+          ImGui::Text("pruned @%d", row.pruned_block);
+        }
         ImGui::PopStyleColor();
       }
     }
@@ -290,7 +360,7 @@ void StudioApp::Impl::DrawTokenTable(const PanelRect& rect) {
 }
 
 void StudioApp::Impl::DrawHeatmaps(const PanelRect& rect) {
-  BeginPanel("Heatmaps (the step's output, each min..max)###heatmaps", rect);
+  BeginPanel("Heatmaps (the step's output, (p - min) / max)###heatmaps", rect);
   if (selection.trace) {
     std::vector<int> with_heatmap;
     for (int v = 0; v < static_cast<int>(step().views.size()); ++v) {
@@ -312,7 +382,9 @@ void StudioApp::Impl::DrawHeatmaps(const PanelRect& rect) {
       const ImVec2 target(
           cell.x + static_cast<float>(trace_view.argmax_px[0] / trace_view.width) * side,
           cell.y + static_cast<float>(trace_view.argmax_px[1] / trace_view.height) * side);
-      draw->AddCircle(target, 5, IM_COL32(80, 220, 255, 255), 12, 2);
+      draw->AddCircle(target, 5, ToImColour(kPredictedColour), 12, 2);
+      DrawTargetsOnView(draw, step(), trace_view, cell, side / trace_view.width,
+                        /*predicted=*/false);
       if (v == selection.view) draw->AddRect(cell, end, kSelectedColour, 0, 0, 2);
       ImGui::SetCursorScreenPos(ImVec2(cell.x, cell.y + side + 2));
       ImGui::TextUnformatted(trace_view.camera.c_str());
@@ -348,9 +420,27 @@ void StudioApp::Impl::DrawTimeline(const PanelRect& rect) {
         if (ImGui::GetCursorScreenPos().x + width > right_edge) ImGui::NewLine();
       }
       const bool selected = s == selection.step;
-      if (selected) ImGui::PushStyleColor(ImGuiCol_Button, kSelectedButton);
+      // Amber: the step fails against the reference; red: stuck (the same action, nothing moved).
+      const Trace& traced = trace.steps[s];
+      const bool fails = traced.result && StepFails(*traced.result);
+      int colours = 0;
+      if (selected) {
+        ImGui::PushStyleColor(ImGuiCol_Button, kSelectedButton), ++colours;
+      } else if (StepStuck(traced)) {
+        ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.65f, 0.15f, 0.15f, 1)), ++colours;
+      } else if (fails) {
+        ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.55f, 0.40f, 0.05f, 1)), ++colours;
+      }
       if (ImGui::Button(label) && !selected) Apply(StudioCommandKind::kStep, s);
-      if (selected) ImGui::PopStyleColor();
+      if (ImGui::IsItemHovered() && traced.result) {
+        ImGui::SetTooltip("%s", StepResultLine(traced).c_str());
+      }
+      ImGui::PopStyleColor(colours);
+    }
+    const int first_failing = FirstFailingStep(trace);
+    if (first_failing >= 0) {
+      ImGui::TextColored(ImVec4(0.98f, 0.75f, 0.16f, 1), "first failing step: %d",
+                         trace.steps[first_failing].step);
     }
     if (trace.outcome) {
       ImGui::PushStyleColor(ImGuiCol_Text, trace.outcome->success ? kSuccessText : kFailureText);

@@ -4,12 +4,15 @@
 // (painter's order: later things over earlier ones).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "policy/backproject.h"
 #include "studio/studio_app_impl.h"
+#include "studio/visual_style.h"
 
 namespace gos {
 
@@ -122,20 +125,50 @@ void StudioApp::Impl::DrawCameraFrusta(const SceneCanvas& canvas) {
   }
 }
 
-// The predicted target: a 10 cm cross along the world axes and a ring.
+// The predicted target (cyan: a 10 cm cross along the world axes and a ring) and the expert's
+// reference (green: a cross and a square), joined by a line labelled with the error; an
+// expert step's own action is drawn as the reference.
 void StudioApp::Impl::DrawTarget(const SceneCanvas& canvas) {
-  const Eigen::Vector3d target = step().action.target_W;
-  const ImU32 target_colour = IM_COL32(255, 70, 70, 255);
-  for (int axis = 0; axis < 3; ++axis) {
-    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-    offset[axis] = 0.05;
-    canvas.Line(target - offset, target + offset, target_colour, 2);
-  }
-  ImVec2 target_pixel;
+  const Trace& s = step();
+  const bool expert = s.model == kExpertTraceModel;
+  const auto cross = [&](const Eigen::Vector3d& p_W, ImU32 colour) {
+    for (int axis = 0; axis < 3; ++axis) {
+      Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+      offset[axis] = 0.05;
+      canvas.Line(p_W - offset, p_W + offset, colour, 2);
+    }
+  };
+  ImVec2 pixel;
   double depth;
-  if (canvas.Project(target, &target_pixel, &depth)) {
-    canvas.draw->AddCircle(target_pixel, 7, target_colour, 16, 2);
-    canvas.Label(ImVec2(target_pixel.x + 9, target_pixel.y - 6), target_colour, "target");
+  const ImU32 predicted_colour = ToImColour(kPredictedColour);
+  const ImU32 reference_colour = ToImColour(kReferenceColour);
+  if (!expert) {
+    cross(s.action.target_W, predicted_colour);
+    if (canvas.Project(s.action.target_W, &pixel, &depth)) {
+      canvas.draw->AddCircle(pixel, 7, predicted_colour, 16, 2);
+      canvas.Label(ImVec2(pixel.x + 9, pixel.y - 6), predicted_colour, "predicted");
+    }
+  }
+  const std::optional<TraceAction> reference =
+      expert ? std::optional<TraceAction>(s.action)
+             : (s.result ? s.result->reference : std::nullopt);
+  if (!reference) return;
+  cross(reference->target_W, reference_colour);
+  if (canvas.Project(reference->target_W, &pixel, &depth)) {
+    canvas.draw->AddRect(ImVec2(pixel.x - 7, pixel.y - 7), ImVec2(pixel.x + 7, pixel.y + 7),
+                         reference_colour, 0, 0, 2);
+    canvas.Label(ImVec2(pixel.x + 9, pixel.y + 4), reference_colour,
+                 expert ? "expert action" : "reference");
+  }
+  if (!expert) {
+    canvas.Line(s.action.target_W, reference->target_W, IM_COL32(250, 190, 40, 255), 1.5f);
+    const Eigen::Vector3d middle = 0.5 * (s.action.target_W + reference->target_W);
+    if (canvas.Project(middle, &pixel, &depth)) {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%.0f mm",
+                    (s.action.target_W - reference->target_W).norm() * 1000);
+      canvas.Label(ImVec2(pixel.x + 4, pixel.y), IM_COL32(250, 190, 40, 255), text);
+    }
   }
 }
 

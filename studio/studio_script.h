@@ -35,6 +35,10 @@ struct StudioSelection {
   int view = 0;                               // index into the step's views
   int block = 0;                              // 0 .. the step's views' blocks
   OverlayKind overlay = OverlayKind::kGroups;
+  // `gos studio --compare B`: a second trace shown beside the first at the same step index
+  // and block (the camera grid and the review panel); null when not comparing.
+  std::shared_ptr<const EpisodeTrace> compare;
+  std::string compare_name;
 };
 
 // Selects a freshly loaded trace: step 0, view 0, the last block.

@@ -187,6 +187,7 @@ HeadlessStudioRun RunStudioHeadless(const StudioScript& script, const StudioSele
       const std::filesystem::path path = out / (command.argument + ".png");
       WritePng8Rgb(path, width, height, framebuffer.ReadRgb().data());
       ++run.captures;
+      run.big_view_rects.push_back(app.big_view_image_rect());
       if (on_capture) on_capture(command, path);
     }
   }

@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
+#include "studio/studio_app.h"
 #include "studio/studio_script.h"
 
 namespace gos {
@@ -15,6 +17,8 @@ namespace gos {
 struct HeadlessStudioRun {
   int captures = 0;         // PNGs written
   std::string gl_renderer;  // GL_RENDERER of the context that drew them
+  // Per capture, where the big view's image lies in it (StudioApp::big_view_image_rect).
+  std::vector<StudioImageRect> big_view_rects;
 };
 
 // Told after each capture's PNG is written: its script line and the file.

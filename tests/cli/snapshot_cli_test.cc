@@ -84,6 +84,24 @@ TEST(SnapshotCliTest, SchemaOneTraceIsAOneLineError) {
   EXPECT_NE(result.stderr_text.find(old.string()), std::string::npos) << result.stderr_text;
 }
 
+TEST(SnapshotCliTest, TwoTracesShareAPageAndAThirdOrABadInfluenceReportIsRefused) {
+  TempDir dir;
+  const std::string trace = " --trace " + kFrozenTrace.string();
+  const fs::path out = dir.path() / "o.html";
+  const RunResult two = RunGos("snapshot" + trace + trace + " --out " + out.string());
+  ASSERT_EQ(two.exit_code, 0) << two.stderr_text;
+  const EpisodeTrace frozen = ReadTrace(kFrozenTrace);
+  const std::string name = kFrozenTrace.filename().string();
+  EXPECT_EQ(ReadFile(out),
+            BuildSnapshotHtml(frozen, "GoS snapshot: open_oven (challenging, seed 0)",
+                              SnapshotExtras{name, &frozen, name, nullptr}));
+  fs::remove(out);
+  ExpectBadInput(trace + trace + trace + " --out " + out.string(), "--trace");
+  const fs::path bad = dir.Write("influence.json", "{\"format\": \"something else\"}");
+  ExpectBadInput(trace + " --influence " + bad.string() + " --out " + out.string(), bad.string());
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(SnapshotCliTest, UnwritableOutputIsAOneLineError) {
   TempDir dir;
   const std::string trace = kFrozenTrace.string();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "policy/trace.h"
 #include "scenes/task_scene.h"
 #include "studio/frame_text.h"
+#include "studio/trace_review.h"
 #include "tests/support/golden.h"
 
 namespace gos {
@@ -190,11 +192,12 @@ TEST(OverlayTest, GroupsColourTokensBeforeAndAfterTheMerge) {
   EXPECT_EQ(Centre(before, 4, 1), Blended(TokenColour(1), kViewColour));
   EXPECT_EQ(Centre(before, 2, 6), Blended(TokenColour(3), kViewColour));
 
-  // After it both are token 0; segment 3 is now token 2.
+  // After it both are token 0, in segment 0's colour (the first of equal weights); segment 3
+  // is now token 2 and keeps its colour (lineage: TokenLineage).
   const RgbImage merged = DrawView(view, OverlayKind::kGroups, 1, kScale);
   EXPECT_EQ(Centre(merged, 1, 1), Centre(merged, 4, 1));
   EXPECT_EQ(Centre(merged, 1, 1), Blended(TokenColour(0), kViewColour));
-  EXPECT_EQ(Centre(merged, 2, 6), Blended(TokenColour(2), kViewColour));
+  EXPECT_EQ(Centre(merged, 2, 6), Blended(TokenColour(3), kViewColour));
 
   // Unlabelled pixels keep the image, in every block.
   for (const RgbImage* image : {&before, &merged}) {
@@ -241,9 +244,9 @@ TEST(OverlayTest, PrunedSegmentIsGreyAndHatched) {
   }
   EXPECT_EQ(along_hatch, (std::set<int>{1}));
 
-  // The other segments keep their tokens' colours.
+  // The other segments keep their colours (segment 3 is token 1 now, in its own colour).
   EXPECT_EQ(Centre(pruned, 1, 1), Blended(TokenColour(0), kViewColour));
-  EXPECT_EQ(Centre(pruned, 2, 6), Blended(TokenColour(1), kViewColour));
+  EXPECT_EQ(Centre(pruned, 2, 6), Blended(TokenColour(3), kViewColour));
 }
 
 TEST(OverlayTest, RgbDepthAndMissingImages) {
@@ -364,9 +367,10 @@ TEST(OverlayTest, DebugFrameIsDeterministicAndEven) {
   ASSERT_NO_THROW(ValidateTrace(trace, "test"));
   const FrameCaption caption{"open_oven", "open the \xc3\xb6ven", 3, "failed: timeout"};
   const RgbImage frame = ComposeDebugFrame(trace, -1, caption);
-  // Six 96 px views: two cells of (192 + 4 + 192 + 8 + 232) per row, three rows.
+  // Six 96 px views: two cells of (192 + 4 + 192 + 8 + 232) per row, three rows, under a
+  // caption of three lines (52 px).
   EXPECT_EQ(frame.width, 1284);
-  EXPECT_EQ(frame.height, 674);
+  EXPECT_EQ(frame.height, 702);
   EXPECT_EQ(frame.width % 2, 0);
   EXPECT_EQ(frame.height % 2, 0);
   EXPECT_EQ(frame.rgb.size(), static_cast<size_t>(frame.width) * frame.height * 3);
@@ -378,7 +382,7 @@ TEST(OverlayTest, DebugFrameIsDeterministicAndEven) {
   // The status is drawn in red for a failure, green for a success.
   const auto count_colour = [](const RgbImage& image, const Pixel& colour) {
     int count = 0;
-    for (int y = 0; y < 24; ++y) {
+    for (int y = 0; y < 52; ++y) {
       for (int x = 0; x < image.width; ++x) count += At(image, x, y) == colour;
     }
     return count;
@@ -388,7 +392,7 @@ TEST(OverlayTest, DebugFrameIsDeterministicAndEven) {
   EXPECT_EQ(count_colour(success, {240, 80, 80}), 0);
   EXPECT_GT(count_colour(success, {90, 220, 90}), 20);
 
-  // Odd sizes still give an even frame (five 193 px views: 3 rows of 207 px, 677 -> 678).
+  // Odd sizes still give an even frame (five 193 px views: 3 rows of 207 px, 705 -> 706).
   Trace odd = trace;
   odd.views.resize(5);
   for (TraceView& view : odd.views) {
@@ -400,7 +404,7 @@ TEST(OverlayTest, DebugFrameIsDeterministicAndEven) {
   }
   const RgbImage odd_frame = ComposeDebugFrame(odd, -1, caption);
   EXPECT_EQ(odd_frame.width, 16 + 2 * (2 * 193 + 244) + 12);
-  EXPECT_EQ(odd_frame.height, 678);
+  EXPECT_EQ(odd_frame.height, 706);
   // No views: the caption alone.
   odd.views.clear();
   const RgbImage empty = ComposeDebugFrame(odd, -1, caption);
@@ -438,7 +442,7 @@ TEST(OverlayTest, DebugFrameOfOpenOvenMatchesGolden) {
   const FrameCaption caption{trace.task, trace.language, 0, "running"};
   const RgbImage frame = ComposeDebugFrame(trace, -1, caption);
   EXPECT_EQ(frame.width, 1284);
-  EXPECT_EQ(frame.height, 674);
+  EXPECT_EQ(frame.height, 702);
   EXPECT_EQ(ComposeDebugFrame(trace, -1, caption).rgb, frame.rgb);
   // Tolerance: the images come from llvmpipe and the tokens from float arithmetic whose order
   // may differ between machines (threads, SIMD); a changed argmax cell moves the marker, a
@@ -447,6 +451,109 @@ TEST(OverlayTest, DebugFrameOfOpenOvenMatchesGolden) {
   // different layout, palette or overlay changes far more.
   gos::testing::ExpectImageMatchesGolden("overlay_frame_open_oven", ToPng(frame),
                                          gos::testing::Tolerance{40, 0.02});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lineage colours (ToMe's group colouring) and the step's targets.
+
+// Four segments in a row; block 1 merges segments 0 and 1 (weights 0.3, 0.7: segment 1
+// dominates) into token 0 and passes 2 and 3 on as tokens 1 and 2; block 2 prunes token 1
+// (segment 2), so segment 3 is token 1; block 3 is plain. Segment 3 is never merged: its index
+// goes 3, 2, 1, 1 and its colour must not change.
+TraceView MakeLineageView() {
+  TraceView view;
+  view.camera = "front";
+  view.width = 16;
+  view.height = 4;
+  PngImage rgb{16, 4, 3, 8, {}};
+  const char* names[] = {"room/floor", "table/top", "oven/door", "oven/handle"};
+  for (int s = 0; s < 4; ++s) view.segments.push_back({s, names[s], 16, {4 * s, 0, 4 * s + 4, 4}});
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 16; ++x) {
+      view.labels.push_back(x / 4);
+      rgb.samples.insert(rgb.samples.end(), kViewColour.begin(), kViewColour.end());
+    }
+  }
+  view.rgb_png = EncodePngBytes(rgb, "lineage rgb");
+  TraceBlock merge;
+  merge.kind = BlockKind::kMerge;
+  merge.tokens = {{{0, 1}, 0.5}, {{2}, 0.2}, {{3}, 0.3}};
+  merge.groups = {{0, {0, 1}, {0.3, 0.7}}};
+  TraceBlock prune;
+  prune.kind = BlockKind::kPrune;
+  prune.tokens = {{{0, 1}, 0.6}, {{3}, 0.4}};
+  prune.pruned = {{1, {2}, 0.2}};
+  TraceBlock plain;
+  plain.kind = BlockKind::kPlain;
+  plain.tokens = prune.tokens;
+  view.blocks = {merge, prune, plain};
+  return view;
+}
+
+TEST(LineageTest, AnUnmergedTokenKeepsItsColourAndAGroupTakesItsDominantMembers) {
+  const TraceView view = MakeLineageView();
+  EXPECT_EQ(TokenLineage(view, 0), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(TokenLineage(view, 1), (std::vector<int>{1, 2, 3}));  // the group: segment 1's
+  EXPECT_EQ(TokenLineage(view, 2), (std::vector<int>{1, 3}));
+  EXPECT_EQ(TokenLineage(view, 3), (std::vector<int>{1, 3}));
+  for (int block = 0; block <= 3; ++block) {
+    const SegmentGroups groups = GroupsAfterBlock(view, block);
+    EXPECT_EQ(GroupColour(groups, groups.token_of_segment[3]), TokenColour(3)) << block;
+    const RgbImage image = DrawView(view, OverlayKind::kGroups, block, 1);
+    EXPECT_EQ(At(image, 13, 1), Blended(TokenColour(3), kViewColour)) << block;
+  }
+  // The golden: blocks 0..3 side by side, 8x each.
+  const int scale = 8;
+  PngImage strip{4 * 16 * scale + 3 * 4, 4 * scale, 3, 8, {}};
+  strip.samples.assign(static_cast<size_t>(strip.width) * strip.height * 3, 255);
+  for (int block = 0; block <= 3; ++block) {
+    const RgbImage image = DrawView(view, OverlayKind::kGroups, block, scale);
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const size_t to =
+            (static_cast<size_t>(y) * strip.width + block * (image.width + 4) + x) * 3;
+        std::copy_n(&image.rgb[(static_cast<size_t>(y) * image.width + x) * 3], 3,
+                    &strip.samples[to]);
+      }
+    }
+  }
+  gos::testing::ExpectImageMatchesGolden("lineage_colours", strip, gos::testing::Tolerance{0, 0.0});
+}
+
+TEST(OverlayTest, StepTargetsAreDrawnWhereTheRigCameraSeesThem) {
+  // A front view of the rig at 96 px; the table centre projects inside it.
+  TraceView view;
+  view.camera = "front";
+  view.width = view.height = 96;
+  Trace step;
+  step.model = "gos";
+  step.action.target_W = Eigen::Vector3d(0.2, 0.0, 0.8);
+  step.views = {view};
+  const std::optional<std::array<double, 2>> predicted = ProjectToView(view, step.action.target_W);
+  ASSERT_TRUE(predicted.has_value());
+  RgbImage blank{96, 96, std::vector<uint8_t>(96 * 96 * 3, 0)};
+  RgbImage image = blank;
+  DrawStepTargets(&image, step, view, 1, true);
+  const int u = static_cast<int>((*predicted)[0]), v = static_cast<int>((*predicted)[1]);
+  EXPECT_EQ(At(image, u, v), (Pixel{0, 255, 255}));  // the cross's centre, cyan
+  // Without a result there is no reference; with one, a green X at its projection.
+  TraceStepResult result;
+  TraceAction reference;
+  reference.target_W = Eigen::Vector3d(0.3, 0.1, 0.8);
+  result.reference = reference;
+  step.result = result;
+  image = blank;
+  DrawStepTargets(&image, step, view, 1, false);
+  const std::array<double, 2> r = *ProjectToView(view, reference.target_W);
+  EXPECT_EQ(At(image, static_cast<int>(r[0]), static_cast<int>(r[1])), (Pixel{60, 255, 60}));
+  int cyan = 0;  // no predicted marker was asked for
+  for (int y = 0; y < 96; ++y) {
+    for (int x = 0; x < 96; ++x) cyan += At(image, x, y) == Pixel{0, 255, 255};
+  }
+  EXPECT_EQ(cyan, 0);
+  // The wrist has no rig pose: nothing is drawn.
+  view.camera = "wrist";
+  EXPECT_FALSE(ProjectToView(view, reference.target_W).has_value());
 }
 
 }  // namespace

@@ -12,10 +12,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -31,6 +33,10 @@
 #include "policy/trace.h"
 #include "scenes/task.h"
 #include "studio/overlay.h"
+#include "studio/studio_script.h"
+#include "studio/studio_session.h"
+#include "studio/trace_review.h"
+#include "studio/visual_style.h"
 #include "tests/support/files.h"
 #include "tests/support/golden.h"
 #include "tests/support/subprocess.h"
@@ -62,6 +68,22 @@ EpisodeTrace ReplicatedTrace(const Trace& step, int count) {
   }
   episode.outcome = TraceOutcome{false, "max steps reached", count};
   return episode;
+}
+
+// A step result whose reference lies `error_mm` from the frozen trace's target (along x).
+TraceStepResult FailingResult(double error_mm) {
+  const EpisodeTrace frozen = ReadTrace(kFrozenTrace);
+  TraceStepResult result;
+  TraceAction reference = frozen.steps[0].action;
+  reference.target_W.x() += error_mm / 1000;
+  result.reference = reference;
+  result.reference_phase = "plan";
+  result.translation_error_mm = error_mm;
+  result.rotation_error_deg = 4;
+  result.gripper_agrees = error_mm < 100;
+  result.executor = "reached";
+  result.check = "door at 2 deg (needs 60)";
+  return result;
 }
 
 // The frozen trace with attacker-chosen text wherever the trace holds free text.
@@ -140,20 +162,28 @@ TEST(SnapshotTest, EmbeddedJsonReadsBackAsTheTraceText) {
   EXPECT_EQ(labels, view.labels);
   EXPECT_EQ(DecodeBase64(view_json.at("rgb_png"), "rgb"), view.rgb_png);
   EXPECT_FALSE(view_json.contains("depth_png"));
+  // The heatmap as the visual style's levels (studio/visual_style.h), 8 bits.
   const std::vector<uint8_t> heatmap = DecodeBase64(view_json.at("heatmap_u8"), "heatmap");
   ASSERT_EQ(heatmap.size(), view.heatmap.size());
-  const double max_value = view_json.at("heatmap_max");
-  EXPECT_GT(max_value, 0);
+  const HeatmapRange range = HeatmapRangeOf(view.heatmap);
+  EXPECT_EQ(view_json.at("heatmap_max").get<double>(), range.max_value);
+  EXPECT_EQ(view_json.at("heatmap_min").get<double>(), range.min_value);
+  EXPECT_GT(range.max_value, 0);
   for (size_t i = 0; i < heatmap.size(); ++i) {
-    EXPECT_NEAR(heatmap[i] / 255.0 * max_value, view.heatmap[i], 0.5 / 255 * max_value + 1e-12)
-        << i;
+    EXPECT_NEAR(heatmap[i] / 255.0, HeatmapLevel(view.heatmap[i], range), 0.5 / 255 + 1e-12) << i;
   }
   ASSERT_EQ(view_json.at("blocks").size(), view.blocks.size());
   EXPECT_EQ(view_json.at("blocks").back().at("tokens").size(), view.blocks.back().tokens.size());
 }
 
 TEST(SnapshotTest, PageFetchesNothing) {
-  const std::string html = BuildSnapshotHtml(FrozenTrace(), "t");
+  std::string html = BuildSnapshotHtml(FrozenTrace(), "t");
+  // The SVG namespace is a name that createElementNS needs, never fetched: the one URL allowed.
+  const std::string svg_namespace = "'http://www.w3.org/2000/svg'";
+  for (size_t at = html.find(svg_namespace); at != std::string::npos;
+       at = html.find(svg_namespace)) {
+    html.erase(at, svg_namespace.size());
+  }
   for (const std::string reference : {"http://", "https://", "url(", "@import", "<link"}) {
     EXPECT_EQ(html.find(reference), std::string::npos) << reference;
   }
@@ -165,7 +195,10 @@ TEST(SnapshotTest, TenStepsOfSixViewsStayUnderThreeMegabytes) {
   const EpisodeTrace frozen = FrozenTrace();
   ASSERT_EQ(frozen.steps[0].views.size(), 6u);
   ASSERT_EQ(frozen.steps[0].views[0].width, 96);
-  const std::string html = BuildSnapshotHtml(ReplicatedTrace(frozen.steps[0], 10), "ten steps");
+  // Each step with a result (reference, errors), as gos record writes them.
+  EpisodeTrace ten = ReplicatedTrace(frozen.steps[0], 10);
+  for (Trace& step : ten.steps) step.result = FailingResult(step.step * 40.0);
+  const std::string html = BuildSnapshotHtml(ten, "ten steps");
   std::printf("snapshot of 10 steps x 6 views at 96 px: %zu bytes (%.2f MB)\n", html.size(),
               html.size() / 1e6);
   EXPECT_LE(html.size(), 3'000'000u);
@@ -320,6 +353,17 @@ TEST(SnapshotBrowserTest, LoadsWithoutErrorsAndABlockStepChangesTheDrawing) {
         {std::to_string(colour[0]), std::to_string(colour[1]), std::to_string(colour[2])}, ","));
   }
   EXPECT_EQ(StatusAttribute(dom, "data-groups"), Join(groups, ";"));
+  // Lineage colours as TokenLineage gives them.
+  std::vector<std::string> lineages;
+  for (const TraceView& view : trace.steps[0].views) {
+    std::vector<std::string> values;
+    for (const int segment : TokenLineage(view, to)) values.push_back(std::to_string(segment));
+    lineages.push_back(Join(values, ","));
+  }
+  EXPECT_EQ(StatusAttribute(dom, "data-lineage"), Join(lineages, ";"));
+  // Right was pressed with the block slider focused, and the address followed the state.
+  EXPECT_EQ(StatusAttribute(dom, "data-fragment-after"),
+            "#step=0&amp;block=" + std::to_string(to) + "&amp;overlay=groups&amp;selftest");
   EXPECT_EQ(StatusAttribute(dom, "data-palette"), Join(palette, ";"));
   EXPECT_EQ(after, Join(checksums, ","));
   // The tooltip names the hovered segment and its token after the step.
@@ -398,6 +442,199 @@ TEST(SnapshotBrowserTest, ScreenshotMatchesGolden) {
   // far more (a 1 px vertical shift of the views alone: 13%). The views' pixels themselves are
   // checked exactly by LoadsWithoutErrorsAndABlockStepChangesTheDrawing.
   gos::testing::ExpectImageMatchesGolden("snapshot_open_oven", image, {32, 0.03});
+}
+
+void ExpectImagesClose(const PngImage& expected, const PngImage& actual,
+                       const gos::testing::Tolerance& tolerance, const std::string& what) {
+  const gos::testing::GoldenResult result =
+      gos::testing::CompareImages(expected, actual, tolerance);
+  EXPECT_TRUE(result.passed) << what << ": " << result.message;
+}
+
+// A failing three-step episode made from the frozen step: step 0 within the reference, step 1
+// 262 mm off with the gripper disagreeing (the first failing step), step 2 the same again and
+// stuck. The front view's oven body is renamed to the task's goal part "oven/handle", so the
+// goal-part tracking has a part to follow.
+EpisodeTrace FailingEpisode() {
+  const Trace frozen = FrozenTrace().steps[0];
+  EpisodeTrace episode = ReplicatedTrace(frozen, 3);
+  for (Trace& step : episode.steps) {
+    for (TraceSegment& segment : step.views[0].segments) {
+      if (segment.name == "oven/body") segment.name = "oven/handle";
+    }
+  }
+  episode.steps[0].result = FailingResult(12);
+  episode.steps[1].result = FailingResult(262);
+  episode.steps[2].result = FailingResult(262);
+  episode.steps[2].result->stuck = true;
+  episode.outcome = TraceOutcome{false, "no success after 3 steps: door at 2 deg (needs 60)", 3};
+  return episode;
+}
+
+// The text of the element with `id` in a dumped DOM (tags removed), or "<missing>".
+std::string ElementText(const std::string& dom, const std::string& id) {
+  const size_t at = dom.find("id=\"" + id + "\"");
+  if (at == std::string::npos) return "<missing>";
+  const size_t begin = dom.find('>', at) + 1;
+  std::string text;
+  int depth = 0;
+  for (size_t i = begin; i < dom.size(); ++i) {
+    if (dom.compare(i, 2, "</") == 0) {
+      if (depth == 0) break;
+      --depth;
+      i = dom.find('>', i);
+    } else if (dom[i] == '<') {
+      if (dom.compare(i, 4, "<br>") != 0 && dom.compare(i, 5, "<img ") != 0) ++depth;
+      i = dom.find('>', i);
+    } else {
+      text += dom[i];
+    }
+  }
+  return text;
+}
+
+std::string Format3(const Eigen::Vector3d& p) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "(%.3f, %.3f, %.3f) m", p.x(), p.y(), p.z());
+  return text;
+}
+
+// The goal: from the page alone, the first failing step, where the policy aimed
+// against the reference, and which goal part was merged away or pruned; plus the error plot
+// and the comparison view (a second trace side by side).
+TEST(SnapshotBrowserTest, FailingEpisodeShowsTheFirstFailingStepTheReferenceAndTheGoalParts) {
+  if (!HaveChromium()) return;
+  TempDir dir;
+  const EpisodeTrace episode = FailingEpisode();
+  const EpisodeTrace other = ReplicatedTrace(FrozenTrace().steps[0], 2);
+  SnapshotExtras extras;
+  extras.name = "policy";
+  extras.compare = &other;
+  extras.compare_name = "other variant";
+  const fs::path page = dir.path() / "failing.html";
+  WriteSnapshot(page, episode, "", extras);
+  // No fragment: the page opens at step 0, the last block; go to the first failing step.
+  const RunResult run = RunChromium(page, "step=1", "--dump-dom");
+  ExpectCleanLoad(run);
+  const std::string& dom = run.stdout_text;
+  // The first failing step, in the summary and marked in the steps table.
+  EXPECT_EQ(FirstFailingStep(episode), 1);
+  const std::string first = ElementText(dom, "first-failing");
+  EXPECT_NE(first.find("step 1: ref 262 mm / 4.0 deg off, gripper disagrees"), std::string::npos)
+      << first;
+  EXPECT_NE(dom.find("1 (first failing)"), std::string::npos);
+  // Where it aimed and where the expert would have, with the numbers.
+  const Trace& step = episode.steps[1];
+  const std::string predicted = ElementText(dom, "predicted-line");
+  const std::string reference = ElementText(dom, "reference-line");
+  EXPECT_NE(predicted.find("predicted target " + Format3(step.action.target_W)), std::string::npos)
+      << predicted;
+  EXPECT_NE(reference.find(Format3(step.result->reference->target_W)), std::string::npos)
+      << reference;
+  // ... and in the views: the reference marker over the front view (an SVG layer).
+  EXPECT_NE(dom.find("class=\"reference\""), std::string::npos);
+  // The goal part's fate, as TrackGoalParts tells it.
+  const std::vector<GoalPartTrack> tracks = TrackGoalParts(step, GoalPartsOfTask("open_oven"));
+  ASSERT_FALSE(tracks.empty());
+  const GoalPartTrack& handle = *std::find_if(tracks.begin(), tracks.end(), [](const auto& t) {
+    return t.part == "oven/handle" && t.camera == "front";
+  });
+  ASSERT_FALSE(handle.segments.empty());
+  const std::string goal_parts = ElementText(dom, "goal-parts");
+  EXPECT_NE(goal_parts.find("oven/handle"), std::string::npos);
+  EXPECT_NE(goal_parts.find(GoalPartSummary(handle)), std::string::npos)
+      << GoalPartSummary(handle) << "\n"
+      << goal_parts;
+  EXPECT_TRUE(handle.first_background_block > 0 || handle.pruned_block > 0)
+      << "the frozen step no longer merges or prunes the part: " << GoalPartSummary(handle);
+  // The error plot and the comparison pane.
+  EXPECT_NE(dom.find("id=\"plot-error\""), std::string::npos);
+  EXPECT_NE(dom.find("data-pane=\"B\""), std::string::npos);
+  EXPECT_NE(dom.find("B: other variant"), std::string::npos);
+  // The stuck step is marked.
+  EXPECT_NE(dom.find("STUCK"), std::string::npos);
+  // Without a block in the fragment the page is at the last block.
+  EXPECT_EQ(StatusAttribute(dom, "data-block"),
+            std::to_string(episode.steps[1].views[0].blocks.size()));
+}
+
+// The agreement test: the same heatmap drawn by the frames (ComposeDebugFrame), the
+// ImGui studio (headless, its big view) and the snapshot (its canvas in Chromium) agree within
+// a tolerance: the frames and ImGui draw DrawView's pixels; the page draws the same levels
+// quantised to 8 bits (one level off changes a channel by a few units).
+TEST(SnapshotBrowserTest, FramesImGuiAndTheSnapshotDrawTheSameHeatmap) {
+  if (!HaveChromium()) return;
+  const EpisodeTrace trace = FrozenTrace();
+  const Trace& step = trace.steps[0];
+  const TraceView& front = step.views[0];
+  ASSERT_GT(front.heatmap_size, 0);
+  const int last = static_cast<int>(front.blocks.size());
+  const auto crop = [](const auto* rgb, int stride_width, int x0, int y0, int width, int height) {
+    PngImage image{width, height, 3, 8, {}};
+    for (int y = 0; y < height; ++y) {
+      const auto* row = rgb + (static_cast<size_t>(y0 + y) * stride_width + x0) * 3;
+      image.samples.insert(image.samples.end(), row, row + width * 3);
+    }
+    return image;
+  };
+  const auto to_png = [](const RgbImage& image) {
+    PngImage png{image.width, image.height, 3, 8, {}};
+    png.samples.assign(image.rgb.begin(), image.rgb.end());
+    return png;
+  };
+  // The reference: DrawView at the page's scale (3 x 96 px).
+  const PngImage expected = to_png(DrawView(front, OverlayKind::kHeatmap, last, 3));
+  const gos::testing::Tolerance tolerance{12, 0.01};
+
+  // 1. The frame: its heatmap panel (scale 2) against DrawView at 2.
+  const RgbImage frame = ComposeDebugFrame(step, -1, {step.task, step.language, 0, "running"});
+  const DebugFrameLayout layout = DebugFrameLayoutOf(step);
+  const FrameRect& panel = layout.views[0].second;
+  const PngImage frame_heatmap =
+      crop(frame.rgb.data(), frame.width, panel.x, panel.y, panel.width, panel.height);
+  ExpectImagesClose(to_png(DrawView(front, OverlayKind::kHeatmap, last, layout.scale)),
+                    frame_heatmap, tolerance, "frame heatmap");
+
+  // 2. The ImGui studio's big view with the heatmap overlay.
+  TempDir dir;
+  const fs::path trace_path = dir.path() / "trace.json";
+  WriteTrace(trace_path, trace);
+  StudioScript script = ParseStudioScript(
+      "load " + trace_path.string() + "\nview front\noverlay heatmap\ncapture heat\n", "script");
+  CheckStudioScript(
+      {}, [](const fs::path& p) { return std::make_shared<const EpisodeTrace>(ReadTrace(p)); },
+      &script);
+  const HeadlessStudioRun run = RunStudioHeadless(script, {}, 1600, 900, dir.path() / "studio");
+  ASSERT_EQ(run.big_view_rects.size(), 1u);
+  const StudioImageRect rect = run.big_view_rects[0];
+  ASSERT_GT(rect.width, 0);
+  ASSERT_EQ(rect.width % front.width, 0);
+  const PngImage capture = ReadPng(dir.path() / "studio" / "heat.png");
+  const PngImage imgui_heatmap =
+      crop(capture.samples.data(), capture.width, rect.x, rect.y, rect.width, rect.height);
+  ExpectImagesClose(to_png(DrawView(front, OverlayKind::kHeatmap, last, rect.width / front.width)),
+                    imgui_heatmap, gos::testing::Tolerance{12, 0.03},
+                    "ImGui heatmap");  // its target markers lie on top
+
+  // 3. The snapshot's canvas, read back as a PNG.
+  const fs::path page = dir.path() / "snapshot.html";
+  WriteSnapshot(page, trace);
+  const RunResult browser = RunChromium(page, "overlay=heatmap&dumpcanvas=0", "--dump-dom");
+  ExpectCleanLoad(browser);
+  const std::string url = StatusAttribute(browser.stdout_text, "data-canvas");
+  const std::string prefix = "data:image/png;base64,";
+  ASSERT_EQ(url.compare(0, prefix.size(), prefix), 0) << url.substr(0, 80);
+  PngImage page_heatmap =
+      DecodePngBytes(DecodeBase64(url.substr(prefix.size()), "canvas"), "canvas");
+  if (page_heatmap.channels == 4) {
+    PngImage rgb{page_heatmap.width, page_heatmap.height, 3, 8, {}};
+    for (size_t i = 0; i < page_heatmap.samples.size(); i += 4) {
+      rgb.samples.insert(rgb.samples.end(), page_heatmap.samples.begin() + i,
+                         page_heatmap.samples.begin() + i + 3);
+    }
+    page_heatmap = std::move(rgb);
+  }
+  ExpectImagesClose(expected, page_heatmap, tolerance, "snapshot heatmap");
 }
 
 }  // namespace
