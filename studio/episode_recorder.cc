@@ -127,10 +127,8 @@ class Recording {
     frames_.push_back(ComposeDebugFrame(trace_.steps.back(), options_.block, captions_.back()));
     WriteFrame(FramePath(options_.out, step.step), frames_.back());
     if (!options_.frames_only) {
-      FrameCaption after = captions_.back();
-      after.status = "after the action: " + after.status;
-      after_frames_.push_back(
-          ComposeMotionFrame(trace_.steps.back(), RenderScene(task_scene), after));
+      after_frames_.push_back(ComposeMotionFrame(trace_.steps.back(), RenderScene(task_scene),
+                                                 captions_.back(), "after the action"));
     }
     WriteTrace(trace_path_, trace_);
     // The pass's cameras and proprio, for re-running it from the trace (gos influence).
@@ -150,9 +148,7 @@ class Recording {
       // Per step: the keyframe's debug frame, then the scene as its action left it (the last
       // one is the episode's final state, captioned with the outcome).
       after_frames_.back() =
-          ComposeMotionFrame(trace_.steps.back(), last_render_,
-                             {captions_.back().task, captions_.back().language,
-                              captions_.back().step, "final state: " + captions_.back().status});
+          ComposeMotionFrame(trace_.steps.back(), last_render_, captions_.back(), "final state");
       std::vector<RgbImage> video;
       video.reserve(frames_.size() + after_frames_.size());
       for (size_t i = 0; i < frames_.size(); ++i) {

@@ -427,15 +427,16 @@ void DrawStepTargets(RgbImage* image, const Trace& step, const TraceView& view, 
 // Layout (pixels; P = the panel side: the largest view side times the integer scale that
 // brings it nearest 192 from below; 192 for 96 px views at scale 2 and 192 px views at 1):
 //
-//   caption bar (24 high): step N   task   "language goal"               status (green / red)
-//   then, from y = 32, two cells per row (12 apart), rows 8 apart, margins 8:
-//     title row (14):  camera  block k/n kind | heatmap, predicted target | goal attention: ...
-//     panels (P high): groups overlay (P x P) | heatmap overlay (P x P)   | legend (232 x P)
-//                      4 px between the two overlays, 8 before the legend; a view without a
-//                      heatmap (the wrist) shows its depth in the middle panel.
+//   caption (52 high, three lines as wide as the frame): step N   task   "language goal";
+//     the status (green / red); the step's result (StepResultLine, amber when it fails)
+//   then, from y = 60, two cells per row (12 apart), rows 8 apart, margins 8:
+//     title row (14):  camera: T tokens of S segments, block k/n L kind | goal attention; ...
+//     panels (P high): groups overlay + both targets (P x P) | heatmap + reference (P x P) |
+//                      legend (232 x P); 4 px between the two overlays, 8 before the legend; a
+//                      view without a heatmap shows its depth (an expert step: its image).
 //   legend rows (11 high): swatch 9x8, "token names" (alive) or "[bN] names" (pruned in block
 //   N, grey and hatched), a 38 px bar (relative to the view's largest value), the value.
-// Six 96 px views give a 1284 x 674 frame.
+// Six 96 px views give a 1284 x 702 frame.
 namespace {
 
 constexpr int kTargetPanelPx = 192;  // views are scaled up (integer) to about this
@@ -700,7 +701,7 @@ RgbImage ComposeDebugFrame(const Trace& step, int block, const FrameCaption& cap
 }
 
 RgbImage ComposeMotionFrame(const Trace& step, const std::vector<RgbImage>& views,
-                            const FrameCaption& caption) {
+                            const FrameCaption& caption, const std::string& what) {
   const DebugFrameLayout layout = DebugFrameLayoutOf(step);
   RgbImage frame = BlankFrame(layout);
   DrawCaption(&frame, caption, step);
@@ -709,8 +710,7 @@ RgbImage ComposeMotionFrame(const Trace& step, const std::vector<RgbImage>& view
     const DebugFrameLayout::View& cell = layout.views[v];
     const RgbImage& image = views[v];
     DrawText(&frame, cell.groups.x, cell.cell.y + 9,
-             FitText(step.views[v].camera + ": the executor moving", cell.groups.width * 2,
-                     TextSize::kSmall),
+             FitText(step.views[v].camera + ": " + what, cell.groups.width * 2, TextSize::kSmall),
              kDimText, TextSize::kSmall);
     if (image.width <= 0 || image.height <= 0) continue;
     // Nearest-neighbour to the panel's side.

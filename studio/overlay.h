@@ -97,10 +97,13 @@ struct DebugFrameLayout {
 };
 DebugFrameLayout DebugFrameLayoutOf(const Trace& step);
 
-// A frame of the executor's motion between keyframes, the same size as the step's debug frame
-// (so that a video mixes them): the caption, and per view the live image `views[v]` (any size,
-// scaled to the panel) where the debug frame has its groups overlay.
+// A frame of the scene as rendered now (`gos record` puts one after each step's debug frame:
+// the cameras once the step's action has been executed; the last: the final state), the same
+// size as the step's debug frame so that a video mixes them: the caption, and per view the
+// image `views[v]` (any size, scaled nearest-neighbour to the panel) where the debug frame has
+// its groups overlay, titled "<camera>: <what>" (e.g. "after the action", "final state"); the
+// other panels stay background.
 RgbImage ComposeMotionFrame(const Trace& step, const std::vector<RgbImage>& views,
-                            const FrameCaption& caption);
+                            const FrameCaption& caption, const std::string& what);
 
 }  // namespace gos

@@ -453,6 +453,42 @@ TEST(OverlayTest, DebugFrameOfOpenOvenMatchesGolden) {
                                          gos::testing::Tolerance{40, 0.02});
 }
 
+// The video's frame of the rendered scene: the debug frame's size, each view's image scaled
+// into its groups panel, the caption's status as given.
+TEST(OverlayTest, SceneFrameHasTheDebugFrameSizeAndTheImagesInTheGroupsPanels) {
+  const Trace trace = MakeSixViewTrace();
+  const FrameCaption caption{"open_oven", "open the oven", 3, "success: done"};
+  const DebugFrameLayout layout = DebugFrameLayoutOf(trace);
+  std::vector<RgbImage> views;
+  for (int v = 0; v < 6; ++v) {  // 48 x 48 images, one colour each (row v of a small table)
+    const Pixel colour = {static_cast<uint8_t>(40 * v), 200, static_cast<uint8_t>(250 - 40 * v)};
+    RgbImage image{48, 48, {}};
+    for (int p = 0; p < 48 * 48; ++p)
+      image.rgb.insert(image.rgb.end(), colour.begin(), colour.end());
+    views.push_back(image);
+  }
+  const RgbImage frame = ComposeMotionFrame(trace, views, caption, "final state");
+  const RgbImage debug = ComposeDebugFrame(trace, -1, caption);
+  EXPECT_EQ(frame.width, debug.width);
+  EXPECT_EQ(frame.height, debug.height);
+  ASSERT_EQ(layout.views.size(), 6u);
+  for (int v = 0; v < 6; ++v) {
+    const FrameRect& panel = layout.views[v].groups;
+    const Pixel colour = {static_cast<uint8_t>(40 * v), 200, static_cast<uint8_t>(250 - 40 * v)};
+    EXPECT_EQ(At(frame, panel.x, panel.y), colour) << v;
+    EXPECT_EQ(At(frame, panel.x + panel.width - 1, panel.y + panel.height - 1), colour) << v;
+    // The heatmap panel stays background: nothing was rendered there.
+    const FrameRect& second = layout.views[v].second;
+    EXPECT_NE(At(frame, second.x + 1, second.y + 1), colour) << v;
+  }
+  // A success caption is green in the caption bar.
+  int green = 0;
+  for (int y = 0; y < layout.caption.height; ++y) {
+    for (int x = 0; x < frame.width; ++x) green += At(frame, x, y) == Pixel{90, 220, 90};
+  }
+  EXPECT_GT(green, 20);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Lineage colours (ToMe's group colouring) and the step's targets.
 
