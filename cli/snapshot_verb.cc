@@ -34,9 +34,10 @@ int RunSnapshot(const SnapshotArgs& args) {
   EpisodeTrace compare;
   if (args.traces.size() == 2) {
     compare = ReadTrace(args.traces[1]);
-    extras.name = args.traces[0].filename().string();
+    // The paths as given: two recordings' files are often both called trace.json.
+    extras.name = args.traces[0].string();
     extras.compare = &compare;
-    extras.compare_name = args.traces[1].filename().string();
+    extras.compare_name = args.traces[1].string();
   }
   InfluenceReport influence;
   if (!args.influence.empty()) {

@@ -91,7 +91,7 @@ TEST(SnapshotCliTest, TwoTracesShareAPageAndAThirdOrABadInfluenceReportIsRefused
   const RunResult two = RunGos("snapshot" + trace + trace + " --out " + out.string());
   ASSERT_EQ(two.exit_code, 0) << two.stderr_text;
   const EpisodeTrace frozen = ReadTrace(kFrozenTrace);
-  const std::string name = kFrozenTrace.filename().string();
+  const std::string name = kFrozenTrace.string();  // the path as given names each pane
   EXPECT_EQ(ReadFile(out),
             BuildSnapshotHtml(frozen, "GoS snapshot: open_oven (challenging, seed 0)",
                               SnapshotExtras{name, &frozen, name, nullptr}));
