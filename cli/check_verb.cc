@@ -90,8 +90,9 @@ int RunCheck(const CheckArgs& args) {
   }
   WriteJunit(args, trace, results);
   if (!args.snapshot.empty()) {
-    WriteSnapshot(args.snapshot, trace, "",
-                  SnapshotChecksHtml(trace, results, args.expect.string()));
+    SnapshotExtras extras;
+    extras.checks_html = SnapshotChecksHtml(trace, results, args.expect.string());
+    WriteSnapshot(args.snapshot, trace, "", extras);
   }
   std::printf("gos check: %d of %zu expectation(s) failed (%s on %s)%s%s\n", failed, results.size(),
               args.expect.c_str(), args.trace.c_str(), args.snapshot.empty() ? "" : "; snapshot ",

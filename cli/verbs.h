@@ -27,5 +27,6 @@ Verb SnapshotVerb();   // snapshot_verb.cc
 Verb StudioVerb();     // studio_verb.cc
 Verb GoldenVerb();     // golden_verb.cc
 Verb CheckVerb();      // check_verb.cc
+Verb InfluenceVerb();  // influence_verb.cc
 
 }  // namespace gos
