@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include <torch/serialize.h>
 #include <nlohmann/json.hpp>
@@ -16,6 +19,12 @@ namespace {
 
 constexpr char kMetaKey[] = "gos_meta";
 constexpr char kOptimizerKey[] = "gos_optimizer";
+
+std::string ShapeText(const std::vector<int64_t>& shape) {
+  std::string text = "[";
+  for (size_t i = 0; i < shape.size(); ++i) text += (i ? ", " : "") + std::to_string(shape[i]);
+  return text + "]";
+}
 
 // The sizes GosNetImpl checks with GOS_CHECK (an abort), refused here as bad input instead.
 void CheckBuildable(const ModelConfig& config, const std::string& source_name) {
@@ -158,18 +167,44 @@ LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path) {
   const TextTokenizer tokenizer(phrasing);
   if (tokenizer.words() != words) throw InputError(name + ": checkpoint vocabulary is malformed");
 
-  Policy policy(variant, config, tokenizer, /*seed=*/0);
+  std::optional<Policy> built;
+  try {
+    built.emplace(variant, config, tokenizer, /*seed=*/0);
+  } catch (const InputError& error) {
+    throw InputError(name + ": " + error.what());
+  }
+  Policy policy = std::move(*built);
   if (policy.schedule() != field("schedule").get<std::string>()) {
     throw InputError(name + ": checkpoint schedule '" + field("schedule").get<std::string>() +
                      "' does not match the " + ModelVariantName(variant) + " network's '" +
                      policy.schedule() + "'");
+  }
+  // default and clip decode with the grid decoder since issue 13; their older checkpoints
+  // hold the per-token decoder's parameters.
+  const std::string hint =
+      UsesSegments(variant)
+          ? ""
+          : "; a " + std::string(ModelVariantName(variant)) +
+                " checkpoint from before the grid decoder (issue 13) cannot be loaded: retrain it";
+  std::vector<std::pair<std::string, std::vector<int64_t>>> shapes;
+  for (const auto& item : policy.net().named_parameters()) {
+    shapes.emplace_back(item.key(), item.value().sizes().vec());
   }
   try {
     policy.net().load(archive);
   } catch (const c10::Error& error) {
     std::string what = error.what_without_backtrace();
     what = what.substr(0, what.find('\n'));
-    throw InputError(name + ": parameters do not fit the stored network (" + what + ")");
+    throw InputError(name + ": parameters do not fit the stored network (" + what + ")" + hint);
+  }
+  // The archive replaces each tensor whatever its shape: compare them with the network's.
+  for (const auto& [key, shape] : shapes) {
+    const std::vector<int64_t> loaded = policy.net().named_parameters()[key].sizes().vec();
+    if (loaded != shape) {
+      throw InputError(name + ": parameters do not fit the stored network (" + key + " is " +
+                       ShapeText(loaded) + ", the " + ModelVariantName(variant) + " network's is " +
+                       ShapeText(shape) + ")" + hint);
+    }
   }
   policy.net().eval();
   LoadedCheckpoint loaded{std::move(policy), {}};

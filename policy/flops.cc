@@ -27,9 +27,22 @@ double TransformerLayerFlops(double tokens, double dim, double mlp_ratio) {
   return AttentionFlops(tokens, dim) + MlpFlops(tokens, dim, mlp_ratio);
 }
 
-int GridTokensPerView(const ModelConfig& config) {
-  const int side = std::max(1, config.image_size_px / config.grid_patch_px);
-  return side * side;
+int GridSide(const ModelConfig& config) {
+  return std::max(1, config.image_size_px / config.grid_patch_px);
+}
+
+int GridTokensPerView(const ModelConfig& config) { return GridSide(config) * GridSide(config); }
+
+bool UsesGridDecoder(ModelVariant variant) { return !UsesSegments(variant); }
+
+int GridDecoderUpsampling(const ModelConfig& config) {
+  const int side = GridSide(config);
+  if (config.heatmap_size_px % side != 0) {
+    throw InputError("config: heatmap_size_px " + std::to_string(config.heatmap_size_px) +
+                     " is not a multiple of the token grid's side " + std::to_string(side) +
+                     " (default, clip)");
+  }
+  return config.heatmap_size_px / side;
 }
 
 int MaskEncoderHeads(const ModelConfig& config) {
@@ -98,21 +111,32 @@ FlopReport CountFlops(ModelVariant variant, const ModelConfig& config, int num_v
     count_in = counts[b];
   }
 
-  // 4. Per-token decoder on the final tokens of the translation views, and compositing.
+  // 4. The decoder on the translation views.
   const double views_t = std::min(config.translation_views, num_views);
-  const double final_tokens = views_t * count_in;
-  const std::vector<int> channels = DecoderChannels(config);
-  double side = DecoderGrid(config);
-  double per_token = D * channels[0] * side * side;
-  for (size_t stage = 1; stage < channels.size(); ++stage) {
-    per_token += side * side * channels[stage - 1] * 4 * channels[stage];  // 1x1 -> shuffle
-    side *= 2;
-    per_token += side * side * 9 * channels[stage] * channels[stage];  // 3x3 refine
-  }
   const double H = config.heatmap_size_px, F = config.decoder_features;
-  per_token += H * H * channels.back() * (F + 1);
-  add("decoder.tokens", kFlopsPerMac * final_tokens * per_token);
-  add("decoder.composite", kFlopsPerMac * (final_tokens * F * H * H + views_t * H * H * 9 * F));
+  if (UsesGridDecoder(variant)) {
+    // Per view: the grid's cells to channels, then from them the convex-upsampling weights (9
+    // per pixel) and the features at grid resolution; each pixel the weighted sum of 9 cells'
+    // features; the 3x3 conv of the features gives the heatmap.
+    const double cells = GridTokensPerView(config), C = config.decoder_channels;
+    const double u = GridDecoderUpsampling(config);
+    add("decoder.grid", kFlopsPerMac * views_t * cells * (D * C + C * 9 * u * u + C * F));
+    add("decoder.upsample", kFlopsPerMac * views_t * (H * H * 9 * F + H * H * 9 * F));
+  } else {
+    // Per-token decoder on the final tokens, and compositing.
+    const double final_tokens = views_t * count_in;
+    const std::vector<int> channels = DecoderChannels(config);
+    double side = DecoderGrid(config);
+    double per_token = D * channels[0] * side * side;
+    for (size_t stage = 1; stage < channels.size(); ++stage) {
+      per_token += side * side * channels[stage - 1] * 4 * channels[stage];  // 1x1 -> shuffle
+      side *= 2;
+      per_token += side * side * 9 * channels[stage] * channels[stage];  // 3x3 refine
+    }
+    per_token += H * H * channels.back() * (F + 1);
+    add("decoder.tokens", kFlopsPerMac * final_tokens * per_token);
+    add("decoder.composite", kFlopsPerMac * (final_tokens * F * H * H + views_t * H * H * 9 * F));
+  }
 
   // 5. Heads and the back-projection.
   const double head_in = V * D + views_t * F + D;

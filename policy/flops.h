@@ -35,8 +35,16 @@ FlopReport CountFlops(ModelVariant variant, const ModelConfig& config, int num_v
 double TransformerLayerFlops(double tokens, double dim, double mlp_ratio);
 
 // Shapes shared with the network:
-// tokens of a default/clip view: (image_size_px / grid_patch_px)^2 grid cells;
+// tokens of a default/clip view: GridSide(config)^2 grid cells, G = image_size_px / grid_patch_px
+// (at least 1) per side;
 int GridTokensPerView(const ModelConfig& config);
+int GridSide(const ModelConfig& config);
+// default and clip decode with the grid decoder (RVT's: the view's token grid as one feature
+// map, convex-upsampled once per view), the segment variants with the per-token decoder;
+bool UsesGridDecoder(ModelVariant variant);
+// the grid decoder's upsampling factor heatmap_size_px / G; throws InputError("config:
+// heatmap_size_px H is not a multiple of the token grid's side G (default, clip)") otherwise;
+int GridDecoderUpsampling(const ModelConfig& config);
 // heads of the transformer inside a mask: mask_encoder_dim / 32, at least 1 (fewer heads:
 // fewer of the small per-mask GEMMs that LibTorch's CPU bmm runs one by one);
 int MaskEncoderHeads(const ModelConfig& config);

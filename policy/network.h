@@ -23,6 +23,11 @@
 //      pixel shuffle up 2, 3x3 conv) -> decoder_features + 1 channels at heatmap size: per-pixel
 //      features and an alpha logit. A view's tokens are composited by a per-pixel softmax of
 //      their alphas (padding excluded); a 3x3 conv of the composite gives the heatmap logits.
+//      default/clip instead decode with RVT's decoder (issue 13): the view's grid of tokens is
+//      one G x G feature map (linear to decoder_channels), convex-upsampled once to heatmap
+//      size (every pixel a softmax-weighted sum of the features of the 3 x 3 cells around its
+//      cell, weights predicted per pixel), then the same 3x3 conv: a cost per view, not per
+//      token.
 //   5. Translation: RVT's back-projection of the views' heatmap probabilities over a 3D grid
 //      of the workspace (policy/backproject.h). Rotation (3 x 72 bins), gripper (closed/open)
 //      and collision (avoid/ignore) from an MLP over each view's max-pooled final tokens, each
@@ -43,8 +48,10 @@
 //     count (sam 20, gos 4 per view) and is the largest module -- as the decoder of an
 //     object-centric model is (Slot Attention decodes every slot to full resolution).
 // So GoS needs 4.4x (small: 0.68 vs 3.02 GFLOPs) and 3.6x (paper: 5.5 vs 20.0) fewer FLOPs
-// than sam (policy/flops.h). Wall time gains less than the FLOPs (measured with two threads
-// on the shared two-core build machine: small about 15 vs 38 ms, paper about 1.0 vs 3.1 s)
+// than sam (policy/flops.h); default, with the grid decoder, needs 0.29 (small) and 5.39
+// (paper), no more than GoS, as in the paper. Wall time gains less than the FLOPs (measured
+// with two threads on the shared two-core build machine: small about 15 vs 38 ms, paper about
+// 1.0 vs 3.1 s)
 // because each of the few hundred small LibTorch ops costs the same for both variants. The
 // absolute numbers are this network's, not the paper's (124 vs 41.4 GFLOPs, which include a
 // heavier per-mask encoder at full frame size).

@@ -350,21 +350,33 @@ GosNetImpl::GosNetImpl(ModelVariant variant, const ModelConfig& config, int voca
   decoder_channel_list_ = DecoderChannels(config);
   decoder_grid_ = DecoderGrid(config);
   decoder_ = register_module("decoder", std::make_shared<torch::nn::Module>());
-  decoder_coarse_ = decoder_->register_module(
-      "coarse", torch::nn::Linear(D, decoder_channel_list_[0] * decoder_grid_ * decoder_grid_));
-  auto up = decoder_->register_module("up", std::make_shared<torch::nn::Module>());
-  auto refine = decoder_->register_module("refine", std::make_shared<torch::nn::Module>());
-  for (int stage = 0; stage < config.decoder_stages; ++stage) {
-    const int in = decoder_channel_list_[stage], out = decoder_channel_list_[stage + 1];
-    decoder_up_.push_back(up->register_module(
-        std::to_string(stage), torch::nn::Conv2d(torch::nn::Conv2dOptions(in, 4 * out, 1))));
-    decoder_refine_.push_back(refine->register_module(
-        std::to_string(stage),
-        torch::nn::Conv2d(torch::nn::Conv2dOptions(out, out, 3).padding(1))));
+  if (UsesGridDecoder(variant)) {
+    // RVT's decoder: the view's token grid as one feature map, convex-upsampled once.
+    grid_side_ = GridSide(config);
+    grid_upsampling_ = GridDecoderUpsampling(config);  // InputError when H % G != 0
+    const int C = config.decoder_channels, u = grid_upsampling_;
+    decoder_coarse_ = decoder_->register_module("coarse", torch::nn::Linear(D, C));
+    decoder_mask_ = decoder_->register_module(
+        "mask", torch::nn::Conv2d(torch::nn::Conv2dOptions(C, 9 * u * u, 1)));
+    decoder_out_ = decoder_->register_module(
+        "out", torch::nn::Conv2d(torch::nn::Conv2dOptions(C, config.decoder_features, 1)));
+  } else {
+    decoder_coarse_ = decoder_->register_module(
+        "coarse", torch::nn::Linear(D, decoder_channel_list_[0] * decoder_grid_ * decoder_grid_));
+    auto up = decoder_->register_module("up", std::make_shared<torch::nn::Module>());
+    auto refine = decoder_->register_module("refine", std::make_shared<torch::nn::Module>());
+    for (int stage = 0; stage < config.decoder_stages; ++stage) {
+      const int in = decoder_channel_list_[stage], out = decoder_channel_list_[stage + 1];
+      decoder_up_.push_back(up->register_module(
+          std::to_string(stage), torch::nn::Conv2d(torch::nn::Conv2dOptions(in, 4 * out, 1))));
+      decoder_refine_.push_back(refine->register_module(
+          std::to_string(stage),
+          torch::nn::Conv2d(torch::nn::Conv2dOptions(out, out, 3).padding(1))));
+    }
+    decoder_out_ = decoder_->register_module(
+        "out", torch::nn::Conv2d(torch::nn::Conv2dOptions(decoder_channel_list_.back(),
+                                                          config.decoder_features + 1, 1)));
   }
-  decoder_out_ = decoder_->register_module(
-      "out", torch::nn::Conv2d(torch::nn::Conv2dOptions(decoder_channel_list_.back(),
-                                                        config.decoder_features + 1, 1)));
   decoder_combine_ = decoder_->register_module(
       "combine",
       torch::nn::Conv2d(torch::nn::Conv2dOptions(config.decoder_features, 1, 3).padding(1)));
@@ -428,6 +440,27 @@ at::Tensor GosNetImpl::DecodeTokens(const at::Tensor& tokens, const at::Tensor& 
       valid.logical_not().unsqueeze(-1).unsqueeze(-1), -1e9);  // [R, N, H, H]
   const at::Tensor weights = at::softmax(alpha, 1).unsqueeze(2);
   return (weights * all.slice(2, 1)).sum(1);  // [R, F, H, H]
+}
+
+at::Tensor GosNetImpl::DecodeGrid(const at::Tensor& tokens) {
+  const int64_t R = tokens.size(0), G = grid_side_, u = grid_upsampling_;
+  const int64_t C = config_.decoder_channels, F = config_.decoder_features, H = G * u;
+  GOS_CHECK(tokens.size(1) == G * G);
+  at::Tensor y = at::gelu(Affine(decoder_coarse_, tokens))  // [R, G G, C]
+                     .transpose(1, 2)
+                     .reshape({R, C, G, G});
+  // Convex upsampling (RVT, after RAFT): each of the u x u pixels of a cell is a softmax-weighted
+  // combination of the 3 x 3 cells around it, with weights predicted per pixel.
+  const at::Tensor weights =
+      at::softmax((decoder_mask_->forward(y) * 0.25).view({R, 9, u * u, G * G}), 1)
+          .permute({0, 3, 1, 2});  // [R, G G, 9, u u]
+  const at::Tensor neighbours = at::im2col(decoder_out_->forward(y), {3, 3}, {1, 1}, {1, 1}, {1, 1})
+                                    .view({R, F, 9, G * G})
+                                    .permute({0, 3, 1, 2});  // [R, G G, F, 9]
+  return at::matmul(neighbours, weights)                     // [R, G G, F, u u]
+      .view({R, G, G, F, u, u})
+      .permute({0, 3, 1, 4, 2, 5})
+      .reshape({R, F, H, H});
 }
 
 PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) {
@@ -498,13 +531,15 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
   const int64_t N = final_tokens.size(1);
   out.final_valid = valid;
 
-  // Per-token decoder on the translation views => heatmap logits.
+  // The decoder on the translation views => heatmap logits.
   const int64_t Vt = config_.translation_views, H = config_.heatmap_size_px;
   const int64_t F = config_.decoder_features;
   const at::Tensor decoded_tokens =
       final_tokens.view({B, V, N, D}).slice(1, 0, Vt).reshape({B * Vt, N, D});
   const at::Tensor decoded_valid = valid.view({B, V, N}).slice(1, 0, Vt).reshape({B * Vt, N});
-  const at::Tensor features = DecodeTokens(decoded_tokens, decoded_valid);   // [B Vt, F, H, H]
+  const at::Tensor features =
+      grid_side_ > 0 ? DecodeGrid(decoded_tokens) : DecodeTokens(decoded_tokens, decoded_valid);
+  // features: [B Vt, F, H, H]
   const at::Tensor heatmap = decoder_combine_->forward(at::gelu(features));  // [B Vt, 1, H, H]
   out.heatmap_logits = heatmap.view({B, Vt, H, H});
 

@@ -4,7 +4,8 @@
 // Parameter names are stable (checkpoints, issue 5): mask_encoder.{stem,patchify,position,
 // layers.N,norm,out}, box_embedding, view_embedding, proprio_in, proprio_out,
 // per_view_layers.N, cross_view_layers.N, text_encoder.{embedding,position,layers.N,norm,out},
-// blocks.N.{layers.M,merge_map}, decoder.{coarse,up.N,refine.N,out,combine}, head.{fc1,fc2}.
+// blocks.N.{layers.M,merge_map}, decoder.{coarse,up.N,refine.N,out,combine} (default and clip,
+// the grid decoder: decoder.{coarse,mask,out,combine}), head.{fc1,fc2}.
 // Inside a transformer layer: norm1, attention.{qkv,proj}, norm2, fc1, fc2.
 #pragma once
 
@@ -117,11 +118,16 @@ class GosNetImpl : public torch::nn::Module {
   const std::vector<BlockSpec>& blocks() const { return block_specs_; }
   int input_channels() const { return variant_ == ModelVariant::kClip ? 6 : 5; }
 
+  // The decoders (public for tests). Segment variants: final tokens [R, N, D] (no goal),
+  // valid [R, N] -> per-pixel features [R, F, H, H], each valid token decoded on its own and
+  // composited. default/clip: tokens [R, G * G, D], the view's grid cells row-major ->
+  // [R, F, H, H].
+  at::Tensor DecodeTokens(const at::Tensor& tokens, const at::Tensor& valid);
+  at::Tensor DecodeGrid(const at::Tensor& tokens);
+
  private:
   at::Tensor EncodeMasks(const PolicyBatch& batch);                       // -> [B, V, S, D]
   at::Tensor EncodeText(const at::Tensor& ids, const at::Tensor& valid);  // -> [B, D]
-  // tokens [R, N, D] (no goal), valid [R, N] -> per-pixel features [R, F, H, H].
-  at::Tensor DecodeTokens(const at::Tensor& tokens, const at::Tensor& valid);
 
   ModelVariant variant_;
   ModelConfig config_;
@@ -148,13 +154,15 @@ class GosNetImpl : public torch::nn::Module {
   // Object encoder blocks: layers per block, a merge map for merge blocks.
   std::vector<torch::nn::ModuleList> block_layers_;
   std::vector<torch::nn::Linear> merge_maps_;  // one per block; null for plain / prune
-  // Per-token decoder and the per-view compositing.
+  // Per-token decoder and the per-view compositing; or (default, clip) the grid decoder,
+  // whose decoder_mask_ predicts the convex-upsampling weights.
   std::shared_ptr<torch::nn::Module> decoder_;
   torch::nn::Linear decoder_coarse_{nullptr};
   std::vector<torch::nn::Conv2d> decoder_up_, decoder_refine_;
-  torch::nn::Conv2d decoder_out_{nullptr}, decoder_combine_{nullptr};
+  torch::nn::Conv2d decoder_out_{nullptr}, decoder_combine_{nullptr}, decoder_mask_{nullptr};
   int decoder_grid_ = 0;
-  std::vector<int> decoder_channel_list_;  // channels at each stage, from the coarse map
+  int grid_side_ = 0, grid_upsampling_ = 0;  // grid decoder: G and H / G; 0 otherwise
+  std::vector<int> decoder_channel_list_;    // channels at each stage, from the coarse map
   // Rotation / gripper / collision head.
   std::shared_ptr<torch::nn::Module> head_;
   torch::nn::Linear head_fc1_{nullptr}, head_fc2_{nullptr};

@@ -105,6 +105,30 @@ TEST(RecordCliTest, PolicyEpisodeTracesItsBlocksAndFramesOnlySkipsVideoAndHtml) 
   EXPECT_FALSE(fs::exists(out / "snapshot.html"));
 }
 
+// Issue 13: the studio opens a checkpoint of every Table 1 row (untrained small ones here).
+TEST(RecordCliTest, EveryVariantsCheckpointRecords) {
+  gos::testing::TempDir dir;
+  for (const ModelVariant variant : kAllModelVariants) {
+    const std::string name = ModelVariantName(variant);
+    SCOPED_TRACE(name);
+    const fs::path checkpoint = dir.path() / (name + ".ckpt");
+    SaveCheckpoint(checkpoint, Policy(variant, SmallConfig(), 0));
+    const fs::path out = dir.path() / name;
+    const RunResult result =
+        RunGos("record --checkpoint " + checkpoint.string() +
+               " --task open_oven --variant canonical --seed 1 --max-steps 1 --frames-only --out " +
+               out.string());
+    ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+    const EpisodeTrace trace = ReadTrace(out / "trace.json");
+    ASSERT_GE(trace.steps.size(), 1u);
+    EXPECT_EQ(trace.steps[0].model, name);
+    for (const TraceView& view : trace.steps[0].views) {
+      EXPECT_EQ(view.blocks.size(), 7u) << view.camera;
+    }
+    EXPECT_EQ(CountPngs(out / "frames"), static_cast<int>(trace.steps.size()));
+  }
+}
+
 TEST(RecordCliTest, BadInputIsOneLineAndNonZero) {
   gos::testing::TempDir dir;
   const std::string out = " --out " + (dir.path() / "rec").string();

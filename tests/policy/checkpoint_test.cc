@@ -165,5 +165,60 @@ TEST_F(CheckpointTest, ConfigsTheNetworkCannotBeBuiltWithAreRefused) {
                    "dim is not a multiple of heads");
 }
 
+// default and clip decode with the grid decoder since issue 13; a checkpoint of their earlier
+// network held the per-token decoder, i.e. exactly sam's parameters (5 input channels, seven
+// plain blocks, decoder.up.N) under the name "default". Such a file is refused in one line.
+TEST_F(CheckpointTest, DefaultCheckpointsOfThePerTokenDecoderAreRefused) {
+  const Policy sam(ModelVariant::kSam, SmallConfig(), /*seed=*/3);
+  const std::filesystem::path sam_path = dir_.path() / "sam.ckpt";
+  SaveCheckpoint(sam_path, sam);
+  torch::serialize::InputArchive original;
+  original.load_from(sam_path.string());
+  c10::IValue meta;
+  ASSERT_TRUE(original.try_read("gos_meta", meta));
+  std::string old_meta = meta.toStringRef();
+  const size_t model = old_meta.find(R"("model":"sam")");
+  ASSERT_NE(model, std::string::npos);
+  old_meta.replace(model, 13, R"("model":"default")");
+  torch::serialize::OutputArchive archive;
+  sam.net().save(archive);
+  archive.write("gos_meta", c10::IValue(old_meta));
+  const std::filesystem::path old_path = dir_.path() / "old_default.ckpt";
+  archive.save_to(old_path.string());
+  ExpectInputError([&] { LoadCheckpoint(old_path); },
+                   "old_default.ckpt: parameters do not fit the stored network");
+  ExpectInputError([&] { LoadCheckpoint(old_path); },
+                   "a default checkpoint from before the grid decoder (issue 13) cannot be "
+                   "loaded: retrain it");
+  // Today's default checkpoints load.
+  const Policy fresh(ModelVariant::kDefault, SmallConfig(), /*seed=*/3);
+  SaveCheckpoint(dir_.path() / "default.ckpt", fresh);
+  EXPECT_EQ(LoadCheckpoint(dir_.path() / "default.ckpt").policy.variant(), ModelVariant::kDefault);
+}
+
+// A parameter whose shape differs is refused (the archive alone would replace it silently).
+TEST_F(CheckpointTest, AParameterOfAnotherShapeIsRefused) {
+  torch::serialize::InputArchive original;
+  original.load_from(path().string());
+  c10::IValue meta;
+  ASSERT_TRUE(original.try_read("gos_meta", meta));
+  const Policy bigger(
+      ModelVariant::kGos,
+      [] {
+        ModelConfig config = SmallConfig();
+        config.head_hidden = 64;
+        return config;
+      }(),
+      /*seed=*/1);
+  torch::serialize::OutputArchive archive;
+  bigger.net().save(archive);
+  archive.write("gos_meta", meta);
+  const std::filesystem::path file = dir_.path() / "shape.ckpt";
+  archive.save_to(file.string());
+  ExpectInputError(
+      [&] { LoadCheckpoint(file); },
+      "shape.ckpt: parameters do not fit the stored network (head.fc1.weight is [64, ");
+}
+
 }  // namespace
 }  // namespace gos

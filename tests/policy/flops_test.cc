@@ -60,6 +60,29 @@ TEST(FlopsTest, GosNeedsAtLeastThreeTimesFewerFlopsThanSamInBothConfigs) {
   }
 }
 
+TEST(FlopsTest, DefaultAndClipCostNoMoreThanGosInBothConfigs) {
+  // Issue 13: RVT's decoder (the token grid as one map per view) instead of decoding each of
+  // the 36 grid cells; in the paper DEFAULT costs 0.76x GoS.
+  for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
+    const double gos = CountFlops(ModelVariant::kGos, config).total_gflops;
+    for (const ModelVariant variant : {ModelVariant::kDefault, ModelVariant::kClip}) {
+      const FlopReport report = CountFlops(variant, config);
+      EXPECT_LE(report.total_gflops, gos) << config.name << " " << report.model;
+      // The decoder does not grow with the tokens: the same at any requested count.
+      EXPECT_EQ(CountFlops(variant, config, 6, 3).total_gflops, report.total_gflops);
+    }
+  }
+}
+
+TEST(FlopsTest, TheSegmentVariantsCountsArePinned) {
+  // Issue 13 changed default and clip only: the segment variants' networks (and so a gos
+  // checkpoint trained before) and their counts are as they were.
+  EXPECT_NEAR(CountFlops(ModelVariant::kGos, SmallConfig()).total_gflops, 0.684153984, 1e-9);
+  EXPECT_NEAR(CountFlops(ModelVariant::kGos, PaperConfig()).total_gflops, 5.480159744, 1e-9);
+  EXPECT_NEAR(CountFlops(ModelVariant::kSam, SmallConfig()).total_gflops, 3.02234688, 1e-9);
+  EXPECT_NEAR(CountFlops(ModelVariant::kSam, PaperConfig()).total_gflops, 19.99369472, 1e-9);
+}
+
 TEST(FlopsTest, GridVariantsCountGridTokens) {
   const ModelConfig config = SmallConfig();
   const FlopReport report = CountFlops(ModelVariant::kDefault, config, 6, 20);

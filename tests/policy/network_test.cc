@@ -68,6 +68,68 @@ TEST(NetworkTest, GradientReachesEveryParameterDefault) {
   ExpectGradientReachesEveryParameter(ModelVariant::kDefault);
 }
 
+TEST(NetworkTest, GradientReachesEveryParameterClip) {
+  ExpectGradientReachesEveryParameter(ModelVariant::kClip);
+}
+
+// The decoders' FLOPs (policy/flops.h) counted again from the network's own parameter shapes:
+// each weight's multiply-adds times the positions it is applied at.
+double WeightNumel(const GosNetImpl& net, const std::string& name) {
+  return static_cast<double>(net.named_parameters()[name].numel());
+}
+
+TEST(NetworkTest, DecoderFlopsMatchTheParameterShapes) {
+  for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
+    SCOPED_TRACE(config.name);
+    const double Vt = config.translation_views, H = config.heatmap_size_px;
+    const double F = config.decoder_features;
+    const auto decoder_gflops = [](const FlopReport& report) {
+      double sum = 0;
+      for (const ModuleFlops& module : report.modules) {
+        if (module.module.rfind("decoder.", 0) == 0) sum += module.gflops;
+      }
+      return sum;
+    };
+    // The grid decoder: coarse, mask and out at the grid's cells, then the convex combination
+    // (9 taps per pixel and feature) and the 3x3 combine at heatmap size.
+    const Policy grid(ModelVariant::kDefault, config, 0);
+    const GosNetImpl& net = grid.net();
+    const double cells = GridTokensPerView(config);
+    const double per_view =
+        cells * (WeightNumel(net, "decoder.coarse.weight") +
+                 WeightNumel(net, "decoder.mask.weight") + WeightNumel(net, "decoder.out.weight")) +
+        H * H * 9 * F + H * H * WeightNumel(net, "decoder.combine.weight");
+    EXPECT_NEAR(decoder_gflops(CountFlops(ModelVariant::kDefault, config)), 2 * Vt * per_view / 1e9,
+                1e-12);
+
+    // The per-token decoder: per final token, coarse, then per stage the 1x1 conv (before the
+    // shuffle) and the 3x3 refine, then decoder.out at heatmap size and the weighting of the
+    // token's features; per view the combine.
+    const Policy tokens(ModelVariant::kSam, config, 0);
+    const GosNetImpl& sam = tokens.net();
+    double side = DecoderGrid(config);
+    double per_token = WeightNumel(sam, "decoder.coarse.weight");
+    for (int stage = 0; stage < config.decoder_stages; ++stage) {
+      const std::string n = std::to_string(stage);
+      per_token += side * side * WeightNumel(sam, "decoder.up." + n + ".weight");
+      side *= 2;
+      per_token += side * side * WeightNumel(sam, "decoder.refine." + n + ".weight");
+    }
+    per_token += H * H * WeightNumel(sam, "decoder.out.weight") + H * H * F;
+    const double per_view_tokens = H * H * WeightNumel(sam, "decoder.combine.weight");
+    EXPECT_NEAR(decoder_gflops(CountFlops(ModelVariant::kSam, config, 6, 20)),
+                2 * Vt * (20 * per_token + per_view_tokens) / 1e9, 1e-9);
+  }
+}
+
+TEST(NetworkTest, TheGridDecoderNeedsAHeatmapThatTheGridDivides) {
+  ModelConfig config = SmallConfig();
+  config.heatmap_size_px = 40;  // not a multiple of the 6 x 6 grid
+  config.decoder_stages = 3;
+  EXPECT_THROW(Policy(ModelVariant::kDefault, config, 0), InputError);
+  EXPECT_NO_THROW(Policy(ModelVariant::kSam, config, 0));
+}
+
 TEST(NetworkTest, TokenCountsFollowTheScheduleInAPaddedBatch) {
   const Policy policy(ModelVariant::kGos, SmallConfig(), 3);
   const std::vector<std::vector<int>> counts = {{20, 20, 20, 20, 20, 20}, {20, 7, 3, 1, 0, 12}};
@@ -225,6 +287,17 @@ TEST(NetworkTest, ParameterNamesAreStable) {
     EXPECT_TRUE(names.count(name)) << name;
   }
   EXPECT_FALSE(names.count("blocks.1.merge_map.weight"));  // a prune block
+
+  // default and clip: the grid decoder.
+  const Policy grid(ModelVariant::kClip, SmallConfig(), 0);
+  std::set<std::string> grid_names;
+  for (const auto& item : grid.net().named_parameters()) grid_names.insert(item.key());
+  for (const char* name : {"decoder.coarse.weight", "decoder.mask.weight", "decoder.out.weight",
+                           "decoder.combine.weight"}) {
+    EXPECT_TRUE(grid_names.count(name)) << name;
+  }
+  EXPECT_FALSE(grid_names.count("decoder.up.0.weight"));
+  EXPECT_FALSE(grid_names.count("decoder.refine.0.weight"));
 }
 
 TEST(TextEncoderTest, VocabularyComesFromEveryTasksPhrasings) {
