@@ -3,6 +3,7 @@
 #include <utility>
 #include <vector>
 
+#include "policy/relevance.h"
 #include "scenes/dataset.h"
 
 namespace gos {
@@ -49,6 +50,11 @@ PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, M
     view.segments = std::move(segments[v]);
     DownsampleView(DownsampleFactor(view.frame.width, network_image_px), &view.camera, &view.frame,
                    &view.segments);
+    if (variant == ModelVariant::kClip) {
+      // The CLIP stand-in, as in training (policy/relevance.h).
+      view.relevance = GoalRelevanceMap(view.frame, PartList(*scene.render_model()),
+                                        task_scene.task->GoalPartNames());
+    }
     sample.views.push_back(std::move(view));
   }
   const Eigen::VectorXd arm = scene.panda().arm_positions();

@@ -24,7 +24,8 @@ std::string SegmentSourceFor(ModelVariant variant, const std::string& requested)
 // proprio = 7 arm joints (rad) + 2 finger positions (m); the episode's language goal. Frames
 // keep their part ids. Segments are found at the rendered size; with network_image_px > 0 the
 // views are then shrunk to it (DownsampleView) when it divides the rendered size, as training
-// samples are (SampleOptions::network_image_px). Throws InputError for an unknown segment
+// samples are (SampleOptions::network_image_px). clip: each view's relevance map from the CLIP
+// stand-in (policy/relevance.h), as in training. Throws InputError for an unknown segment
 // source.
 PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
                               const std::string& segment_source, Renderer& renderer,

@@ -10,6 +10,7 @@
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"
+#include "policy/relevance.h"
 #include "policy/rotation_decode.h"
 #include "scenes/camera_rig.h"
 #include "scenes/scene.h"
@@ -389,6 +390,11 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
                      &view.frame, &view.segments);
     } catch (const InputError& error) {
       throw InputError(where + error.what());
+    }
+    if (options.variant == ModelVariant::kClip && view.relevance.empty()) {
+      // The CLIP stand-in (policy/relevance.h), from the part ids before they are dropped.
+      view.relevance = GoalRelevanceMap(view.frame, observation.segments,
+                                        FindTask(episode.task)->GoalPartNames());
     }
     if (!options.keep_part_ids) std::vector<uint32_t>().swap(view.frame.part_id);
     sample.input.views.push_back(std::move(view));

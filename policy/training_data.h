@@ -151,8 +151,8 @@ SampleOptions SampleOptionsFor(ModelVariant variant, const ModelConfig& config);
 
 // Builds the sample of `pair` from its already read observation: views in kCameraNames order,
 // the segments of the source (vlm: the task's GoalPartNames()), proprio (ObservationProprio),
-// the episode's language, and the label. clip's relevance maps are not made here
-// (PolicyView::relevance stays empty; the network reports it). Throws InputError
+// the episode's language, and the label; clip's relevance maps from the CLIP stand-in
+// (policy/relevance.h, from the goal parts' ids). Throws InputError
 // "<episode folder>: <observation>: <problem>" for a missing camera, an unknown task (vlm) or
 // frames that do not fit their cameras.
 TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservation& observation,

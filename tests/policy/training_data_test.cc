@@ -415,7 +415,14 @@ TEST(TrainingDataTest, SegmentsFollowTheVariant) {
   for (const ModelVariant variant : {ModelVariant::kDefault, ModelVariant::kClip}) {
     const TrainingSample grid =
         MakeTrainingSample(episode, observation, pair, SampleOptionsFor(variant, config));
-    for (const PolicyView& view : grid.input.views) EXPECT_TRUE(view.segments.empty());
+    for (const PolicyView& view : grid.input.views) {
+      EXPECT_TRUE(view.segments.empty());
+      // clip: the CLIP stand-in's map (policy/relevance.h), at the view's size.
+      EXPECT_EQ(view.relevance.size(),
+                variant == ModelVariant::kClip
+                    ? static_cast<size_t>(view.frame.width) * view.frame.height
+                    : 0u);
+    }
   }
 
   SampleOptions keep = SampleOptionsFor(ModelVariant::kSam, config);
