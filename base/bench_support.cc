@@ -19,6 +19,13 @@ std::string CpuModelName() {
   return "unknown";
 }
 
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return fifteen.empty() ? "unknown" : one + " " + five + " " + fifteen;
+}
+
 double Median(std::vector<double> values) {
   GOS_CHECK(!values.empty());
   std::sort(values.begin(), values.end());

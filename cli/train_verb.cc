@@ -9,8 +9,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <memory>
 #include <optional>
@@ -25,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "cli/flag_checks.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
@@ -54,7 +53,7 @@ struct TrainArgs {
   int threads = 2;
   std::string tasks;  // "a,b": only these; empty: all
   bool no_augment = false;
-  bool no_balance = false;  // visit samples uniformly instead of the same share per task
+  bool no_balance = false;   // visit samples uniformly instead of the same share per task
   bool no_prefetch = false;  // load batches on the training thread
   int cache_mb = 1024;       // decoded samples kept in memory
   int world_size = 1;
@@ -63,19 +62,6 @@ struct TrainArgs {
   // The flags given on the command line ("--lr"), for --resume.
   std::set<std::string> given;
 };
-
-// "small", "paper", or a JSON file of ModelConfig fields (missing fields: the small config's).
-ModelConfig LoadModelConfig(const std::string& text) {
-  if (text == "small" || text == "paper") return ParseModelConfig(text);
-  if (!fs::is_regular_file(text)) {
-    throw InputError("--config: '" + text + "' is neither small, paper nor a JSON file");
-  }
-  std::ifstream in(text);
-  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  ModelConfig config = ModelConfigFromJson(json, text);
-  if (config.name.empty()) config.name = fs::path(text).stem().string();
-  return config;
-}
 
 std::vector<std::string> SplitTasks(const std::string& csv) {
   std::vector<std::string> tasks;
@@ -233,7 +219,7 @@ int Train(const TrainArgs& args, ModelVariant variant, const ModelConfig& config
 
 int RunTrain(const TrainArgs& args) {
   const ModelVariant variant = ParseModelVariant(args.model);
-  const ModelConfig config = LoadModelConfig(args.config);
+  const ModelConfig config = LoadModelConfigFlag(args.config);
   const DataParallelOptions parallel_options = CheckParallelFlags(args);
   const std::vector<std::string> tasks = SplitTasks(args.tasks);
   const bool talk = args.rank == 0;

@@ -4,9 +4,9 @@ namespace gos {
 
 const std::vector<Verb>& AllVerbs() {
   static const std::vector<Verb> verbs = {
-      RenderVerb(),   RobotVerb(),  BenchVerb(),    DemosVerb(), ReplayVerb(),
-      InferVerb(),    FlopsVerb(),  TrainVerb(),    EvalVerb(),  EvalMergeVerb(),
-      DiagnoseVerb(), RecordVerb(), SnapshotVerb(), StudioVerb()};
+      RenderVerb(),   RobotVerb(),  BenchVerb(),    DemosVerb(),  ReplayVerb(),
+      InferVerb(),    FlopsVerb(),  TrainVerb(),    EvalVerb(),   EvalMergeVerb(),
+      DiagnoseVerb(), RecordVerb(), SnapshotVerb(), StudioVerb(), TableVerb()};
   return verbs;
 }
 

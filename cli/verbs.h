@@ -25,5 +25,6 @@ Verb DiagnoseVerb();   // diagnose_verb.cc
 Verb RecordVerb();     // record_verb.cc
 Verb SnapshotVerb();   // snapshot_verb.cc
 Verb StudioVerb();     // studio_verb.cc
+Verb TableVerb();      // table_verb.cc
 
 }  // namespace gos
