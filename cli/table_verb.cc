@@ -300,7 +300,11 @@ int RunTable(const TableArgs& args) {
   const std::vector<ModelVariant> rows = ParseRows(args.rows);
   const ModelConfig config = LoadModelConfigFlag(args.config);
   for (const ModelVariant row : rows) Policy(row, config, 0);  // InputError: not buildable
-  TaskNamesOf(args.eval_tasks);                                // InputError: unknown task
+  try {
+    TaskNamesOf(args.eval_tasks);
+  } catch (const InputError& error) {
+    throw InputError(std::string("--eval-tasks: ") + error.what());
+  }
   if (!fs::is_directory(args.data)) {
     throw InputError("--data " + args.data.string() + ": no such dataset folder");
   }

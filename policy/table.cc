@@ -446,9 +446,10 @@ std::string Table1Markdown(const TableRecipe& recipe, const std::vector<TableRow
        << Fixed(row.train_samples_per_s, 1) << " | " << Duration(row.train_wall_s) << " | "
        << row.trained_epochs << "/" << recipe.epochs << " |\n";
   }
-  md << "\nGFLOPs are analytic (`gos flops`), at 20 segments per view for the segment rows and "
-        "at the measured tokens per view for vlm; forward ms is one sample's Infer() "
-        "(BenchPolicyForward); training samples/s is the last epoch's.\n";
+  md << "\nGFLOPs are analytic (`gos flops`), at the tokens per view measured on the data (the "
+        "segments a row's source gives, at most max_segments; default and clip: the grid); "
+        "forward ms is one sample's Infer() (BenchPolicyForward); training samples/s is the last "
+        "epoch's.\n";
   return md.str();
 }
 

@@ -104,10 +104,11 @@ struct TableRowState {
   std::string problem;
   bool finished() const { return trained && canonical_done && challenging_done && bench_done; }
 };
-// Reads the checkpoint's training state (LoadCheckpoint: it must load and hold `model`; a
-// checkpoint that does not is a problem, not an error: the row is retrained after it is moved
-// aside by the caller), the results files (ReadEvalResults; the episodes must be exactly
-// PlanEvalEpisodes of the recipe for that variant) and bench.json.
+// Reads the checkpoint's training state (LoadCheckpoint: it must load and hold `model`, else
+// its InputError "<checkpoint>: ..." is thrown: the user moves the file aside or chooses
+// another folder), the results files (ReadEvalResults; the episodes must be exactly
+// PlanEvalEpisodes of the recipe for that variant, written after the checkpoint; a file that
+// is not is named in `problem` and its variant run again) and bench.json.
 TableRowState InspectRow(const std::filesystem::path& table_dir, ModelVariant model,
                          const TableRecipe& recipe);
 

@@ -166,7 +166,7 @@ TEST(TableCliTest, BadInputIsOneLine) {
                      "--rows: 'gos' is listed twice");
   ExpectOneLineError(RunGos("table --data /nonexistent" + out), "no such dataset folder");
   ExpectOneLineError(RunGos("table" + data + out + " --eval-tasks nothing"),
-                     "unknown task 'nothing'");
+                     "--eval-tasks: unknown task 'nothing'");
 }
 
 }  // namespace

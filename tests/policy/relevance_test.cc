@@ -68,7 +68,9 @@ TEST(RelevanceTest, ItCoversTheGoalPartsAndNothingFarFromThem) {
       goal_sum += map[i];
       ++goal_pixels;
     }
-    if (id == kDistractor) EXPECT_EQ(map[i], 0.0f) << "distractor pixel " << i;
+    if (id == kDistractor) {
+      EXPECT_EQ(map[i], 0.0f) << "distractor pixel " << i;
+    }
     EXPECT_GE(map[i], 0.0f);
     EXPECT_LE(map[i], 1.0f);
   }
