@@ -52,7 +52,7 @@ struct TableArgs {
   fs::path data, out;
   std::string rows = "default,clip,vlm,sam,merge,prune,gos";
   std::string config = "small";
-  int epochs = 8, batch = 16;
+  int epochs = 3, batch = 16;  // the budget of docs/TABLE1.md
   uint64_t seed = 0;
   std::string tasks;
   std::string eval_tasks = "all";

@@ -48,7 +48,7 @@ struct TableRecipe {
   std::filesystem::path data;    // absolute
   std::string config = "small";  // small, paper, or a JSON file (absolute)
   // gos train's schedule, the same for every row.
-  int epochs = 8;
+  int epochs = 3;  // docs/TABLE1.md: seven rows in 8 hours of two cores
   int batch = 16;
   uint64_t seed = 0;
   std::string tasks;  // gos train --tasks ("" = every task in the data)
