@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "policy/model_config.h"
+
 namespace CLI {
 class App;
 }  // namespace CLI
@@ -29,5 +31,8 @@ void RequireDecimalIntegers(CLI::App* app);
 
 // --seed S with --episodes N: seeds S .. S + N - 1 must not wrap past 2^64 - 1.
 void CheckSeedRange(uint64_t first, int count);
+// --config: "small", "paper", or a JSON file of ModelConfig fields (missing fields: the small
+// config's; the name, when not given, the file's stem).
+ModelConfig LoadModelConfigFlag(const std::string& config);
 
 }  // namespace gos

@@ -6,7 +6,7 @@ const std::vector<Verb>& AllVerbs() {
   static const std::vector<Verb> verbs = {
       RenderVerb(),   RobotVerb(),  BenchVerb(),     DemosVerb(),     ReplayVerb(),   InferVerb(),
       FlopsVerb(),    TrainVerb(),  EvalVerb(),      EvalMergeVerb(), DiagnoseVerb(), RecordVerb(),
-      SnapshotVerb(), StudioVerb(), InfluenceVerb(), GoldenVerb(),    CheckVerb()};
+      SnapshotVerb(), StudioVerb(), InfluenceVerb(), GoldenVerb(),    CheckVerb(),    TableVerb()};
   return verbs;
 }
 

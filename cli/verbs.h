@@ -28,5 +28,6 @@ Verb StudioVerb();     // studio_verb.cc
 Verb GoldenVerb();     // golden_verb.cc
 Verb CheckVerb();      // check_verb.cc
 Verb InfluenceVerb();  // influence_verb.cc
+Verb TableVerb();      // table_verb.cc
 
 }  // namespace gos

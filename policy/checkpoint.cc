@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include <torch/serialize.h>
 #include <nlohmann/json.hpp>
@@ -18,6 +21,12 @@ namespace {
 
 constexpr char kMetaKey[] = "gos_meta";
 constexpr char kOptimizerKey[] = "gos_optimizer";
+
+std::string ShapeText(const std::vector<int64_t>& shape) {
+  std::string text = "[";
+  for (size_t i = 0; i < shape.size(); ++i) text += (i ? ", " : "") + std::to_string(shape[i]);
+  return text + "]";
+}
 
 // The first line of a LibTorch error, without its backtrace, at most 200 characters.
 std::string FirstLine(const std::exception& error) {
@@ -187,11 +196,31 @@ LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path) {
                      "' does not match the " + ModelVariantName(meta.variant) + " network's '" +
                      policy.schedule() + "'");
   }
+  // default and clip decode with the grid decoder since issue 13; their older checkpoints
+  // hold the per-token decoder's parameters.
+  const std::string hint =
+      UsesSegments(meta.variant)
+          ? ""
+          : "; a " + std::string(ModelVariantName(meta.variant)) +
+                " checkpoint from before the grid decoder (issue 13) cannot be loaded: retrain it";
+  std::vector<std::pair<std::string, std::vector<int64_t>>> shapes;
+  for (const auto& item : policy.net().named_parameters()) {
+    shapes.emplace_back(item.key(), item.value().sizes().vec());
+  }
   try {
     policy.net().load(archive);
   } catch (const std::exception& error) {
     throw InputError(name + ": parameters do not fit the stored network (" + FirstLine(error) +
-                     ")");
+                     ")" + hint);
+  }
+  // The archive replaces each tensor whatever its shape: compare them with the network's.
+  for (const auto& [key, shape] : shapes) {
+    const std::vector<int64_t> loaded = policy.net().named_parameters()[key].sizes().vec();
+    if (loaded != shape) {
+      throw InputError(name + ": parameters do not fit the stored network (" + key + " is " +
+                       ShapeText(loaded) + ", the " + ModelVariantName(meta.variant) +
+                       " network's is " + ShapeText(shape) + ")" + hint);
+    }
   }
   CheckTensorValues(policy.net(), name);
   policy.net().eval();
