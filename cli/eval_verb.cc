@@ -55,12 +55,12 @@ namespace {
 struct EvalArgs {
   std::filesystem::path checkpoint;  // the policy; or --expert
   bool expert = false;               // the scripted expert's plan through the same loop
-  EpisodeSweepFlags sweep;    // --task, --variant, --episodes, --seed, --max-steps, --segments
-  std::string shard = "0/1";  // I/N: every N-th episode from the I-th (policy/evaluation.h)
-  std::filesystem::path out;  // results.json
-  int size_px = 192;          // camera size (the demos' default)
-  bool oracle = false;        // the expert's reference through the policy's decoding
-  double oracle_noise_m = 0;  // with --oracle: noise on the decoded target
+  EpisodeSweepFlags sweep;      // --task, --variant, --episodes, --seed, --max-steps, --segments
+  std::string shard = "0/1";    // I/N: every N-th episode from the I-th (policy/evaluation.h)
+  std::filesystem::path out;    // results.json
+  int size_px = 192;            // camera size (the demos' default)
+  bool oracle = false;          // the expert's reference through the policy's decoding
+  double oracle_noise_m = 0;    // with --oracle: noise on the decoded target
   std::filesystem::path junit;  // JUnit XML, one test case per episode; empty: none
 };
 
