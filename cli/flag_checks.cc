@@ -93,16 +93,18 @@ void CheckSeedRange(uint64_t first, int count) {
     throw InputError("--seed " + std::to_string(first) + " with --episodes " +
                      std::to_string(count) + " runs past the last seed, 18446744073709551615");
   }
-  ModelConfig LoadModelConfigFlag(const std::string& config_flag) {
-    if (config_flag == "small" || config_flag == "paper") return ParseModelConfig(config_flag);
-    if (!std::filesystem::is_regular_file(config_flag)) {
-      throw InputError("--config: '" + config_flag + "' is neither small, paper nor a JSON file");
-    }
-    std::ifstream in(config_flag);
-    const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    ModelConfig config = ModelConfigFromJson(json, config_flag);
-    if (config.name.empty()) config.name = std::filesystem::path(config_flag).stem().string();
-    return config;
+}
+
+ModelConfig LoadModelConfigFlag(const std::string& config_flag) {
+  if (config_flag == "small" || config_flag == "paper") return ParseModelConfig(config_flag);
+  if (!std::filesystem::is_regular_file(config_flag)) {
+    throw InputError("--config: '" + config_flag + "' is neither small, paper nor a JSON file");
   }
+  std::ifstream in(config_flag);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ModelConfig config = ModelConfigFromJson(json, config_flag);
+  if (config.name.empty()) config.name = std::filesystem::path(config_flag).stem().string();
+  return config;
+}
 
 }  // namespace gos

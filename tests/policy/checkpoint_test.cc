@@ -210,7 +210,8 @@ TEST_F(CheckpointTest, AbsurdConfigsAreRefusedBeforeAllocation) {
   ExpectInputError(
       [] {
         ModelConfigFromJson(
-            R"({"image_size_px":1024,"grid_patch_px":8,"dim":2048,"heads":64,"mlp_ratio":16,)"
+            R"({"image_size_px":1024,"grid_patch_px":8,"heatmap_size_px":128,"dim":2048,)"
+            R"("heads":64,"mlp_ratio":16,)"
             R"("per_view_layers":16,"cross_view_layers":16,"layers_per_block":16})",
             "c.json");
       },

@@ -35,7 +35,7 @@ TEST(DatasetJsonLimitsTest, MetaJsonRefusesDeepNestingAndHugeNumbers) {
 // behaviour (found by the dataset_meta fuzzer).
 TEST(DatasetJsonLimitsTest, IntegerFieldsOutOfRangeAreRefused) {
   EXPECT_EQ(ErrorOf([] {
-              ParseDemoEpisodeJson(R"({"format": "gos-demo-1", "task": "open_oven", )"
+              ParseDemoEpisodeJson(R"({"format": "gos-demo-2", "task": "open_oven", )"
                                    R"("variant": "canonical", "seed": 1.8446744073709552e19})",
                                    "meta.json");
             }),

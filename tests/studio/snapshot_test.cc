@@ -446,8 +446,7 @@ TEST(SnapshotBrowserTest, ScreenshotMatchesGolden) {
 
 void ExpectImagesClose(const PngImage& expected, const PngImage& actual,
                        const gos::testing::Tolerance& tolerance, const std::string& what) {
-  const gos::testing::GoldenResult result =
-      gos::testing::CompareImages(expected, actual, tolerance);
+  const ImageComparison result = CompareImages(expected, actual, tolerance);
   EXPECT_TRUE(result.passed) << what << ": " << result.message;
 }
 
