@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -28,11 +29,48 @@ constexpr CommandName kCommands[] = {
     {"capture", StudioCommandKind::kCapture, "a file name"},
 };
 
-std::vector<std::string> SplitWords(const std::string& line) {
+// A line's words, split at spaces and tabs; a word in double quotes may hold spaces ("my
+// trace.json"). Throws InputError (prefixed by `where`) for a control character (a NUL in a
+// name used to cut it silently) or an unclosed quote.
+std::vector<std::string> SplitWords(const std::string& line, const std::string& where) {
   std::vector<std::string> words;
-  std::istringstream stream(line);
-  for (std::string word; stream >> word;) words.push_back(word);
+  size_t i = 0;
+  for (const char c : line) {
+    const auto byte = static_cast<unsigned char>(c);
+    if ((byte < 0x20 && c != '\t') || byte == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof(code), "0x%02x", byte);
+      throw InputError(where + "a control character (byte " + code + ") in the line");
+    }
+  }
+  while (i < line.size()) {
+    if (line[i] == ' ' || line[i] == '\t') {
+      ++i;
+      continue;
+    }
+    std::string word;
+    if (line[i] == '"') {
+      const size_t close = line.find('"', i + 1);
+      if (close == std::string::npos) throw InputError(where + "a quote that is not closed");
+      word = line.substr(i + 1, close - i - 1);
+      i = close + 1;
+      if (i < line.size() && line[i] != ' ' && line[i] != '\t') {
+        throw InputError(where + "text right after a closing quote");
+      }
+      if (word.empty()) throw InputError(where + "an empty quoted argument");
+    } else {
+      const size_t end = line.find_first_of(" \t", i);
+      word = line.substr(i, end == std::string::npos ? std::string::npos : end - i);
+      i = end == std::string::npos ? line.size() : end;
+    }
+    words.push_back(std::move(word));
+  }
   return words;
+}
+
+// An argument shown in an error, at most 80 characters.
+std::string Shown(const std::string& text) {
+  return text.size() <= 80 ? text : text.substr(0, 80) + "...";
 }
 
 // A non-negative decimal integer that fits an int, all of `text`.
@@ -83,17 +121,18 @@ StudioScript ParseStudioScript(const std::string& text, const std::string& sourc
   for (std::string line; std::getline(stream, line);) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // a script saved on Windows
-    const std::vector<std::string> words = SplitWords(line);
-    if (words.empty() || words[0][0] == '#') continue;
     const std::string where = Where(source_name, line_number);
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;  // blank, or a comment
+    const std::vector<std::string> words = SplitWords(line, where);
 
     const CommandName* name = nullptr;
     for (const CommandName& candidate : kCommands) {
       if (words[0] == candidate.word) name = &candidate;
     }
     if (name == nullptr) {
-      throw InputError(where + "unknown command '" + words[0] + "' (commands: " + kCommandList +
-                       ")");
+      throw InputError(where + "unknown command '" + Shown(words[0]) +
+                       "' (commands: " + kCommandList + ")");
     }
     if (words.size() != 2) {
       throw InputError(where + "'" + name->word + "' takes one argument, " + name->argument +
@@ -108,20 +147,20 @@ StudioScript ParseStudioScript(const std::string& text, const std::string& sourc
       case StudioCommandKind::kBlock:
         if (!ParseIndex(command.argument, &command.index)) {
           throw InputError(where + "'" + name->word + "' needs a non-negative integer, got '" +
-                           command.argument + "'");
+                           Shown(command.argument) + "'");
         }
         break;
       case StudioCommandKind::kOverlay:
         try {
           command.overlay = ParseOverlayKind(command.argument);
         } catch (const InputError&) {
-          throw InputError(where + "unknown overlay '" + command.argument +
+          throw InputError(where + "unknown overlay '" + Shown(command.argument) +
                            "' (overlays: groups, heatmap, rgb, depth)");
         }
         break;
       case StudioCommandKind::kCapture:
         if (!IsPlainFileName(command.argument)) {
-          throw InputError(where + "capture name '" + command.argument +
+          throw InputError(where + "capture name '" + Shown(command.argument) +
                            "' must be a plain file name (no '/', no '..')");
         }
         break;
@@ -192,15 +231,15 @@ void CheckStudioScript(const StudioSelection& initial, const StudioTraceLoader& 
           cameras += (cameras.empty() ? "" : ", ") + view.camera;
         }
         if (!found) {
-          throw InputError(where + "no view '" + command.argument + "' in " + selection.trace_name +
-                           " (views: " + cameras + ")");
+          throw InputError(where + "no view '" + Shown(command.argument) + "' in " +
+                           selection.trace_name + " (views: " + cameras + ")");
         }
         break;
       }
       case StudioCommandKind::kCapture: {
         const auto [it, inserted] = capture_lines.emplace(command.argument, command.line);
         if (!inserted) {
-          throw InputError(where + "capture '" + command.argument +
+          throw InputError(where + "capture '" + Shown(command.argument) +
                            "' was already written at line " + std::to_string(it->second));
         }
         break;

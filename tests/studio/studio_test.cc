@@ -111,6 +111,35 @@ TEST(StudioScriptTest, BadArgumentsNameTheirLine) {
   }
 }
 
+TEST(StudioScriptTest, QuotedArgumentsMayHoldSpaces) {
+  const StudioScript script =
+      ParseStudioScript("load \"runs/my trace.json\"\n\tcapture  \"frame 1\"  \n", "s.txt");
+  ASSERT_EQ(script.commands.size(), 2u);
+  EXPECT_EQ(script.commands[0].argument, "runs/my trace.json");
+  EXPECT_EQ(script.commands[1].argument, "frame 1");
+  EXPECT_EQ(script.commands[1].line, 2);
+}
+
+TEST(StudioScriptTest, ControlCharactersQuotesAndLongArgumentsAreOneLineErrors) {
+  const std::pair<std::string, std::string> cases[] = {
+      {std::string("capture a\0b", 11), "s.txt:2: a control character (byte 0x00) in the line"},
+      {"view \x1b[31mred", "s.txt:2: a control character (byte 0x1b) in the line"},
+      {"load \"open.json", "s.txt:2: a quote that is not closed"},
+      {"load \"a\"b", "s.txt:2: text right after a closing quote"},
+      {"load \"\"", "s.txt:2: an empty quoted argument"},
+  };
+  for (const auto& [line, message] : cases) {
+    EXPECT_EQ(InputErrorOf([&] { ParseStudioScript("load t.json\n" + line + "\n", "s.txt"); }),
+              message)
+        << line;
+  }
+  const std::string long_name(5000, 'x');
+  const std::string message =
+      InputErrorOf([&] { ParseStudioScript("overlay " + long_name + "\n", "s.txt"); });
+  EXPECT_LT(message.size(), 200u) << "an argument in an error is cut";
+  EXPECT_NE(message.find("unknown overlay 'xxxx"), std::string::npos) << message;
+}
+
 TEST(StudioScriptTest, CheckLoadsEachTraceAndRefusesWhatItDoesNotHold) {
   int loads = 0;
   const StudioTraceLoader load = [&](const fs::path& path) {
