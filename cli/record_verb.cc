@@ -20,6 +20,7 @@
 #include "policy/checkpoint.h"
 #include "scenes/task.h"
 #include "studio/episode_recorder.h"
+#include "studio/video.h"
 
 namespace gos {
 namespace {
@@ -60,7 +61,7 @@ void RemoveEarlierRecording(const std::filesystem::path& out) {
   };
   std::vector<std::filesystem::path> stale;
   for (const auto& entry : std::filesystem::directory_iterator(out, error)) {
-    if (ours(entry.path().filename().string(), ".episode.partial-", ".mp4")) {
+    if (ours(entry.path().filename().string(), kPartialVideoPrefix, ".mp4")) {
       stale.push_back(entry.path());
     }
   }

@@ -17,7 +17,7 @@ namespace gos {
 void WriteVideo(const std::filesystem::path& path, const std::vector<RgbImage>& frames, int fps) {
   GOS_CHECK(!frames.empty());
   const std::filesystem::path partial =
-      path.parent_path() / (".episode.partial-" + std::to_string(::getpid()) + ".mp4");
+      path.parent_path() / (kPartialVideoPrefix + std::to_string(::getpid()) + ".mp4");
   const int width = frames[0].width;
   const int height = frames[0].height;
   cv::VideoWriter writer;
