@@ -1,7 +1,7 @@
 // gos influence: per-segment counterfactual influence for every step of a recorded trace
 // (policy/influence.h): the checkpoint's network re-run from each step's traced input with one
-// segment removed; the target shift and heatmap change per segment, and the pruned segments
-// that mattered.
+// segment removed, and each pruned segment also forced back in; the target shift and heatmap
+// change per segment, and the pruned segments that mattered.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -62,8 +62,11 @@ int RunInfluence(const InfluenceArgs& args) {
     std::fprintf(stderr, "gos influence: step %d: %zu segments, %zu pruned but influential\n",
                  step.step, report.steps.back().segments.size(), pruned.size());
     for (const SegmentInfluence& s : pruned) {
-      std::fprintf(stderr, "  %s %s (pruned in block %d): target moves %.0f mm without it\n",
-                   s.camera.c_str(), s.name.c_str(), s.pruned_in_block, s.target_shift_mm);
+      std::fprintf(stderr,
+                   "  %s %s (pruned in block %d): target moves %.0f mm without it, %.0f mm with "
+                   "it forced back in\n",
+                   s.camera.c_str(), s.name.c_str(), s.pruned_in_block, s.target_shift_mm,
+                   s.kept_target_shift_mm);
     }
   }
   WriteInfluenceReport(args.out, report);
@@ -91,7 +94,7 @@ VerbRunner AddInfluenceFlags(CLI::App* command) {
 Verb InfluenceVerb() {
   return {"influence",
           "per-segment counterfactual influence of a recorded trace: the network re-run with one "
-          "segment removed",
+          "segment removed, or a pruned one forced back in",
           AddInfluenceFlags};
 }
 

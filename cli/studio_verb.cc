@@ -12,10 +12,12 @@
 #include "base/error.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
+#include "policy/influence.h"
 #include "policy/network.h"
 #include "policy/scene_inference.h"
 #include "policy/trace.h"
 #include "scenes/task.h"
+#include "studio/counterfactual.h"
 #include "studio/studio_script.h"
 #include "studio/studio_session.h"
 
@@ -25,8 +27,11 @@ namespace {
 struct StudioArgs {
   std::filesystem::path trace;    // load this trace at start
   std::filesystem::path compare;  // and show this one beside it (same step index and block)
-  // Or: one forward pass of this checkpoint on a task scene's first observation (gos infer).
+  // With --trace: the network that re-runs its passes (counterfactuals: drop / keep a segment),
+  // reading the steps' cameras and proprio from `inputs` (default: inputs.json beside the trace).
+  // Without: one forward pass of this checkpoint on a task scene's first observation (gos infer).
   std::filesystem::path checkpoint;
+  std::filesystem::path inputs;
   std::string task;
   std::string variant = "canonical";
   uint64_t seed = 0;
@@ -53,6 +58,30 @@ std::shared_ptr<const EpisodeTrace> InferTrace(const StudioArgs& args) {
       }));
 }
 
+// --checkpoint's network for the counterfactuals on --trace, with the trace's inputs file.
+std::shared_ptr<const StudioCounterfactuals> LoadCounterfactuals(
+    const StudioArgs& args, std::shared_ptr<const EpisodeTrace> trace) {
+  const std::filesystem::path inputs_path =
+      args.inputs.empty() ? args.trace.parent_path() / "inputs.json" : args.inputs;
+  if (!std::filesystem::exists(inputs_path)) {
+    throw InputError(inputs_path.string() +
+                     ": no inputs file (gos record writes it beside the trace; a trace of gos "
+                     "infer or of the expert has none): pass --inputs FILE");
+  }
+  EpisodeInputs inputs = ReadEpisodeInputs(inputs_path);
+  auto policy = std::make_shared<const Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
+  if (!trace->steps.empty() && trace->steps[0].model != ModelVariantName(policy->variant())) {
+    throw InputError(args.checkpoint.string() + ": a " + ModelVariantName(policy->variant()) +
+                     " network, but " + args.trace.string() + " was made by " +
+                     trace->steps[0].model);
+  }
+  InferSample infer = [policy](const PolicySample& sample) {
+    return policy->Infer({sample}).samples.at(0);
+  };
+  return std::make_shared<const StudioCounterfactuals>(std::move(infer), std::move(trace),
+                                                       std::move(inputs));
+}
+
 int RunStudio(const StudioArgs& args) {
   if (args.headless && (args.script.empty() || args.out.empty())) {
     throw InputError("--headless needs --script FILE and --out DIR");
@@ -63,9 +92,15 @@ int RunStudio(const StudioArgs& args) {
   if (args.headless) script = ReadStudioScript(args.script);
   StudioSelection selection;
   if (!args.trace.empty()) SelectTrace(LoadTrace(args.trace), args.trace.string(), &selection);
-  if (!args.checkpoint.empty()) {
-    if (!args.trace.empty()) throw InputError("give --trace or --checkpoint, not both");
-    if (args.task.empty()) throw InputError("--checkpoint needs --task");
+  if (!args.inputs.empty() && (args.trace.empty() || args.checkpoint.empty())) {
+    throw InputError("--inputs goes with --trace and --checkpoint (the counterfactuals' input)");
+  }
+  if (!args.checkpoint.empty() && !args.trace.empty()) {
+    if (!args.task.empty())
+      throw InputError("--task runs --checkpoint on a scene; with --trace leave it out");
+    selection.counterfactuals = LoadCounterfactuals(args, selection.trace);
+  } else if (!args.checkpoint.empty()) {
+    if (args.task.empty()) throw InputError("--checkpoint needs --task or --trace");
     const std::string name = args.checkpoint.filename().string() + " on " + args.task + " " +
                              args.variant + " seed " + std::to_string(args.seed);
     SelectTrace(InferTrace(args), name, &selection);
@@ -79,12 +114,15 @@ int RunStudio(const StudioArgs& args) {
     return 0;
   }
   CheckStudioScript(selection, LoadTrace, &script);
-  const HeadlessStudioRun run =
-      RunStudioHeadless(script, selection, args.width, args.height, args.out,
-                        [&](const StudioCommand& capture, const std::filesystem::path& png) {
-                          std::fprintf(stderr, "gos studio: %s:%d: wrote %s\n",
-                                       script.source_name.c_str(), capture.line, png.c_str());
-                        });
+  const HeadlessStudioRun run = RunStudioHeadless(
+      script, selection, args.width, args.height, args.out,
+      [&](const StudioCommand& capture, const std::filesystem::path& png,
+          const StudioCounterfactualResult* counterfactual) {
+        std::fprintf(stderr, "gos studio: %s:%d: wrote %s%s%s%s\n", script.source_name.c_str(),
+                     capture.line, png.c_str(), counterfactual ? " (" : "",
+                     counterfactual ? DescribeCounterfactual(*counterfactual).c_str() : "",
+                     counterfactual ? ")" : "");
+      });
   std::printf("gos studio: %d capture%s of %dx%d px in %s (%s)\n", run.captures,
               run.captures == 1 ? "" : "s", args.width, args.height, args.out.c_str(),
               run.gl_renderer.c_str());
@@ -93,20 +131,22 @@ int RunStudio(const StudioArgs& args) {
 
 VerbRunner AddStudioFlags(CLI::App* command) {
   const auto args = std::make_shared<StudioArgs>();
-  CLI::Option* trace = command->add_option("--trace", args->trace, "trace JSON to open");
+  command->add_option("--trace", args->trace, "trace JSON to open");
   command
       ->add_option("--compare", args->compare,
                    "a second trace shown beside the first (the same step and block): two "
                    "variants on one scene, or a policy and the expert")
       ->check(CLI::ExistingFile);
-  CLI::Option* checkpoint =
-      command
-          ->add_option("--checkpoint", args->checkpoint,
-                       "instead of --trace: run this policy once on a task scene (gos infer)")
-          ->excludes(trace);
-  CLI::Option* task =
-      command->add_option("--task", args->task, "with --checkpoint: task name")->needs(checkpoint);
-  checkpoint->needs(task);
+  CLI::Option* checkpoint = command->add_option(
+      "--checkpoint", args->checkpoint,
+      "with --trace: the network that made it, re-run for counterfactuals (click a segment, or "
+      "the script's drop N / keep N); without: run this policy once on --task's scene (gos "
+      "infer)");
+  command->add_option("--inputs", args->inputs,
+                      "with --trace and --checkpoint: the steps' cameras and proprio (default: "
+                      "inputs.json beside the trace)");
+  command->add_option("--task", args->task, "with --checkpoint alone: task name")
+      ->needs(checkpoint);
   command
       ->add_option("--variant", args->variant,
                    "with --checkpoint: canonical, challenging or "
@@ -121,7 +161,7 @@ VerbRunner AddStudioFlags(CLI::App* command) {
   command
       ->add_option("--script", args->script,
                    "one command per line: load TRACE, step N, block K, view NAME, overlay "
-                   "groups|heatmap|rgb|depth, capture NAME")
+                   "groups|heatmap|rgb|depth, capture NAME, drop N, keep N")
       ->needs(headless);
   command->add_option("--out", args->out, "folder for captures")->needs(headless);
   command->add_option("--width", args->width, "framebuffer width, px")

@@ -177,6 +177,48 @@ InferSample RunPolicyOnSample(const Policy& policy) {
   return [&policy](const PolicySample& sample) { return policy.Infer({sample}).samples.at(0); };
 }
 
+double LargestTargetShiftMm(const SegmentInfluence& segment) {
+  return segment.kept_computed ? std::max(segment.target_shift_mm, segment.kept_target_shift_mm)
+                               : segment.target_shift_mm;
+}
+
+const char* CounterfactualName(Counterfactual kind) {
+  return kind == Counterfactual::kDrop ? "drop" : "keep";
+}
+
+PolicySample CounterfactualSample(const PolicySample& full, int view, int segment,
+                                  Counterfactual kind) {
+  if (view < 0 || view >= static_cast<int>(full.views.size())) {
+    throw InputError("counterfactual: no view " + std::to_string(view) + " (the sample has " +
+                     std::to_string(full.views.size()) + ")");
+  }
+  const std::vector<Segment>& segments = full.views[view].segments;
+  if (segment < 0 || segment >= static_cast<int>(segments.size())) {
+    throw InputError("counterfactual: view " + std::to_string(view) + " has no segment " +
+                     std::to_string(segment) + " (it has " + std::to_string(segments.size()) + ")");
+  }
+  PolicySample changed = full;
+  PolicyView& changed_view = changed.views[view];
+  if (kind == Counterfactual::kDrop) {
+    changed_view.segments.erase(changed_view.segments.begin() + segment);
+  } else {
+    changed_view.forced_kept_segment_ids = {segments[segment].id};
+  }
+  return changed;
+}
+
+OutputChange CompareOutputs(const PolicySampleOutput& base, const PolicySampleOutput& changed) {
+  OutputChange change;
+  change.target_shift_mm = (changed.action.target_W - base.action.target_W).norm() * 1000;
+  double distance = 0;
+  const size_t maps = std::min(changed.heatmaps.size(), base.heatmaps.size());
+  for (size_t m = 0; m < maps; ++m)
+    distance += HeatmapDistance(changed.heatmaps[m], base.heatmaps[m]);
+  change.heatmap_change = maps > 0 ? distance / maps : 0.0;
+  change.gripper_changed = changed.action.gripper_open != base.action.gripper_open;
+  return change;
+}
+
 StepInfluence ComputeStepInfluence(const Trace& step, const StepInput& input,
                                    const InferSample& infer) {
   const PolicySample full = SampleFromTraceStep(step, input);
@@ -186,23 +228,28 @@ StepInfluence ComputeStepInfluence(const Trace& step, const StepInput& input,
   for (size_t v = 0; v < step.views.size(); ++v) {
     const TraceView& view = step.views[v];
     for (size_t s = 0; s < view.segments.size(); ++s) {
-      PolicySample dropped = full;
-      std::vector<Segment>& segments = dropped.views[v].segments;
-      segments.erase(segments.begin() + static_cast<std::ptrdiff_t>(s));
-      const PolicySampleOutput out = infer(dropped);
+      const int view_index = static_cast<int>(v), segment_index = static_cast<int>(s);
       SegmentInfluence entry;
       entry.camera = view.camera;
-      entry.segment = static_cast<int>(s);
+      entry.segment = segment_index;
       entry.name = view.segments[s].name;
       entry.area_px = view.segments[s].area_px;
-      entry.pruned_in_block = PrunedInBlock(view, static_cast<int>(s));
-      entry.target_shift_mm = (out.action.target_W - base.action.target_W).norm() * 1000;
-      double change = 0;
-      const size_t maps = std::min(out.heatmaps.size(), base.heatmaps.size());
-      for (size_t m = 0; m < maps; ++m)
-        change += HeatmapDistance(out.heatmaps[m], base.heatmaps[m]);
-      entry.heatmap_change = maps > 0 ? change / maps : 0.0;
-      entry.gripper_changed = out.action.gripper_open != base.action.gripper_open;
+      entry.pruned_in_block = PrunedInBlock(view, segment_index);
+      const OutputChange dropped = CompareOutputs(
+          base,
+          infer(CounterfactualSample(full, view_index, segment_index, Counterfactual::kDrop)));
+      entry.target_shift_mm = dropped.target_shift_mm;
+      entry.heatmap_change = dropped.heatmap_change;
+      entry.gripper_changed = dropped.gripper_changed;
+      if (entry.pruned_in_block > 0) {
+        const OutputChange kept = CompareOutputs(
+            base,
+            infer(CounterfactualSample(full, view_index, segment_index, Counterfactual::kKeep)));
+        entry.kept_computed = true;
+        entry.kept_target_shift_mm = kept.target_shift_mm;
+        entry.kept_heatmap_change = kept.heatmap_change;
+        entry.kept_gripper_changed = kept.gripper_changed;
+      }
       influence.segments.push_back(std::move(entry));
     }
   }
@@ -213,32 +260,37 @@ std::vector<SegmentInfluence> ListInfluentialPruned(const StepInfluence& step,
                                                     double min_shift_mm) {
   std::vector<SegmentInfluence> list;
   for (const SegmentInfluence& segment : step.segments) {
-    if (segment.pruned_in_block > 0 && segment.target_shift_mm >= min_shift_mm) {
+    if (segment.pruned_in_block > 0 && LargestTargetShiftMm(segment) >= min_shift_mm) {
       list.push_back(segment);
     }
   }
   std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) {
-    return a.target_shift_mm > b.target_shift_mm;
+    return LargestTargetShiftMm(a) > LargestTargetShiftMm(b);
   });
   return list;
 }
 
 std::string InfluenceReportJson(const InfluenceReport& report) {
   Json json;
-  json["format"] = "gos-influence-1";
+  json["format"] = "gos-influence-2";
   json["trace"] = report.trace;
   json["steps"] = Json::array();
   for (const StepInfluence& step : report.steps) {
     Json segments = Json::array();
     for (const SegmentInfluence& s : step.segments) {
-      segments.push_back({{"camera", s.camera},
-                          {"segment", s.segment},
-                          {"name", s.name},
-                          {"area_px", s.area_px},
-                          {"pruned_in_block", s.pruned_in_block},
-                          {"target_shift_mm", s.target_shift_mm},
-                          {"heatmap_change", s.heatmap_change},
-                          {"gripper_changed", s.gripper_changed}});
+      segments.push_back(
+          {{"camera", s.camera},
+           {"segment", s.segment},
+           {"name", s.name},
+           {"area_px", s.area_px},
+           {"pruned_in_block", s.pruned_in_block},
+           {"target_shift_mm", s.target_shift_mm},
+           {"heatmap_change", s.heatmap_change},
+           {"gripper_changed", s.gripper_changed},
+           {"kept", s.kept_computed ? Json{{"target_shift_mm", s.kept_target_shift_mm},
+                                           {"heatmap_change", s.kept_heatmap_change},
+                                           {"gripper_changed", s.kept_gripper_changed}}
+                                    : Json(nullptr)}});
     }
     json["steps"].push_back({{"step", step.step}, {"segments", segments}});
   }
@@ -249,8 +301,9 @@ InfluenceReport ParseInfluenceReportJson(const std::string& text, const std::str
   InfluenceReport report;
   try {
     const Json json = Json::parse(text);
-    if (json.at("format") != "gos-influence-1") {
-      throw InputError(source_name + ": format is not gos-influence-1");
+    const Json& format = json.at("format");
+    if (format != "gos-influence-1" && format != "gos-influence-2") {
+      throw InputError(source_name + ": format is not gos-influence-2 (nor gos-influence-1)");
     }
     report.trace = json.at("trace").get<std::string>();
     for (const Json& step : json.at("steps")) {
@@ -266,6 +319,13 @@ InfluenceReport ParseInfluenceReportJson(const std::string& text, const std::str
         segment.target_shift_mm = s.at("target_shift_mm").get<double>();
         segment.heatmap_change = s.at("heatmap_change").get<double>();
         segment.gripper_changed = s.at("gripper_changed").get<bool>();
+        if (s.contains("kept") && !s.at("kept").is_null()) {
+          const Json& kept = s.at("kept");
+          segment.kept_computed = true;
+          segment.kept_target_shift_mm = kept.at("target_shift_mm").get<double>();
+          segment.kept_heatmap_change = kept.at("heatmap_change").get<double>();
+          segment.kept_gripper_changed = kept.at("gripper_changed").get<bool>();
+        }
         parsed.segments.push_back(std::move(segment));
       }
       report.steps.push_back(std::move(parsed));

@@ -75,7 +75,33 @@ struct SegmentInfluence {
   double heatmap_change = 0;   // mean over the translation views of half the L1 distance
                                // between the heatmaps (0: the same, 1: disjoint)
   bool gripper_changed = false;
+  // Pruned segments only: the pass re-run with the segment forced through every prune
+  // (PolicyView::forced_kept_segment_ids), compared in the same way.
+  bool kept_computed = false;
+  double kept_target_shift_mm = 0;
+  double kept_heatmap_change = 0;
+  bool kept_gripper_changed = false;
 };
+
+// The larger of a segment's two target shifts (removed; forced back in, when computed), mm.
+double LargestTargetShiftMm(const SegmentInfluence& segment);
+
+// One counterfactual pass: the segment removed, or forced through every prune block.
+enum class Counterfactual { kDrop, kKeep };
+const char* CounterfactualName(Counterfactual kind);  // "drop", "keep"
+
+// `full` with view `view`'s segment `segment` (an index into its segments) removed or forced
+// kept. Throws InputError for an index out of range.
+PolicySample CounterfactualSample(const PolicySample& full, int view, int segment,
+                                  Counterfactual kind);
+
+// How far a counterfactual pass's output moved from the pass with every segment.
+struct OutputChange {
+  double target_shift_mm = 0;  // |target - base target|
+  double heatmap_change = 0;   // mean over the translation views of half the L1 distance
+  bool gripper_changed = false;
+};
+OutputChange CompareOutputs(const PolicySampleOutput& base, const PolicySampleOutput& changed);
 
 struct StepInfluence {
   int step = 0;                            // the trace's step number
@@ -88,18 +114,21 @@ struct InfluenceReport {
 };
 
 // Per segment of `step`: the pass re-run without it, compared with the pass with every
-// segment (run here too, so that both come from the same rebuilt input).
+// segment (run here too, so that both come from the same rebuilt input); for the segments the
+// traced pass pruned, also the pass with the segment forced back in.
 StepInfluence ComputeStepInfluence(const Trace& step, const StepInput& input,
                                    const InferSample& infer);
 
-// Pruned segments (pruned_in_block > 0) whose removal moved the target at least
-// `min_shift_mm`, largest shift first.
+// Pruned segments (pruned_in_block > 0) whose removal, or whose forced keeping, moved the
+// target at least `min_shift_mm`, largest shift (LargestTargetShiftMm) first.
 std::vector<SegmentInfluence> ListInfluentialPruned(const StepInfluence& step,
                                                     double min_shift_mm = 20);
 
-// {"format": "gos-influence-1", "trace": ..., "steps": [{"step", "segments": [{"camera",
+// {"format": "gos-influence-2", "trace": ..., "steps": [{"step", "segments": [{"camera",
 // "segment", "name", "area_px", "pruned_in_block", "target_shift_mm", "heatmap_change",
-// "gripper_changed"}]}]}; Parse throws InputError("<source_name>: ...").
+// "gripper_changed", "kept": null or {"target_shift_mm", "heatmap_change",
+// "gripper_changed"}}]}]}. Parse also reads gos-influence-1 (no "kept") and throws
+// InputError("<source_name>: ...").
 std::string InfluenceReportJson(const InfluenceReport& report);
 InfluenceReport ParseInfluenceReportJson(const std::string& text, const std::string& source_name);
 // The file: read (InputError naming it) and written atomically.

@@ -81,6 +81,9 @@ struct PolicyView {
   RgbdFrame frame;                // rgb [h * w * 3] uint8, depth_m [h * w] (0 = no hit)
   std::vector<Segment> segments;  // ranked largest first; the first max_segments are used
   std::vector<float> relevance;   // clip only: [h * w] in [0, 1]; empty: zeros (reported)
+  // Counterfactual "keep" (gos influence, the studio): Segment::id values whose tokens every
+  // prune block keeps, whatever their goal attention. Empty in training and evaluation.
+  std::vector<int> forced_kept_segment_ids;
 };
 
 // One observation: config.num_views views in kCameraNames order (the wrist last), proprio

@@ -214,6 +214,11 @@ PolicyBatch BuildPolicyBatch(const std::vector<PolicySample>& samples, ModelVari
         out[3] = static_cast<float>(box.y1 / view.frame.height);
         valid[flat] = true;
         batch.segment_ids[b][v].push_back(box.segment_id);
+        const std::vector<int>& forced = view.forced_kept_segment_ids;
+        if (std::find(forced.begin(), forced.end(), box.segment_id) != forced.end()) {
+          if (!batch.forced_kept.defined()) batch.forced_kept = at::zeros({B, V, S}, at::kBool);
+          batch.forced_kept.data_ptr<bool>()[flat] = true;
+        }
       }
     }
   }
@@ -463,6 +468,21 @@ at::Tensor GosNetImpl::DecodeGrid(const at::Tensor& tokens) {
       .reshape({R, F, H, H});
 }
 
+namespace {
+
+// The scores a prune block ranks by: the goal attention [R, N], raised by 2 (above any
+// attention, which is <= 1) for a token holding a forced-kept segment. source [R, N, S],
+// forced_kept [B, V, S] bool or undefined.
+at::Tensor PruneScores(const at::Tensor& goal_attention, const at::Tensor& source,
+                       const at::Tensor& forced_kept, int64_t R) {
+  if (!forced_kept.defined()) return goal_attention;
+  const at::Tensor forced = forced_kept.view({R, 1, -1}).to(source.scalar_type());  // [R, 1, S]
+  const at::Tensor holds_forced = (source * forced).sum(-1) > 0.5;                  // [R, N]
+  return goal_attention + holds_forced.to(goal_attention.scalar_type()) * 2.0;
+}
+
+}  // namespace
+
 PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) {
   const int64_t B = batch.num_samples, V = batch.num_views, S = batch.slots, D = config_.dim;
   const int64_t R = B * V;
@@ -504,7 +524,8 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
       std::vector<TokenPlan> plans =
           spec.kind == BlockKind::kMerge
               ? PlanMergeRows(objects, goal_attention, valid, spec.tokens_after)
-              : PlanPruneRows(goal_attention, valid, spec.tokens_after);
+              : PlanPruneRows(PruneScores(goal_attention, source, batch.forced_kept, R), valid,
+                              spec.tokens_after);
       torch::nn::Linear map = merge_maps_[b];
       const ReducedTokens reduced =
           ApplyTokenPlans(objects, source, plans,

@@ -36,6 +36,8 @@ struct PolicyBatch {
   at::Tensor crop_index;  // [M] long: b * V * S + v * S + s of each crop
   at::Tensor boxes;       // [B, V, S, 4] float: x_min, y_min, x_max, y_max in [0, 1] of the image
   at::Tensor valid;       // [B, V, S] bool: slots 0..n-1 of a view hold its n tokens
+  // [B, V, S] bool: the slots PolicyView::forced_kept_segment_ids names; undefined when none.
+  at::Tensor forced_kept;
   at::Tensor proprio;     // [B, proprio_dim] float
   at::Tensor text_ids;    // [B, max_text_tokens] long, <pad> after the words
   at::Tensor text_valid;  // [B, max_text_tokens] bool

@@ -131,20 +131,24 @@ Json ViewJson(const Trace& step, const TraceView& view) {
 Json StepInfluenceJson(const StepInfluence& influence) {
   Json segments = Json::array();
   for (const SegmentInfluence& s : influence.segments) {
-    segments.push_back({{"camera", s.camera},
-                        {"segment", s.segment},
-                        {"name", s.name},
-                        {"pruned_in_block", s.pruned_in_block},
-                        {"target_shift_mm", s.target_shift_mm},
-                        {"heatmap_change", s.heatmap_change}});
+    segments.push_back(
+        {{"camera", s.camera},
+         {"segment", s.segment},
+         {"name", s.name},
+         {"pruned_in_block", s.pruned_in_block},
+         {"target_shift_mm", s.target_shift_mm},
+         {"heatmap_change", s.heatmap_change},
+         {"kept_target_shift_mm", s.kept_computed ? Json(s.kept_target_shift_mm) : Json(nullptr)}});
   }
   Json pruned = Json::array();
   for (const SegmentInfluence& s : ListInfluentialPruned(influence)) {
-    pruned.push_back({{"camera", s.camera},
-                      {"segment", s.segment},
-                      {"name", s.name},
-                      {"pruned_in_block", s.pruned_in_block},
-                      {"target_shift_mm", s.target_shift_mm}});
+    pruned.push_back(
+        {{"camera", s.camera},
+         {"segment", s.segment},
+         {"name", s.name},
+         {"pruned_in_block", s.pruned_in_block},
+         {"target_shift_mm", s.target_shift_mm},
+         {"kept_target_shift_mm", s.kept_computed ? Json(s.kept_target_shift_mm) : Json(nullptr)}});
   }
   return {{"segments", segments}, {"influential_pruned", pruned}};
 }

@@ -728,7 +728,13 @@
     }
   }
 
-  // ---- Influence (gos influence): a bar per segment, the pruned ones with a high influence.
+  // ---- Influence (gos influence): a bar per segment (target shift when removed), a second bar
+  // for a pruned one (target shift when forced back in), the pruned ones with a high influence.
+  function describeShifts(s) {
+    const kept = s.kept_target_shift_mm;
+    return 'removed ' + s.target_shift_mm.toFixed(0) + ' mm' +
+        (kept === null || kept === undefined ? '' : ', kept ' + kept.toFixed(0) + ' mm');
+  }
   function fillInfluence() {
     const box = document.getElementById('influence');
     const influence = steps[state.step].influence;
@@ -741,12 +747,13 @@
     const list = element('p', influence.influential_pruned.length ? 'bad' : '',
         influence.influential_pruned.length
             ? 'pruned but influential: ' + influence.influential_pruned.map((s) => s.camera + ' ' +
-                  (s.name || '#' + s.segment) + ' (' + s.target_shift_mm.toFixed(0) + ' mm, pruned in block ' +
+                  (s.name || '#' + s.segment) + ' (' + describeShifts(s) + ', pruned in block ' +
                   s.pruned_in_block + ')').join('; ')
             : 'no pruned segment moved the target by 20 mm or more');
     list.id = 'influential-pruned';
     box.append(list);
-    const maxShift = Math.max(1, ...influence.segments.map((s) => s.target_shift_mm));
+    const maxShift = Math.max(1, ...influence.segments.map((s) =>
+        Math.max(s.target_shift_mm, s.kept_target_shift_mm || 0)));
     const byView = new Map();
     for (const segment of influence.segments) {
       if (!byView.has(segment.camera)) byView.set(segment.camera, []);
@@ -761,8 +768,17 @@
                                                (segment.pruned_in_block > 0 ? ' (pruned b' + segment.pruned_in_block + ')' : '')));
         const bar = element('span', 'bar');
         bar.style.width = (120 * segment.target_shift_mm / maxShift).toFixed(1) + 'px';
-        bar.title = 'heatmap change ' + segment.heatmap_change.toFixed(3);
-        row.append(bar, element('span', 'value', segment.target_shift_mm.toFixed(0) + ' mm'));
+        bar.title = 'removed: heatmap change ' + segment.heatmap_change.toFixed(3);
+        const bars = element('span', 'bars');
+        bars.append(bar);
+        const kept = segment.kept_target_shift_mm;
+        if (kept !== null && kept !== undefined) {
+          const keptBar = element('span', 'bar kept');
+          keptBar.style.width = (120 * kept / maxShift).toFixed(1) + 'px';
+          keptBar.title = 'forced back in: target shift ' + kept.toFixed(0) + ' mm';
+          bars.append(keptBar);
+        }
+        row.append(bars, element('span', 'value', describeShifts(segment)));
         view.append(row);
       }
       box.append(view);

@@ -323,9 +323,25 @@ StudioImageRect StudioApp::big_view_image_rect() const {
           static_cast<int>(rect.size.x), static_cast<int>(rect.size.y)};
 }
 
+const StudioCounterfactualResult* StudioApp::counterfactual_result() const {
+  return impl_->counterfactual_result ? &*impl_->counterfactual_result : nullptr;
+}
+
+const StudioCounterfactualResult* StudioApp::Impl::Counterfactual() {
+  if (!selection.counterfactual || !CanRunCounterfactuals()) {
+    counterfactual_result.reset();
+    return nullptr;
+  }
+  if (!counterfactual_result || !(counterfactual_result->request == *selection.counterfactual)) {
+    counterfactual_result = selection.counterfactuals->Run(*selection.counterfactual);
+  }
+  return &*counterfactual_result;
+}
+
 void StudioApp::DrawFrame() {
   Impl& impl = *impl_;
   impl.SyncWithTrace();
+  impl.Counterfactual();
   impl.big_view_image = {};
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   const Layout layout = MakeLayout(display.x, display.y);

@@ -10,6 +10,7 @@
 
 #include <memory>
 
+#include "studio/counterfactual.h"
 #include "studio/studio_script.h"
 
 namespace gos {
@@ -42,6 +43,10 @@ class StudioApp {
   // Where the last frame drew the big view's image (the overlay at a whole scale, pixel for
   // pixel DrawView's); all zero before a frame or without a trace.
   StudioImageRect big_view_image_rect() const;
+
+  // The counterfactual the selection asks for (selection().counterfactual), run by the last
+  // frame with the selection's network; null when none is asked for or there is no network.
+  const StudioCounterfactualResult* counterfactual_result() const;
 
  private:
   struct Impl;

@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include "policy/trace.h"
+#include "studio/counterfactual.h"
 #include "studio/overlay.h"
 #include "studio/studio_app.h"
 #include "studio/studio_scene.h"
@@ -97,6 +98,10 @@ int TokensAfterBlock(const TraceView& view, int block);
 void DrawTargetsOnView(ImDrawList* draw, const Trace& step, const TraceView& view,
                        const ImVec2& origin, float pixels_per_view_pixel, bool predicted = true);
 
+// A counterfactual pass's 3D target projected on a view (a magenta diamond), when it projects.
+void DrawCounterfactualTarget(ImDrawList* draw, const TraceView& view, const Eigen::Vector3d& p_W,
+                              const ImVec2& origin, float pixels_per_view_pixel);
+
 // The 3D panel's drawing area: world points seen by the orbit camera, drawn into `draw`.
 struct SceneCanvas {
   ImDrawList* draw;
@@ -126,6 +131,8 @@ struct StudioApp::Impl {
   std::map<std::tuple<int, int, int>, DrawnView> compare_views;    // step, view, block
   const EpisodeTrace* cached_compare = nullptr;
   PanelRect big_view_image;  // where the big view's image was last drawn (display px)
+  // selection.counterfactual's result, run when the request changes (a pass takes ~0.1 s).
+  std::optional<StudioCounterfactualResult> counterfactual_result;
 
   ~Impl() { ClearCaches(); }
 
@@ -157,6 +164,18 @@ struct StudioApp::Impl {
   const DrawnView& CompareDrawn(int view_index);
   void DrawCompareCell(int view_index, const ImVec2& cell, const SquareGrid& grid);
   const ViewPoints& Points(int view_index);
+
+  // Runs selection.counterfactual when it differs from the last result's request (or drops
+  // the result when none is asked for); returns the result, null without one.
+  const StudioCounterfactualResult* Counterfactual();
+  // Whether the selection's network can re-run the selected trace's passes.
+  bool CanRunCounterfactuals() const {
+    return selection.counterfactuals && selection.counterfactuals->trace() == selection.trace.get();
+  }
+  // The segment (index into the view's segments) under the mouse in a view drawn at `origin`
+  // with `pixels_per_view_pixel`; -1 when none.
+  int SegmentUnderMouse(const TraceView& trace_view, const ImVec2& origin,
+                        float pixels_per_view_pixel) const;
 
   // The widgets change the selection through the script's commands, so both agree on it.
   void Apply(StudioCommandKind kind, int index, const std::string& argument = "");

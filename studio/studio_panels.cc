@@ -76,7 +76,9 @@ void StudioApp::Impl::DrawBigView(const PanelRect& rect) {
                             std::to_string(trace_view.blocks.size()) + "###view";
   BeginPanel(title, rect);
   const ImVec2 available = ImGui::GetContentRegionAvail();
-  const float text_height = 2 * ImGui::GetTextLineHeightWithSpacing();
+  // With a network, two more lines: the counterfactual (click a segment), wrapped.
+  const bool counterfactuals = CanRunCounterfactuals();
+  const float text_height = (counterfactuals ? 4 : 2) * ImGui::GetTextLineHeightWithSpacing();
   const int longest = std::max(trace_view.width, trace_view.height);
   // Whole multiples of the view's size keep its pixels square.
   const int scale = std::max(
@@ -97,8 +99,29 @@ void StudioApp::Impl::DrawBigView(const PanelRect& rect) {
     big_view_image = {origin, size};
     DrawTargetsOnView(ImGui::GetWindowDrawList(), step(), trace_view, origin,
                       static_cast<float>(scale));
+    const StudioCounterfactualResult* counterfactual =
+        counterfactual_result ? &*counterfactual_result : nullptr;
+    if (counterfactual && counterfactual->error.empty() &&
+        counterfactual->request.step == selection.step &&
+        counterfactual->request.view == selection.view) {
+      DrawCounterfactualTarget(ImGui::GetWindowDrawList(), trace_view, counterfactual->target_W,
+                               origin, static_cast<float>(scale));
+    }
     if (ImGui::IsItemHovered()) {
       DrawViewHover(trace_view, block, origin, static_cast<float>(scale));
+      // A click asks for the counterfactual of the segment under the mouse: forced back in
+      // when the pass pruned it, dropped otherwise; a click off every segment clears it.
+      if (counterfactuals && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+        const int segment = SegmentUnderMouse(trace_view, origin, static_cast<float>(scale));
+        if (segment < 0) {
+          selection.counterfactual.reset();
+        } else {
+          const bool pruned =
+              GroupsAfterBlock(trace_view, static_cast<int>(trace_view.blocks.size()))
+                  .pruned_in_block[segment] > 0;
+          Apply(pruned ? StudioCommandKind::kKeep : StudioCommandKind::kDrop, segment);
+        }
+      }
     }
   }
   const SegmentGroups groups = GroupsAfterBlock(trace_view, block);
@@ -111,6 +134,16 @@ void StudioApp::Impl::DrawBigView(const PanelRect& rect) {
   ImGui::TextColored(ImVec4(0.24f, 1, 0.24f, 1), "x reference (expert)");
   ImGui::SameLine();
   ImGui::TextDisabled("hover a segment for its token");
+  if (counterfactuals) {
+    if (counterfactual_result) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.24f, 1, 1));
+      ImGui::TextWrapped("<> %s (the diamond: its target)",
+                         DescribeCounterfactual(*counterfactual_result).c_str());
+      ImGui::PopStyleColor();
+    } else {
+      ImGui::TextDisabled("click a segment: re-run without it (a pruned one: forced back in)");
+    }
+  }
   ImGui::End();
 }
 

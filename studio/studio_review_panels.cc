@@ -52,17 +52,38 @@ void DrawTargetsOnView(ImDrawList* draw, const Trace& step, const TraceView& vie
   }
 }
 
+void DrawCounterfactualTarget(ImDrawList* draw, const TraceView& view, const Eigen::Vector3d& p_W,
+                              const ImVec2& origin, float pixels_per_view_pixel) {
+  const std::optional<std::array<double, 2>> uv = ProjectToView(view, p_W);
+  if (!uv || (*uv)[0] < 0 || (*uv)[1] < 0 || (*uv)[0] > view.width || (*uv)[1] > view.height) {
+    return;
+  }
+  const ImVec2 p(origin.x + static_cast<float>((*uv)[0]) * pixels_per_view_pixel,
+                 origin.y + static_cast<float>((*uv)[1]) * pixels_per_view_pixel);
+  const float arm = std::max(5.0f, 3.0f * pixels_per_view_pixel);
+  const ImU32 colour = ToImColour(kCounterfactualColour);
+  draw->AddQuad(ImVec2(p.x, p.y - arm), ImVec2(p.x + arm, p.y), ImVec2(p.x, p.y + arm),
+                ImVec2(p.x - arm, p.y), colour, 2);
+  draw->AddCircleFilled(p, 2, colour);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Hover
 
-void StudioApp::Impl::DrawViewHover(const TraceView& trace_view, int block, const ImVec2& origin,
-                                    float pixels_per_view_pixel) {
-  if (trace_view.labels.empty()) return;
+int StudioApp::Impl::SegmentUnderMouse(const TraceView& trace_view, const ImVec2& origin,
+                                       float pixels_per_view_pixel) const {
+  if (trace_view.labels.empty()) return -1;
   const ImVec2 mouse = ImGui::GetIO().MousePos;
   const int u = static_cast<int>(std::floor((mouse.x - origin.x) / pixels_per_view_pixel));
   const int v = static_cast<int>(std::floor((mouse.y - origin.y) / pixels_per_view_pixel));
-  if (u < 0 || v < 0 || u >= trace_view.width || v >= trace_view.height) return;
+  if (u < 0 || v < 0 || u >= trace_view.width || v >= trace_view.height) return -1;
   const int segment = trace_view.labels[static_cast<size_t>(v) * trace_view.width + u];
+  return segment < static_cast<int>(trace_view.segments.size()) ? segment : -1;
+}
+
+void StudioApp::Impl::DrawViewHover(const TraceView& trace_view, int block, const ImVec2& origin,
+                                    float pixels_per_view_pixel) {
+  const int segment = SegmentUnderMouse(trace_view, origin, pixels_per_view_pixel);
   if (segment < 0) return;
   const SegmentGroups groups = GroupsAfterBlock(trace_view, block);
   std::string text = JoinSegmentLabels(trace_view, {segment}) + " (segment " +

@@ -13,7 +13,7 @@
 namespace gos {
 namespace {
 
-constexpr const char* kCommandList = "load, step, block, view, overlay, capture";
+constexpr const char* kCommandList = "load, step, block, view, overlay, capture, drop, keep";
 
 struct CommandName {
   const char* word;
@@ -27,6 +27,8 @@ constexpr CommandName kCommands[] = {
     {"view", StudioCommandKind::kView, "a camera name"},
     {"overlay", StudioCommandKind::kOverlay, "groups, heatmap, rgb or depth"},
     {"capture", StudioCommandKind::kCapture, "a file name"},
+    {"drop", StudioCommandKind::kDrop, "a segment index"},
+    {"keep", StudioCommandKind::kKeep, "a segment index"},
 };
 
 // A line's words, split at spaces and tabs; a word in double quotes may hold spaces ("my
@@ -99,6 +101,7 @@ void SelectTrace(std::shared_ptr<const EpisodeTrace> trace, const std::string& t
   selection->step = 0;
   selection->view = 0;
   selection->block = NumBlocks(*selection);
+  selection->counterfactual.reset();
 }
 
 int NumBlocks(const StudioSelection& selection) {
@@ -145,6 +148,8 @@ StudioScript ParseStudioScript(const std::string& text, const std::string& sourc
     switch (command.kind) {
       case StudioCommandKind::kStep:
       case StudioCommandKind::kBlock:
+      case StudioCommandKind::kDrop:
+      case StudioCommandKind::kKeep:
         if (!ParseIndex(command.argument, &command.index)) {
           throw InputError(where + "'" + name->word + "' needs a non-negative integer, got '" +
                            Shown(command.argument) + "'");
@@ -189,9 +194,11 @@ void CheckStudioScript(const StudioSelection& initial, const StudioTraceLoader& 
   std::map<std::string, int> capture_lines;  // name -> line
   for (StudioCommand& command : script->commands) {
     const std::string where = Where(script->source_name, command.line);
+    const bool counterfactual =
+        command.kind == StudioCommandKind::kDrop || command.kind == StudioCommandKind::kKeep;
     const bool needs_trace = command.kind == StudioCommandKind::kStep ||
                              command.kind == StudioCommandKind::kBlock ||
-                             command.kind == StudioCommandKind::kView;
+                             command.kind == StudioCommandKind::kView || counterfactual;
     if (needs_trace && !selection.trace) {
       throw InputError(where + "no trace loaded yet ('load TRACE' first, or --trace)");
     }
@@ -244,6 +251,36 @@ void CheckStudioScript(const StudioSelection& initial, const StudioTraceLoader& 
         }
         break;
       }
+      case StudioCommandKind::kDrop:
+      case StudioCommandKind::kKeep: {
+        if (!selection.counterfactuals) {
+          throw InputError(where + "'" +
+                           (command.kind == StudioCommandKind::kDrop ? "drop" : "keep") +
+                           "' re-runs the network: give gos studio --checkpoint with --trace");
+        }
+        if (selection.counterfactuals->trace() != selection.trace.get()) {
+          throw InputError(where +
+                           "counterfactuals run on the --trace trace only (its inputs "
+                           "are the ones read), not on " +
+                           selection.trace_name);
+        }
+        const TraceView& view = selection.trace->steps[selection.step].views[selection.view];
+        const int segments = static_cast<int>(view.segments.size());
+        if (command.index >= segments) {
+          throw InputError(where + "segment " + std::to_string(command.index) +
+                           " is out of range: view '" + view.camera + "' has " +
+                           std::to_string(segments) + " segments");
+        }
+        if (command.kind == StudioCommandKind::kKeep &&
+            GroupsAfterBlock(view, static_cast<int>(view.blocks.size()))
+                    .pruned_in_block[command.index] == 0) {
+          throw InputError(where + "segment " + std::to_string(command.index) + " of view '" +
+                           view.camera +
+                           "' was not pruned: forcing it kept changes nothing "
+                           "('drop' removes it)");
+        }
+        break;
+      }
       case StudioCommandKind::kOverlay:
         break;
     }
@@ -259,6 +296,7 @@ void ApplyStudioCommand(const StudioCommand& command, StudioSelection* selection
       break;
     case StudioCommandKind::kStep: {
       GOS_CHECK(selection->trace != nullptr);
+      if (selection->step != command.index) selection->counterfactual.reset();
       selection->step = command.index;
       // Steps of one episode share their model and cameras, so their blocks and views agree;
       // clamp anyway.
@@ -274,7 +312,9 @@ void ApplyStudioCommand(const StudioCommand& command, StudioSelection* selection
       GOS_CHECK(selection->trace != nullptr);
       const std::vector<TraceView>& views = selection->trace->steps[selection->step].views;
       for (size_t i = 0; i < views.size(); ++i) {
-        if (views[i].camera == command.argument) selection->view = static_cast<int>(i);
+        if (views[i].camera != command.argument) continue;
+        if (selection->view != static_cast<int>(i)) selection->counterfactual.reset();
+        selection->view = static_cast<int>(i);
       }
       break;
     }
@@ -282,6 +322,12 @@ void ApplyStudioCommand(const StudioCommand& command, StudioSelection* selection
       selection->overlay = command.overlay;
       break;
     case StudioCommandKind::kCapture:
+      break;
+    case StudioCommandKind::kDrop:
+    case StudioCommandKind::kKeep:
+      selection->counterfactual = StudioCounterfactualRequest{
+          command.kind == StudioCommandKind::kDrop ? Counterfactual::kDrop : Counterfactual::kKeep,
+          selection->step, selection->view, command.index};
       break;
   }
 }

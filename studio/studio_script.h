@@ -10,6 +10,9 @@
 //   view NAME         the camera shown big ("front", ..., as the trace names them)
 //   overlay KIND      groups | heatmap | rgb | depth
 //   capture NAME      write the frame to DIR/NAME.png (NAME: a plain file name)
+//   drop N            re-run the step's pass without segment N of the selected view and show
+//                     how the target and heatmap move (needs --checkpoint: the network)
+//   keep N            the same with segment N, one the pass pruned, forced back in
 //
 // Blank lines and lines starting with '#' are ignored; words are separated by blanks, so a
 // path cannot hold one.
@@ -18,10 +21,12 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "policy/trace.h"
+#include "studio/counterfactual.h"
 #include "studio/overlay.h"
 
 namespace gos {
@@ -39,6 +44,11 @@ struct StudioSelection {
   // and block (the camera grid and the review panel); null when not comparing.
   std::shared_ptr<const EpisodeTrace> compare;
   std::string compare_name;
+  // `gos studio --trace T --checkpoint C`: re-runs T's passes; null without a network.
+  std::shared_ptr<const StudioCounterfactuals> counterfactuals;
+  // The counterfactual shown (a `drop N` / `keep N` line, or a click in the big view); a new
+  // step, view or trace clears it.
+  std::optional<StudioCounterfactualRequest> counterfactual;
 };
 
 // Selects a freshly loaded trace: step 0, view 0, the last block.
@@ -47,13 +57,13 @@ void SelectTrace(std::shared_ptr<const EpisodeTrace> trace, const std::string& t
 // The number of blocks of the selected step (the most of its views'; 0 with no trace).
 int NumBlocks(const StudioSelection& selection);
 
-enum class StudioCommandKind { kLoad, kStep, kBlock, kView, kOverlay, kCapture };
+enum class StudioCommandKind { kLoad, kStep, kBlock, kView, kOverlay, kCapture, kDrop, kKeep };
 
 struct StudioCommand {
   StudioCommandKind kind = StudioCommandKind::kLoad;
   int line = 0;          // 1-based line in the script
   std::string argument;  // load: the path; view: the camera; capture: the file stem
-  int index = 0;         // step N, block K
+  int index = 0;         // step N, block K, drop / keep N
   OverlayKind overlay = OverlayKind::kGroups;
   // load: the trace, read by CheckStudioScript.
   std::shared_ptr<const EpisodeTrace> trace;
@@ -76,9 +86,10 @@ using StudioTraceLoader =
 
 // Runs the script against `initial` without drawing: loads every trace (stored in the load
 // commands) and checks that each step, block and view exists in the trace selected at that
-// line, that no command that needs a trace comes before one is loaded, and that no capture
-// name repeats. Throws InputError("<source_name>:<line>: <problem>"); a trace that does not
-// load gives "<source_name>:<line>: <the loader's message>".
+// line, that no command that needs a trace comes before one is loaded, that no capture
+// name repeats, and that a drop / keep names a segment of the selected view (for keep, one
+// the pass pruned) of the trace the counterfactuals serve. Throws InputError("<source_name>:<line>:
+// <problem>"); a trace that does not load gives "<source_name>:<line>: <the loader's message>".
 void CheckStudioScript(const StudioSelection& initial, const StudioTraceLoader& load,
                        StudioScript* script);
 

@@ -188,7 +188,9 @@ HeadlessStudioRun RunStudioHeadless(const StudioScript& script, const StudioSele
       WritePng8Rgb(path, width, height, framebuffer.ReadRgb().data());
       ++run.captures;
       run.big_view_rects.push_back(app.big_view_image_rect());
-      if (on_capture) on_capture(command, path);
+      const StudioCounterfactualResult* counterfactual = app.counterfactual_result();
+      run.counterfactuals.push_back(counterfactual ? std::optional(*counterfactual) : std::nullopt);
+      if (on_capture) on_capture(command, path, counterfactual);
     }
   }
   run.gl_renderer = GlString(GL_RENDERER);

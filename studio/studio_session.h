@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,11 +20,15 @@ struct HeadlessStudioRun {
   std::string gl_renderer;  // GL_RENDERER of the context that drew them
   // Per capture, where the big view's image lies in it (StudioApp::big_view_image_rect).
   std::vector<StudioImageRect> big_view_rects;
+  // Per capture, the counterfactual it shows (StudioApp::counterfactual_result), if any.
+  std::vector<std::optional<StudioCounterfactualResult>> counterfactuals;
 };
 
-// Told after each capture's PNG is written: its script line and the file.
+// Told after each capture's PNG is written: its script line, the file and the counterfactual
+// it shows (null when none).
 using StudioCaptureCallback =
-    std::function<void(const StudioCommand& capture, const std::filesystem::path& png)>;
+    std::function<void(const StudioCommand& capture, const std::filesystem::path& png,
+                       const StudioCounterfactualResult* counterfactual)>;
 
 // Runs `script` (checked by CheckStudioScript) from `initial` on a width x height framebuffer:
 // `out` is created, and each `capture NAME` writes out/NAME.png (8-bit RGB). Throws

@@ -65,6 +65,8 @@ uint8_t BlendHeat(uint8_t pixel, int channel, const HeatLevel& level);
 
 inline constexpr StyleColour kPredictedColour = {0, 255, 255};  // the policy's target: cyan
 inline constexpr StyleColour kReferenceColour = {60, 255, 60};  // the expert's target: green
+// A counterfactual pass's target (a segment dropped or forced kept: the studio): magenta.
+inline constexpr StyleColour kCounterfactualColour = {255, 60, 255};
 inline constexpr StyleColour kMarkerOutline = {0, 0, 0};
 inline constexpr StyleColour kSuccessColour = {90, 220, 90};
 inline constexpr StyleColour kFailureColour = {240, 80, 80};

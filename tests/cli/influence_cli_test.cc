@@ -1,6 +1,7 @@
 // `gos influence` as a user runs it: a recorded policy episode re-run with one segment removed
 // at a time, the report drawn in the snapshot; one-line errors naming the file for bad input.
 // (The bookkeeping with a network of known behaviour: tests/policy/influence_test.cc.)
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -65,11 +66,18 @@ TEST(InfluenceCliTest, ReportsEverySegmentOfARecordedStepAndTheSnapshotDrawsIt) 
   size_t segments = 0;
   for (const TraceView& view : trace.steps[0].views) segments += view.segments.size();
   ASSERT_EQ(report.steps[0].segments.size(), segments);
+  int forced_back = 0;
   for (const SegmentInfluence& s : report.steps[0].segments) {
+    // Each pruned segment is also re-run forced back in; a kept one is not.
+    EXPECT_EQ(s.kept_computed, s.pruned_in_block > 0) << s.camera << " " << s.name;
+    forced_back += s.kept_computed;
+    EXPECT_GE(s.kept_target_shift_mm, 0) << s.camera << " " << s.name;
+    EXPECT_LE(s.kept_heatmap_change, 1 + 1e-9) << s.camera << " " << s.name;
     EXPECT_GE(s.target_shift_mm, 0) << s.camera << " " << s.name;
     EXPECT_GE(s.heatmap_change, 0) << s.camera << " " << s.name;
     EXPECT_LE(s.heatmap_change, 1 + 1e-9) << s.camera << " " << s.name;
   }
+  EXPECT_GT(forced_back, 0) << "GoS prunes in blocks 2 and 4: some segment was pruned";
 
   // The snapshot with the report and the trace twice (side by side).
   const fs::path page = dir.path() / "page.html";
@@ -80,6 +88,76 @@ TEST(InfluenceCliTest, ReportsEverySegmentOfARecordedStepAndTheSnapshotDrawsIt) 
   const std::string html = ReadFile(page);
   EXPECT_NE(html.find("\"influence\":{\"segments\":["), std::string::npos);
   EXPECT_EQ(html.find("\"compare\":null"), std::string::npos);
+}
+
+// The studio's counterfactuals (gos studio --trace T --checkpoint C, the script's drop N /
+// keep N) re-run the same passes as gos influence: the same target shifts.
+TEST(InfluenceCliTest, TheStudioReRunsASegmentAsGosInfluenceDoes) {
+  TempDir dir;
+  const Recorded recorded = RecordOneStep(dir);
+  const fs::path report_path = dir.path() / "influence.json";
+  ASSERT_EQ(RunGos("influence --trace " + recorded.trace.string() + " --checkpoint " +
+                   recorded.checkpoint.string() + " --out " + report_path.string())
+                .exit_code,
+            0);
+  const InfluenceReport report = ReadInfluenceReport(report_path);
+  ASSERT_EQ(report.steps.size(), 1u);
+  // A pruned segment and a kept one of the first view that has both.
+  const SegmentInfluence* pruned = nullptr;
+  const SegmentInfluence* kept = nullptr;
+  for (const SegmentInfluence& s : report.steps[0].segments) {
+    if (pruned && s.camera != pruned->camera) continue;
+    if (!pruned && s.kept_computed) pruned = &s;
+    if (!kept && !s.kept_computed && (!pruned || s.camera == pruned->camera)) kept = &s;
+  }
+  ASSERT_NE(pruned, nullptr);
+  ASSERT_NE(kept, nullptr);
+  ASSERT_EQ(kept->camera, pruned->camera);
+  const auto label = [](const SegmentInfluence& s) {
+    return (s.name.empty() ? std::string("unnamed") : s.name) + " (segment " +
+           std::to_string(s.segment) + ")";
+  };
+  const auto millimetres = [](double value) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.0f mm", value);
+    return std::string(text);
+  };
+  fs::path script =
+      dir.Write("script.txt", "view " + pruned->camera + "\nkeep " +
+                                  std::to_string(pruned->segment) + "\ncapture kept\ndrop " +
+                                  std::to_string(kept->segment) + "\ncapture dropped\n");
+  const fs::path out = dir.path() / "studio";
+  const RunResult studio =
+      RunGos("studio --headless --trace " + recorded.trace.string() + " --checkpoint " +
+             recorded.checkpoint.string() + " --script " + script.string() + " --out " +
+             out.string() + " --width 1280 --height 720");
+  ASSERT_EQ(studio.exit_code, 0) << studio.stderr_text;
+  EXPECT_TRUE(fs::exists(out / "kept.png"));
+  EXPECT_TRUE(fs::exists(out / "dropped.png"));
+  EXPECT_NE(studio.stderr_text.find("(keep " + label(*pruned) + ": target moves " +
+                                    millimetres(pruned->kept_target_shift_mm)),
+            std::string::npos)
+      << studio.stderr_text;
+  EXPECT_NE(studio.stderr_text.find("(drop " + label(*kept) + ": target moves " +
+                                    millimetres(kept->target_shift_mm)),
+            std::string::npos)
+      << studio.stderr_text;
+
+  // keep of a segment the pass did not prune, and --inputs that is not there: one line each,
+  // before anything is drawn.
+  script = dir.Write("script2.txt",
+                     "view " + kept->camera + "\nkeep " + std::to_string(kept->segment) + "\n");
+  const fs::path out2 = dir.path() / "studio2";
+  ExpectOneLineError(RunGos("studio --headless --trace " + recorded.trace.string() +
+                            " --checkpoint " + recorded.checkpoint.string() + " --script " +
+                            script.string() + " --out " + out2.string()),
+                     script.string() + ":2: segment " + std::to_string(kept->segment));
+  EXPECT_FALSE(fs::exists(out2));
+  const std::string no_inputs = (dir.path() / "none.json").string();
+  ExpectOneLineError(RunGos("studio --headless --trace " + recorded.trace.string() +
+                            " --checkpoint " + recorded.checkpoint.string() + " --inputs " +
+                            no_inputs + " --script " + script.string() + " --out " + out2.string()),
+                     no_inputs);
 }
 
 TEST(InfluenceCliTest, BadInputIsOneLineNamingTheFile) {

@@ -1,8 +1,9 @@
 // policy/influence.h: a traced step's input rebuilt from the trace, and the counterfactual
-// influence of its segments, with a stand-in network of known behaviour (its target is the
-// centroid of the brightest segment it is given), so that every number is known.
+// influence of its segments, with stand-in networks of known behaviour
+// (tests/support/known_network.h), so that every number is known.
 #include "policy/influence.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -12,87 +13,16 @@
 #include "base/error.h"
 #include "engine/image_io.h"
 #include "policy/trace.h"
+#include "tests/support/known_network.h"
 
 namespace gos {
 namespace {
 
-constexpr int kSide = 16;
-constexpr int kHeatmap = 4;  // one cell per 4 x 4 pixels
-
-// Segment 0 "oven/handle": columns 0-3, bright red (the heatmap's peak); segment 1
-// "room/floor": columns 8-15, dim; segment 2 "room/wall": columns 4-7, black (empty
-// background). The trace's pass pruned segment 0 in block 1 (what a bad pruning looks like).
-Trace MakeStep() {
-  TraceView view;
-  view.camera = "front";
-  view.width = view.height = kSide;
-  PngImage rgb{kSide, kSide, 3, 8, {}};
-  PngImage depth{kSide, kSide, 1, 16, {}};
-  const char* names[] = {"oven/handle", "room/floor", "room/wall"};
-  const int areas[] = {4 * kSide, 8 * kSide, 4 * kSide};
-  const std::array<int, 4> boxes[] = {{0, 0, 4, kSide}, {8, 0, kSide, kSide}, {4, 0, 8, kSide}};
-  for (int s = 0; s < 3; ++s) view.segments.push_back({s, names[s], areas[s], boxes[s]});
-  for (int y = 0; y < kSide; ++y) {
-    for (int x = 0; x < kSide; ++x) {
-      const int label = x < 4 ? 0 : x < 8 ? 2 : 1;
-      view.labels.push_back(label);
-      const uint8_t red = label == 0 ? 250 : label == 1 ? 60 : 0;
-      rgb.samples.insert(rgb.samples.end(), {red, 10, 10});
-      depth.samples.push_back(static_cast<uint16_t>(1000 + x));
-    }
-  }
-  view.rgb_png = EncodePngBytes(rgb, "rgb");
-  view.depth_png = EncodePngBytes(depth, "depth");
-  TraceBlock prune;
-  prune.kind = BlockKind::kPrune;
-  prune.tokens = {{{1}, 0.6}, {{2}, 0.4}};
-  prune.pruned = {{0, {0}, 0.1}};
-  view.blocks = {prune};
-  Trace step;
-  step.model = "prune";
-  step.step = 4;
-  step.language = "open the oven";
-  step.views = {view};
-  return step;
-}
-
-StepInput MakeInput() {
-  StepInput input;
-  input.step = 4;
-  input.proprio = {0, -0.78, 0, -2.35, 0, 1.57, 0.78, 0.04, 0.04};
-  input.cameras = {{"front", 20, 20, 8, 8, Eigen::Matrix4d::Identity()}};
-  return input;
-}
-
-// The stand-in network: target = (u, v, 0) / 100 of the centroid of the segment with the
-// highest mean red; heatmap = one-hot at that centroid's cell.
-PolicySampleOutput KnownNetwork(const PolicySample& sample) {
-  const PolicyView& view = sample.views.at(0);
-  int best = -1;
-  double best_red = -1, best_u = 0, best_v = 0;
-  for (size_t s = 0; s < view.segments.size(); ++s) {
-    double red = 0, u = 0, v = 0;
-    int count = 0;
-    for (int p = 0; p < view.frame.width * view.frame.height; ++p) {
-      if (!view.segments[s].mask[p]) continue;
-      red += view.frame.rgb[p * 3];
-      u += p % view.frame.width + 0.5;
-      v += p / view.frame.width + 0.5;
-      ++count;
-    }
-    if (count > 0 && red / count > best_red) {
-      best = static_cast<int>(s), best_red = red / count, best_u = u / count, best_v = v / count;
-    }
-  }
-  PolicySampleOutput out;
-  out.heatmap_size = kHeatmap;
-  out.heatmaps = {std::vector<float>(kHeatmap * kHeatmap, 0.0f)};
-  if (best >= 0) {
-    out.action.target_W = Eigen::Vector3d(best_u / 100, best_v / 100, 0);
-    out.heatmaps[0][static_cast<int>(best_v / 4) * kHeatmap + static_cast<int>(best_u / 4)] = 1;
-  }
-  return out;
-}
+constexpr int kSide = testing::kKnownViewSide;
+using testing::KnownNetwork;
+using testing::PruningNetwork;
+Trace MakeStep() { return testing::MakeKnownStep(); }
+StepInput MakeInput() { return testing::MakeKnownInput(); }
 
 TEST(InfluenceTest, TheSampleIsRebuiltFromTheTrace) {
   const Trace step = MakeStep();
@@ -163,6 +93,39 @@ TEST(InfluenceTest, RemovingThePeakSegmentMovesTheTargetAndEmptyBackgroundDoesNo
   EXPECT_EQ(pruned[0].name, "oven/handle");
 }
 
+TEST(InfluenceTest, APrunedSegmentForcedBackInIsMeasuredToo) {
+  const StepInfluence influence = ComputeStepInfluence(MakeStep(), MakeInput(), PruningNetwork);
+  ASSERT_EQ(influence.segments.size(), 3u);
+  const SegmentInfluence& handle = influence.segments[0];
+  // Removing it changes nothing (the pass had pruned it); forcing it back in moves the target
+  // from the floor (u 12 px) to the handle (u 2 px): 0.1 m.
+  EXPECT_NEAR(handle.target_shift_mm, 0.0, 1e-9);
+  ASSERT_TRUE(handle.kept_computed);
+  EXPECT_NEAR(handle.kept_target_shift_mm, 100.0, 1e-9);
+  EXPECT_NEAR(handle.kept_heatmap_change, 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(LargestTargetShiftMm(handle), 100.0);
+  // Only pruned segments get the second pass.
+  EXPECT_FALSE(influence.segments[1].kept_computed);
+  EXPECT_FALSE(influence.segments[2].kept_computed);
+  // Removal alone would not flag it; the forced pass does.
+  const std::vector<SegmentInfluence> listed = ListInfluentialPruned(influence);
+  ASSERT_EQ(listed.size(), 1u);
+  EXPECT_EQ(listed[0].name, "oven/handle");
+}
+
+TEST(InfluenceTest, CounterfactualSamplesDropOrForceOneSegment) {
+  const PolicySample full = SampleFromTraceStep(MakeStep(), MakeInput());
+  const PolicySample dropped = CounterfactualSample(full, 0, 1, Counterfactual::kDrop);
+  ASSERT_EQ(dropped.views[0].segments.size(), 2u);
+  EXPECT_EQ(dropped.views[0].segments[1].name, "room/wall");
+  const PolicySample kept = CounterfactualSample(full, 0, 0, Counterfactual::kKeep);
+  EXPECT_EQ(kept.views[0].segments.size(), 3u);
+  EXPECT_EQ(kept.views[0].forced_kept_segment_ids, std::vector<int>{full.views[0].segments[0].id});
+  EXPECT_THROW(CounterfactualSample(full, 1, 0, Counterfactual::kDrop), InputError);
+  EXPECT_THROW(CounterfactualSample(full, 0, 3, Counterfactual::kKeep), InputError);
+  EXPECT_STREQ(CounterfactualName(Counterfactual::kKeep), "keep");
+}
+
 TEST(InfluenceTest, ReportJsonRoundTrips) {
   InfluenceReport report;
   report.trace = "out/trace.json";
@@ -175,6 +138,19 @@ TEST(InfluenceTest, ReportJsonRoundTrips) {
   EXPECT_EQ(back.steps[0].segments[0].name, "oven/handle");
   EXPECT_DOUBLE_EQ(back.steps[0].segments[0].target_shift_mm,
                    report.steps[0].segments[0].target_shift_mm);
+  EXPECT_TRUE(back.steps[0].segments[0].kept_computed);
+  EXPECT_DOUBLE_EQ(back.steps[0].segments[0].kept_target_shift_mm,
+                   report.steps[0].segments[0].kept_target_shift_mm);
+  EXPECT_FALSE(back.steps[0].segments[1].kept_computed);
+  // A report of the first format (no "kept") still reads.
+  const InfluenceReport old = ParseInfluenceReportJson(
+      R"({"format": "gos-influence-1", "trace": "t.json", "steps": [{"step": 0, "segments": [)"
+      R"({"camera": "front", "segment": 0, "name": "a", "area_px": 4, "pruned_in_block": 2,)"
+      R"( "target_shift_mm": 3.5, "heatmap_change": 0.1, "gripper_changed": false}]}]})",
+      "old.json");
+  ASSERT_EQ(old.steps.at(0).segments.size(), 1u);
+  EXPECT_FALSE(old.steps[0].segments[0].kept_computed);
+  EXPECT_DOUBLE_EQ(old.steps[0].segments[0].target_shift_mm, 3.5);
   EXPECT_THROW(ParseInfluenceReportJson("{\"format\": 1}", "x.json"), InputError);
 }
 

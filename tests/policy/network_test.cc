@@ -254,6 +254,43 @@ TEST(NetworkTest, FillTraceHasEveryViewBlockAndTheAction) {
   EXPECT_EQ(trace.action.target_W, output.samples[0].action.target_W);
 }
 
+// The counterfactual "keep" (PolicyView::forced_kept_segment_ids): a segment the first prune
+// block dropped survives every prune block when forced, and the token counts stay the schedule's.
+TEST(NetworkTest, AForcedKeptSegmentSurvivesEveryPrune) {
+  const Policy policy(ModelVariant::kPrune, SmallConfig(), 9);
+  PolicySample sample = SampleWithCounts({20, 20, 20, 20, 20, 20}, 10);
+  const PolicyOutput before = policy.Infer({sample}, {.record_blocks = true});
+  const std::vector<TraceBlock>& blocks = before.samples[0].blocks[0];
+  int pruned_segment = -1;
+  for (const TraceBlock& block : blocks) {
+    if (!block.pruned.empty()) {
+      pruned_segment = block.pruned[0].members.at(0);
+      break;
+    }
+  }
+  ASSERT_GE(pruned_segment, 0) << "the prune model prunes 20 -> 4 tokens";
+  sample.views[0].forced_kept_segment_ids = {pruned_segment};
+  const PolicyOutput after = policy.Infer({sample}, {.record_blocks = true});
+  ASSERT_EQ(after.samples[0].blocks[0].size(), blocks.size());
+  for (size_t k = 0; k < blocks.size(); ++k) {
+    const TraceBlock& block = after.samples[0].blocks[0][k];
+    EXPECT_EQ(block.tokens.size(), blocks[k].tokens.size()) << "block " << k;
+    for (const TracePrunedToken& pruned : block.pruned) {
+      for (const int member : pruned.members) EXPECT_NE(member, pruned_segment) << "block " << k;
+    }
+  }
+  bool alive_at_the_end = false;
+  for (const TraceToken& token : after.samples[0].blocks[0].back().tokens) {
+    for (const int member : token.members) alive_at_the_end |= member == pruned_segment;
+  }
+  EXPECT_TRUE(alive_at_the_end);
+  // The other views are untouched.
+  EXPECT_EQ(after.samples[0].blocks[1].back().tokens.size(),
+            before.samples[0].blocks[1].back().tokens.size());
+  EXPECT_EQ(after.samples[0].blocks[1].back().pruned.size(),
+            before.samples[0].blocks[1].back().pruned.size());
+}
+
 TEST(NetworkTest, ClipReportsAMissingRelevanceMap) {
   const Policy policy(ModelVariant::kClip, SmallConfig(), 0);
   PolicySample sample = SampleWithCounts({20, 20, 20, 20, 20, 20}, 12);

@@ -87,7 +87,7 @@ TEST(StudioScriptTest, UnknownCommandNamesItsLine) {
       [] { ParseStudioScript("load t.json\n\n# zoom in\nzoom 3\ncapture a\n", "s.txt"); });
   EXPECT_EQ(message,
             "s.txt:4: unknown command 'zoom' (commands: load, step, block, view, "
-            "overlay, capture)");
+            "overlay, capture, drop, keep)");
 }
 
 TEST(StudioScriptTest, BadArgumentsNameTheirLine) {
