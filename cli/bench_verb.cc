@@ -33,7 +33,7 @@ struct BenchArgs {
   int physics_steps = 4800;  // 20 s of simulated time at 240 Hz
   int size_px = 192;
   bool policy = false;  // also time the gos and sam forward passes (small config)
-  bool record = false;  // also time `gos record` of a 10-step episode (expert, open_oven)
+  bool record = false;  // also time `gos record` of a 10-step episode (expert, open_grill)
 };
 
 double MillisecondsSince(Clock::time_point start) {
@@ -60,16 +60,17 @@ void BenchPolicy(Json* json) {
   (*json)["sam_over_gos_flops"] = sam_gflops / gos_gflops;
 }
 
-// `gos record` of the scripted expert's first 10 steps of open_oven (challenging, seed 0): the
-// whole recording (scene, render, segments, frames, trace, video, HTML), into a temporary folder
-// removed afterwards.
+// `gos record` of the scripted expert's 10 steps of open_grill (canonical, seed 0; its plan has
+// 10 keyframes, where open_oven's expert is done after 3-5): the
+// whole recording (scene, render, segments, frames, trace, the video with its motion frames at
+// 10 per simulated second, HTML), into a temporary folder removed afterwards.
 void BenchRecord(Json* json) {
   char pattern[] = "/tmp/gos_bench_record_XXXXXX";
   if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot create a temporary folder");
   const std::filesystem::path dir = pattern;
   EpisodeRecordingOptions record;
-  record.task = "open_oven";
-  record.variant = Variant::kChallenging;
+  record.task = "open_grill";
+  record.variant = Variant::kCanonical;
   record.seed = 0;
   record.max_steps = 10;
   record.out = dir / "rec";
@@ -81,6 +82,9 @@ void BenchRecord(Json* json) {
                      recording.result.reason + ")");
   }
   (*json)["record_10_steps_s"] = MillisecondsSince(start) / 1000.0;
+  (*json)["record_steps"] = recording.frames;
+  (*json)["record_motion_frames"] = recording.motion_frames;
+  (*json)["record_video_frames"] = recording.video_frames;
   (*json)["record_html_bytes"] = std::filesystem::file_size(record.out / "snapshot.html");
   (*json)["record_video_bytes"] = std::filesystem::file_size(record.out / "episode.mp4");
   (*json)["record_trace_bytes"] = std::filesystem::file_size(record.out / "trace.json");
@@ -132,7 +136,7 @@ VerbRunner AddBenchFlags(CLI::App* command) {
                     "segments, 2 threads) and count their FLOPs");
   command->add_flag("--record", args->record,
                     "also time gos record of a 10-step episode (scripted expert, "
-                    "open_oven challenging seed 0: frames, video, trace, HTML)");
+                    "open_grill canonical seed 0: frames, video with motion frames, trace, HTML)");
   return [args] { return RunBench(*args); };
 }
 

@@ -35,8 +35,9 @@ struct RecordArgs {
   bool frames_only = false;   // skip the video and the HTML
   int size_px = 0;            // camera size; 0: 192 for a policy (shrunk to its size), 96 expert
   int max_steps = 25;
-  int block = -1;  // block whose groups the frames show; -1: the last
-  int fps = 2;     // video frames per second (one frame per step)
+  int block = -1;       // block whose groups the frames show; -1: the last
+  int fps = 2;          // debug (keyframe) frames per second of video
+  int motion_fps = 10;  // frames per simulated second while the arm moves (0: none)
   std::string segments = "parts";
 };
 
@@ -93,6 +94,7 @@ int RunRecord(const RecordArgs& args) {
   options.max_steps = args.max_steps;
   options.block = args.block;
   options.fps = args.fps;
+  options.motion_fps = args.motion_fps;
   options.segments = args.segments;
   options.on_step = [&](int step, const std::string& status) {
     std::fprintf(stderr, "gos record: step %d: %s; elapsed %s\n", step + 1, status.c_str(),
@@ -107,10 +109,17 @@ int RunRecord(const RecordArgs& args) {
   if (recording.frames == 0) {
     throw InputError("gos record: the episode ended before its first step (" + result.reason + ")");
   }
+  char video[96] = "";
+  if (!args.frames_only) {
+    std::snprintf(video, sizeof(video),
+                  ", episode.mp4 (%.1f s at %d fps, %d frames of motion), snapshot.html",
+                  static_cast<double>(recording.video_frames) /
+                      (args.motion_fps > 0 ? args.motion_fps : args.fps),
+                  args.motion_fps > 0 ? args.motion_fps : args.fps, recording.motion_frames);
+  }
   std::printf("gos record: %s after %d steps (%s): %zu frames%s in %.1f s -> %s\n",
               result.success ? "success" : "failure", result.steps, result.reason.c_str(),
-              recording.frames, args.frames_only ? "" : ", episode.mp4, snapshot.html",
-              SecondsSince(start), args.out.c_str());
+              recording.frames, video, SecondsSince(start), args.out.c_str());
   return 0;
 }
 
@@ -140,9 +149,15 @@ VerbRunner AddRecordFlags(CLI::App* command) {
                    "block whose token groups the frames show (0 = before the first block; "
                    "default: the last)")
       ->check(CLI::Range(0, 1000));
-  command->add_option("--fps", args->fps, "video frames per second (one frame per step)")
+  command->add_option("--fps", args->fps, "keyframe (debug) frames per second of video")
       ->capture_default_str()
       ->check(CLI::Range(1, 60));
+  command
+      ->add_option("--motion-fps", args->motion_fps,
+                   "frames per simulated second of the arm's motion between keyframes, rendered "
+                   "headless (0: one frame after each action only)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 60));
   command->add_option("--segments", args->segments, "segment source: parts or auto")
       ->capture_default_str();
   return [args] { return RunRecord(*args); };

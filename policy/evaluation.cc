@@ -318,6 +318,7 @@ EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& sour
       [&] {
         scene.Step();
         ++result.physics_steps;
+        if (options.on_physics_step) options.on_physics_step(task_scene, result.physics_steps);
       },
       options.motion);
   source.BeginEpisode(task_scene);

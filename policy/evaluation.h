@@ -229,6 +229,9 @@ struct EvalOptions {
   MotionOptions motion;
   // Called after every executed step (the scene as the step left it).
   std::function<void(const TaskScene& task_scene, const EvalStep& step)> on_step;
+  // Called after every 240 Hz physics step of the executor (the settle before the first step
+  // excluded), with the episode's count of them so far (1, 2, ...): `gos record`'s motion frames.
+  std::function<void(const TaskScene& task_scene, int physics_steps)> on_physics_step;
 };
 
 // Runs one episode. Throws InputError for an unknown task; everything that happens in the

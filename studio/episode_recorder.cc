@@ -1,5 +1,6 @@
 #include "studio/episode_recorder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -127,8 +128,22 @@ class Recording {
     frames_.push_back(ComposeDebugFrame(trace_.steps.back(), options_.block, captions_.back()));
     WriteFrame(FramePath(options_.out, step.step), frames_.back());
     if (!options_.frames_only) {
-      after_frames_.push_back(ComposeMotionFrame(trace_.steps.back(), RenderScene(task_scene),
-                                                 captions_.back(), "after the action"));
+      // The previous step's frames go to the video; this step's wait for its outcome.
+      FlushPendingFrames();
+      pending_.push_back({frames_.back(), DebugFrameRepeats()});
+      for (size_t i = 0; i < motion_views_.size(); ++i) {
+        char label[48];
+        std::snprintf(label, sizeof(label), "moving, +%.1f s",
+                      static_cast<double>(i + 1) / options_.motion_fps);
+        pending_.push_back(
+            {ComposeMotionFrame(trace_.steps.back(), motion_views_[i], captions_.back(), label),
+             1});
+      }
+      motion_frames_ += static_cast<int>(motion_views_.size());
+      motion_views_.clear();
+      pending_.push_back({ComposeMotionFrame(trace_.steps.back(), RenderScene(task_scene),
+                                             captions_.back(), "after the action"),
+                          1});
     }
     WriteTrace(trace_path_, trace_);
     // The pass's cameras and proprio, for re-running it from the trace (gos influence).
@@ -145,22 +160,29 @@ class Recording {
     WriteFrame(FramePath(options_.out, trace_.steps.back().step), frames_.back());
     WriteTrace(trace_path_, trace_);
     if (!options_.frames_only) {
-      // Per step: the keyframe's debug frame, then the scene as its action left it (the last
-      // one is the episode's final state, captioned with the outcome).
-      after_frames_.back() =
+      // Per step: the keyframe's debug frame, the executor's motion, then the scene as the
+      // action left it (the last step's: the episode's final state, captioned with the outcome).
+      GOS_CHECK(!pending_.empty());
+      pending_.front().frame = frames_.back();
+      pending_.back().frame =
           ComposeMotionFrame(trace_.steps.back(), last_render_, captions_.back(), "final state");
-      std::vector<RgbImage> video;
-      video.reserve(frames_.size() + after_frames_.size());
-      for (size_t i = 0; i < frames_.size(); ++i) {
-        video.push_back(frames_[i]);
-        if (i < after_frames_.size()) video.push_back(after_frames_[i]);
-      }
-      WriteVideo(options_.out / "episode.mp4", video, options_.fps);
+      FlushPendingFrames();
+      video_->Finish();
       WriteSnapshot(options_.out / "snapshot.html", trace_);
     }
   }
 
   size_t num_frames() const { return frames_.size(); }
+  int motion_frames() const { return motion_frames_; }
+  int video_frames() const { return video_ ? video_->frames_written() : 0; }
+
+  // EvalOptions::on_physics_step: the cameras every 240 / motion_fps physics steps while the
+  // executor moves (the video's motion frames).
+  void AddPhysicsStep(const TaskScene& task_scene, int physics_steps) {
+    if (options_.frames_only || options_.motion_fps <= 0) return;
+    const int stride = std::max(1, kPhysicsHz / options_.motion_fps);
+    if (physics_steps % stride == 0) motion_views_.push_back(RenderScene(task_scene));
+  }
 
  private:
   const Policy* policy_;
@@ -183,9 +205,34 @@ class Recording {
     return last_render_;
   }
 
+  static constexpr int kPhysicsHz = 240;
+
+  // The video's rate: motion_fps with motion frames (a debug frame then lasts 1 / fps s), else
+  // fps (one frame per step and one after it).
+  int VideoFps() const { return options_.motion_fps > 0 ? options_.motion_fps : options_.fps; }
+  int DebugFrameRepeats() const {
+    return options_.motion_fps > 0
+               ? std::max(1, static_cast<int>(std::lround(static_cast<double>(options_.motion_fps) /
+                                                          options_.fps)))
+               : 1;
+  }
+  void FlushPendingFrames() {
+    if (!video_) video_.emplace(options_.out / "episode.mp4", VideoFps());
+    for (const PendingFrame& pending : pending_) video_->Append(pending.frame, pending.repeats);
+    pending_.clear();
+  }
+
   std::vector<FrameCaption> captions_;
   std::vector<RgbImage> frames_;
-  std::vector<RgbImage> after_frames_;  // the scene after each step's action (video only)
+  // The video, written as the episode runs; the last step's frames wait for its outcome.
+  struct PendingFrame {
+    RgbImage frame;
+    int repeats = 1;
+  };
+  std::optional<VideoStream> video_;
+  std::vector<PendingFrame> pending_;
+  std::vector<std::vector<RgbImage>> motion_views_;  // the step in progress: cameras while moving
+  int motion_frames_ = 0;
   std::unique_ptr<Renderer> renderer_;
   std::vector<RgbdFrame> rendered_;
   std::vector<RgbImage> last_render_;
@@ -215,11 +262,16 @@ EpisodeRecording RecordEpisode(const Policy* policy, const EpisodeRecordingOptio
   eval_options.on_step = [&](const TaskScene& task_scene, const EvalStep& step) {
     recording.AddStep(task_scene, step);
   };
+  eval_options.on_physics_step = [&](const TaskScene& task_scene, int physics_steps) {
+    recording.AddPhysicsStep(task_scene, physics_steps);
+  };
   EpisodeRecording result;
   result.result = RunEvalEpisode(EvalEpisodeSpec{options.task, options.variant, options.seed},
                                  *source, eval_options);
   result.frames = recording.num_frames();
   if (result.frames > 0) recording.Finish(result.result);
+  result.motion_frames = recording.motion_frames();
+  result.video_frames = recording.video_frames();
   return result;
 }
 

@@ -4,9 +4,10 @@
 //   OUT/trace.json            every step's trace (schema 3, with its result) and the outcome
 //   OUT/inputs.json           per step the pass's cameras and proprio (policy/influence.h), so
 //                             that gos influence can re-run it from the trace
-//   OUT/episode.mp4           the frames as H.264 (studio/video.h): per step its debug frame,
-//                             then the scene as the step's action left it (the cameras
-//                             rendered after the executor settled; the last: the final state)
+//   OUT/episode.mp4           the frames as H.264 (studio/video.h): per step its debug frame
+//                             (1 / fps s), the cameras while the executor moves (motion_fps
+//                             frames per simulated second), then the scene as the step's
+//                             action left it (the last: the final state)
 //   OUT/snapshot.html         the HTML snapshot of the trace (studio/snapshot.h)
 // Every file appears atomically; the frames and the trace are written as the episode runs, so
 // an interrupted run keeps the steps it finished. The last frame says how the episode ended.
@@ -33,12 +34,15 @@ struct EpisodeRecordingOptions {
   std::string task;  // as FindTask names it
   Variant variant = Variant::kCanonical;
   uint64_t seed = 0;
-  std::filesystem::path out;       // must exist, with out/frames (the caller checks it is writable)
-  bool frames_only = false;        // write the frames and the trace only: no video, no HTML
-  int camera_size_px = 0;          // 0: the policy's image size; kExpertImageSizePx for the expert
-  int max_steps = 25;              // keyframe steps at most
-  int block = -1;                  // block whose token groups the frames show; -1: the last
-  int fps = 2;                     // video frames per second (one frame per step)
+  std::filesystem::path out;  // must exist, with out/frames (the caller checks it is writable)
+  bool frames_only = false;   // write the frames and the trace only: no video, no HTML
+  int camera_size_px = 0;     // 0: the policy's image size; kExpertImageSizePx for the expert
+  int max_steps = 25;         // keyframe steps at most
+  int block = -1;             // block whose token groups the frames show; -1: the last
+  int fps = 2;                // debug (keyframe) frames per second of video
+  // Frames per simulated second while the executor moves, rendered headless (0: none, one
+  // frame after each action only). With motion the video runs at motion_fps.
+  int motion_fps = 10;
   std::string segments = "parts";  // the requested segment source: parts | auto
   // Called after each step's frame and trace are on disk: the step (0-based) and its status
   // line ("running: ...", "success: ...", "step N: <motion failure>").
@@ -47,7 +51,9 @@ struct EpisodeRecordingOptions {
 
 struct EpisodeRecording {
   EvalEpisodeResult result;
-  size_t frames = 0;  // 0: the episode ended before its first step, and nothing was written
+  size_t frames = 0;      // 0: the episode ended before its first step, and nothing was written
+  int motion_frames = 0;  // video frames of the executor's motion
+  int video_frames = 0;   // frame periods in episode.mp4 (0 with frames_only)
 };
 
 // Records the episode of `policy`, or of the scripted expert when `policy` is null (its

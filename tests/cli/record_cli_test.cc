@@ -1,5 +1,6 @@
 // `gos record` run as a user would: frames, an H.264 video, the episode's trace and the HTML
 // snapshot; --frames-only; one-line errors for bad input.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -68,6 +69,18 @@ TEST(RecordCliTest, ExpertEpisodeWritesFramesVideoTraceAndSnapshot) {
   EXPECT_EQ(last.height, first.height);
   EXPECT_NE(first.samples, last.samples) << "the arm moved between step 0 and step 2";
 
+  // The video at 10 fps: per step its debug frame for 0.5 s (--fps 2), the arm's motion at 10
+  // frames per simulated second, the scene after the action; the last frame held 2 s.
+  double video_s = 0;
+  int motion_frames = -1;
+  const size_t at = result.stdout_text.find("episode.mp4 (");
+  ASSERT_NE(at, std::string::npos) << result.stdout_text;
+  ASSERT_EQ(std::sscanf(result.stdout_text.c_str() + at, "episode.mp4 (%lf s at 10 fps, %d frames",
+                        &video_s, &motion_frames),
+            2)
+      << result.stdout_text;
+  EXPECT_GT(motion_frames, 3) << "three moves of at least 0.1 s each";
+  EXPECT_NEAR(video_s, (3 * 5 + motion_frames + 3 + 19) / 10.0, 1e-9);
   // An MP4 (ftyp box first) holding an H.264 track (the avc1 sample entry).
   const std::string video = gos::testing::ReadFile(out / "episode.mp4");
   ASSERT_GT(video.size(), 1000u);
