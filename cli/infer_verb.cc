@@ -27,9 +27,10 @@ struct InferArgs {
   std::filesystem::path checkpoint;  // set: its network; else --model/--config, untrained
   std::string model = "gos";
   std::string config = "small";
-  uint64_t init_seed = 0;          // parameter initialisation when no checkpoint is given
-  std::string segments = "parts";  // parts | auto (vlm always filters parts)
-  int size_px = 0;                 // 0: the config's image size
+  uint64_t init_seed = 0;           // parameter initialisation when no checkpoint is given
+  std::string segments = "parts";   // parts | auto (vlm always filters parts)
+  int size_px = 0;                  // 0: the config's image size
+  std::filesystem::path relevance;  // clip: DIR/<camera>.png instead of the CLIP stand-in
   std::filesystem::path trace;
 };
 
@@ -47,6 +48,7 @@ EpisodeTrace InferTrace(const InferArgs& args) {
   options.seed = args.seed;
   options.segments = args.segments;
   options.camera_size_px = args.size_px;
+  options.relevance_dir = args.relevance;
   return InferFirstObservationTrace(policy, options, [](const std::string& warning) {
     std::fprintf(stderr, "gos infer: warning: %s\n", warning.c_str());
   });
@@ -103,6 +105,10 @@ VerbRunner AddInferFlags(CLI::App* command) {
       ->capture_default_str();
   command->add_option("--size", args->size_px, "camera size, px (default: the config's)")
       ->check(CLI::Range(8, 4096));
+  command->add_option("--relevance", args->relevance,
+                      "clip only: a folder of relevance maps, <camera>.png per view (grayscale, "
+                      "8 or 16 bit, the camera size or a whole multiple), used instead of the "
+                      "CLIP stand-in");
   command->add_option("--trace", args->trace, "trace JSON to write")->required();
   return [args] { return RunInfer(*args); };
 }

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "base/error.h"
+#include "engine/image_io.h"
+
 namespace gos {
 
 namespace {
@@ -98,6 +101,38 @@ std::vector<float> GoalRelevanceMap(const RgbdFrame& frame, const std::vector<Se
   const std::vector<float> coarse = CoarseGoalRelevance(frame, parts, goal_part_names);
   if (coarse.empty()) return {};
   return UpsampleRelevance(coarse, kGrid, frame.width, frame.height);
+}
+
+std::vector<float> ReadRelevanceMap(const std::filesystem::path& png, int width, int height) {
+  GOS_CHECK(width > 0 && height > 0);
+  if (!std::filesystem::is_regular_file(png)) {
+    throw InputError(png.string() + ": no relevance map (one grayscale PNG per camera)");
+  }
+  const PngImage image = ReadPng(png);
+  if (image.channels != 1) {
+    throw InputError(png.string() + ": a relevance map is one channel (grayscale), not " +
+                     std::to_string(image.channels));
+  }
+  if (image.width % width != 0 || image.height % height != 0 ||
+      image.width / width != image.height / height) {
+    throw InputError(png.string() + ": " + std::to_string(image.width) + "x" +
+                     std::to_string(image.height) + " px is not the view's " +
+                     std::to_string(width) + "x" + std::to_string(height) +
+                     " or a whole multiple of it");
+  }
+  const int k = image.width / width;
+  const double scale = 1.0 / ((image.bit_depth == 16 ? 65535.0 : 255.0) * k * k);
+  std::vector<float> map(static_cast<size_t>(width) * height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      double sum = 0;
+      for (int dy = 0; dy < k; ++dy) {
+        for (int dx = 0; dx < k; ++dx) sum += image.at(x * k + dx, y * k + dy, 0);
+      }
+      map[static_cast<size_t>(y) * width + x] = static_cast<float>(sum * scale);
+    }
+  }
+  return map;
 }
 
 }  // namespace gos

@@ -20,6 +20,7 @@
 // empty ones (policy/training_data.cc, policy/observation.cc).
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -46,5 +47,11 @@ std::vector<float> UpsampleRelevance(const std::vector<float>& coarse, int grid,
 // part ids (the network then reports the missing map and reads zeros).
 std::vector<float> GoalRelevanceMap(const RgbdFrame& frame, const std::vector<SegmentInfo>& parts,
                                     const std::vector<std::string>& goal_part_names);
+
+// A map given by the user (`gos infer --relevance DIR`: DIR/<camera>.png): a 1-channel PNG,
+// 8- or 16-bit, values / the depth's maximum in [0, 1]; the view's size or a whole multiple of
+// it (averaged down in k x k boxes). Returns [height * width]. Throws InputError naming the file
+// (missing, not gray, a size that is not the view's).
+std::vector<float> ReadRelevanceMap(const std::filesystem::path& png, int width, int height);
 
 }  // namespace gos

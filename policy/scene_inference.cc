@@ -4,8 +4,10 @@
 #include <optional>
 #include <utility>
 
+#include "base/error.h"
 #include "engine/renderer.h"
 #include "policy/observation.h"
+#include "policy/relevance.h"
 #include "policy/segments.h"
 #include "scenes/task_scene.h"
 
@@ -24,8 +26,18 @@ EpisodeTrace InferFirstObservationTrace(const Policy& policy, const SceneInferen
   const std::unique_ptr<Renderer> renderer = Renderer::Create(task_scene.scene->render_model());
   SegmentOptions segment_options;
   segment_options.max_segments = config.max_segments;
-  const PolicySample sample =
+  PolicySample sample =
       MakePolicySample(*task_scene.scene, task_scene, variant, source, *renderer, segment_options);
+  if (!options.relevance_dir.empty()) {
+    if (variant != ModelVariant::kClip) {
+      throw InputError(options.relevance_dir.string() + ": relevance maps are read by the clip " +
+                       "model only, not " + ModelVariantName(variant));
+    }
+    for (PolicyView& view : sample.views) {
+      view.relevance = ReadRelevanceMap(options.relevance_dir / (view.camera.name + ".png"),
+                                        view.frame.width, view.frame.height);
+    }
+  }
 
   PolicyForwardOptions forward;
   forward.record_blocks = true;

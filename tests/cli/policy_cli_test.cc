@@ -36,6 +36,42 @@ TEST(PolicyCliTest, FlopsJsonHasEveryModuleAndTheTotal) {
             json.at("total_gflops").get<double>());
 }
 
+// clip with the user's relevance maps (--relevance DIR, <camera>.png per view) instead of the
+// CLIP stand-in: the maps reach the network (all-ones and all-zeros maps give other outputs);
+// a missing map or another model is one line naming the file.
+TEST(PolicyCliTest, InferReadsTheUsersRelevanceMaps) {
+  gos::testing::TempDir dir;
+  const auto write_maps = [&](const std::string& folder, uint16_t level, int size) {
+    for (const char* camera : {"front", "back", "left", "right", "overhead", "wrist"}) {
+      PngImage map{size, size, 1, 8,
+                   std::vector<uint16_t>(static_cast<size_t>(size) * size, level)};
+      std::filesystem::create_directories(dir.path() / folder);
+      WritePng(dir.path() / folder / (std::string(camera) + ".png"), map);
+    }
+    return (dir.path() / folder).string();
+  };
+  const std::string ones = write_maps("ones", 255, 96);
+  const std::string zeros = write_maps("zeros", 0, 192);  // twice the camera size: averaged
+  const auto infer = [&](const std::string& maps, const std::string& name) {
+    const std::filesystem::path trace = dir.path() / name;
+    const RunResult result = RunGos("infer --task open_oven --model clip --relevance " + maps +
+                                    " --trace " + trace.string());
+    EXPECT_EQ(result.exit_code, 0) << result.stderr_text;
+    EXPECT_EQ(result.stderr_text.find("warning"), std::string::npos) << result.stderr_text;
+    return ReadTrace(trace).steps.at(0);
+  };
+  const Trace with_ones = infer(ones, "ones.json");
+  const Trace with_zeros = infer(zeros, "zeros.json");
+  EXPECT_NE(with_ones.views.at(0).heatmap, with_zeros.views.at(0).heatmap);
+
+  const std::string trace = " --trace " + (dir.path() / "t.json").string();
+  std::filesystem::remove(dir.path() / "ones" / "wrist.png");
+  ExpectOneLineError(RunGos("infer --task open_oven --model clip --relevance " + ones + trace),
+                     ones + "/wrist.png: no relevance map");
+  ExpectOneLineError(RunGos("infer --task open_oven --model gos --relevance " + zeros + trace),
+                     zeros + ": relevance maps are read by the clip model only, not gos");
+}
+
 TEST(PolicyCliTest, InferWritesATraceThatFollowsTheSchedule) {
   gos::testing::TempDir dir;
   const std::filesystem::path trace_path = dir.path() / "trace.json";

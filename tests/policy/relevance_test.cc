@@ -6,6 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "base/error.h"
+#include "engine/image_io.h"
+#include "tests/support/temp_dir.h"
 
 namespace gos {
 namespace {
@@ -86,6 +92,46 @@ TEST(RelevanceTest, NoGoalPartGivesZerosAndNoPartIdsGiveNoMap) {
   EXPECT_EQ(*std::max_element(none.begin(), none.end()), 0.0f);
   frame.part_id.clear();
   EXPECT_TRUE(GoalRelevanceMap(frame, kParts, kGoal).empty());
+}
+
+// A user's map: the view's size, or a whole multiple averaged down; 8 or 16 bits.
+TEST(RelevanceTest, AUsersMapIsReadAtTheViewsSize) {
+  gos::testing::TempDir dir;
+  PngImage big{8, 4, 1, 8, std::vector<uint16_t>(32, 0)};
+  for (int x = 0; x < 4; ++x) big.samples[x] = 255;  // the top row's left half
+  WritePng(dir.path() / "front.png", big);
+  // 8 x 4 -> 4 x 2: the top-left 2 x 2 boxes hold two 255s each.
+  const std::vector<float> half = ReadRelevanceMap(dir.path() / "front.png", 4, 2);
+  EXPECT_EQ(half, (std::vector<float>{0.5f, 0.5f, 0, 0, 0, 0, 0, 0}));
+  const std::vector<float> same = ReadRelevanceMap(dir.path() / "front.png", 8, 4);
+  EXPECT_EQ(same[0], 1.0f);
+  EXPECT_EQ(same[4], 0.0f);
+  PngImage deep{2, 2, 1, 16, {65535, 0, 0, 32768}};
+  WritePng(dir.path() / "deep.png", deep);
+  const std::vector<float> sixteen = ReadRelevanceMap(dir.path() / "deep.png", 2, 2);
+  EXPECT_FLOAT_EQ(sixteen[0], 1.0f);
+  EXPECT_NEAR(sixteen[3], 0.5, 1e-4);
+
+  const auto error_of = [](const std::filesystem::path& path, int w, int h) {
+    try {
+      ReadRelevanceMap(path, w, h);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  const std::string missing = (dir.path() / "left.png").string();
+  EXPECT_EQ(error_of(missing, 4, 2), missing + ": no relevance map (one grayscale PNG per camera)");
+  const std::string front = (dir.path() / "front.png").string();
+  EXPECT_EQ(error_of(front, 3, 2),
+            front + ": 8x4 px is not the view's 3x2 or a whole multiple of it");
+  EXPECT_EQ(error_of(front, 8, 2),
+            front + ": 8x4 px is not the view's 8x2 or a whole multiple of it");
+  PngImage rgb{2, 2, 3, 8, std::vector<uint16_t>(12, 9)};
+  WritePng(dir.path() / "rgb.png", rgb);
+  EXPECT_EQ(
+      error_of(dir.path() / "rgb.png", 2, 2),
+      (dir.path() / "rgb.png").string() + ": a relevance map is one channel (grayscale), not 3");
 }
 
 }  // namespace
