@@ -7,9 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <numeric>
+#include <string>
 #include <thread>
 
 #include "base/error.h"
@@ -342,6 +345,54 @@ TEST(DataParallelTest, TwoRanksAverageToOneProcessesGradient) {
   ASSERT_GT(scale, 0);
   EXPECT_LE(MaxAbsDifference(gradients[0], single), 1e-5 * std::max(1.0, scale))
       << "largest gradient " << scale;
+}
+
+// The timeouts (DataParallelOptions::timeout_s, 300 s in gos train): a rank whose peers never
+// come, or whose peer has left, throws instead of waiting for ever.
+TEST(DataParallelTest, ALoneRankGivesUpAfterItsTimeout) {
+  if (!DataParallel::Available()) GTEST_SKIP() << "built without the Gloo headers";
+  gos::testing::TempDir dir;
+  const auto start = std::chrono::steady_clock::now();
+  std::string failure;
+  try {
+    DataParallel parallel(dir.path() / "store", 0, 2, /*timeout_s=*/2);
+  } catch (const std::exception& error) {
+    failure = error.what();
+  }
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_NE(failure.find("data-parallel group over " + (dir.path() / "store").string()),
+            std::string::npos)
+      << failure;
+  EXPECT_GE(waited, 1.5) << "it waited for the other rank first";
+}
+
+TEST(DataParallelTest, ACollectiveWhosePeerLeftThrows) {
+  if (!DataParallel::Available()) GTEST_SKIP() << "built without the Gloo headers";
+  gos::testing::TempDir dir;
+  std::atomic<bool> peer_gone{false};
+  std::string failure, joined_failure;
+  std::thread peer([&] {
+    try {
+      DataParallel parallel(dir.path() / "store", 1, 2, /*timeout_s=*/5);
+      parallel.Barrier();
+    } catch (const std::exception& error) {
+      joined_failure = error.what();
+    }
+    peer_gone = true;  // its group is destroyed: it will not all-reduce
+  });
+  try {
+    DataParallel parallel(dir.path() / "store", 0, 2, /*timeout_s=*/5);
+    parallel.Barrier();
+    while (!peer_gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::vector<float> values(16, 1.0f);
+    parallel.AllReduceSum(values.data(), static_cast<int64_t>(values.size()));
+  } catch (const std::exception& error) {
+    failure = error.what();
+  }
+  peer.join();
+  EXPECT_EQ(joined_failure, "");
+  EXPECT_NE(failure, "") << "the all-reduce with a rank gone returned";
 }
 
 TEST(DataParallelTest, MasterAddressIsParsed) {
