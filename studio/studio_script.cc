@@ -192,6 +192,9 @@ void CheckStudioScript(const StudioSelection& initial, const StudioTraceLoader& 
                        StudioScript* script) {
   StudioSelection selection = initial;
   std::map<std::string, int> capture_lines;  // name -> line
+  // One copy per path: a script that goes back and forth between two traces holds two, not
+  // one per `load` line (every load's trace stays in memory until the run ends).
+  std::map<std::string, std::shared_ptr<const EpisodeTrace>> loaded;
   for (StudioCommand& command : script->commands) {
     const std::string where = Where(script->source_name, command.line);
     const bool counterfactual =
@@ -203,13 +206,19 @@ void CheckStudioScript(const StudioSelection& initial, const StudioTraceLoader& 
       throw InputError(where + "no trace loaded yet ('load TRACE' first, or --trace)");
     }
     switch (command.kind) {
-      case StudioCommandKind::kLoad:
-        try {
-          command.trace = load(command.argument);
-        } catch (const InputError& error) {
-          throw InputError(where + error.what());
+      case StudioCommandKind::kLoad: {
+        std::shared_ptr<const EpisodeTrace>& trace = loaded[command.argument];
+        if (!trace) {
+          try {
+            trace = load(command.argument);
+          } catch (const InputError& error) {
+            loaded.erase(command.argument);
+            throw InputError(where + error.what());
+          }
         }
+        command.trace = trace;
         break;
+      }
       case StudioCommandKind::kStep: {
         const int steps = static_cast<int>(selection.trace->steps.size());
         if (command.index >= steps) {

@@ -85,11 +85,12 @@ using StudioTraceLoader =
     std::function<std::shared_ptr<const EpisodeTrace>(const std::filesystem::path&)>;
 
 // Runs the script against `initial` without drawing: loads every trace (stored in the load
-// commands) and checks that each step, block and view exists in the trace selected at that
-// line, that no command that needs a trace comes before one is loaded, that no capture
-// name repeats, and that a drop / keep names a segment of the selected view (for keep, one
-// the pass pruned) of the trace the counterfactuals serve. Throws InputError("<source_name>:<line>:
-// <problem>"); a trace that does not load gives "<source_name>:<line>: <the loader's message>".
+// commands; each path once, its lines sharing the copy) and checks that each step, block and view
+// exists in the trace selected at that line, that no command that needs a trace comes before one is
+// loaded, that no capture name repeats, and that a drop / keep names a segment of the selected view
+// (for keep, one the pass pruned) of the trace the counterfactuals serve. Throws
+// InputError("<source_name>:<line>: <problem>"); a trace that does not load gives
+// "<source_name>:<line>: <the loader's message>".
 void CheckStudioScript(const StudioSelection& initial, const StudioTraceLoader& load,
                        StudioScript* script);
 

@@ -157,6 +157,13 @@ TEST(StudioScriptTest, CheckLoadsEachTraceAndRefusesWhatItDoesNotHold) {
   EXPECT_EQ(loads, 1);
   ASSERT_NE(good.commands[0].trace, nullptr);
   EXPECT_EQ(good.commands[0].trace->steps.size(), 2u);
+  // Each path is read once and its lines share the copy (a long script going back and forth
+  // between traces does not grow with its load lines).
+  const StudioScript back_and_forth = check("load t.json\nload u.json\nload t.json\nload t.json\n");
+  EXPECT_EQ(loads, 1 + 2);
+  EXPECT_EQ(back_and_forth.commands[0].trace, back_and_forth.commands[2].trace);
+  EXPECT_EQ(back_and_forth.commands[0].trace, back_and_forth.commands[3].trace);
+  EXPECT_NE(back_and_forth.commands[0].trace, back_and_forth.commands[1].trace);
 
   const std::pair<const char*, const char*> cases[] = {
       {"block 0\n", "s.txt:1: no trace loaded yet ('load TRACE' first, or --trace)"},
