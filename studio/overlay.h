@@ -58,6 +58,9 @@ OverlayKind ParseOverlayKind(const std::string& name);
 // black. Throws InputError naming the view when its images or labels do not decode.
 RgbImage DrawView(const TraceView& view, OverlayKind kind, int block, int scale);
 
+// Sets pixel (x, y) of `image` to `colour` (RGB); nothing outside the image.
+void SetPixel(RgbImage* image, int x, int y, const std::array<uint8_t, 3>& colour);
+
 // The step's targets on `image`, a drawing of `view` at `scale`: the expert's reference (a green
 // X in a square; an expert step's own action) and, with `predicted`, the policy's 3D target
 // (a cyan cross in a ring), each projected through the view's rig camera (studio/trace_review.h
