@@ -41,6 +41,8 @@
 #include "policy/table.h"
 #include "policy/training.h"
 #include "policy/training_data.h"
+#include "scenes/dataset.h"
+#include "scenes/task.h"
 #include "studio/table_plot.h"
 
 namespace gos {
@@ -57,7 +59,7 @@ struct TableArgs {
   std::string tasks;
   std::string eval_tasks = "all";
   int canonical_episodes = 30, challenging_episodes = 20;
-  uint64_t eval_seed = 1000;
+  uint64_t eval_seed = 0;  // the project's reporting seeds (the demos start at 1000)
   int eval_size_px = kPolicyRenderSizePx, max_steps = 25;
   int threads = 2, cache_mb = 4096, forward_repeats = 20, token_samples = 24;
   bool summary_only = false;
@@ -87,6 +89,28 @@ std::vector<ModelVariant> ParseRows(const std::string& csv) {
 std::string ReadText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The evaluation must run on scenes the rows were not trained on: a (task, variant, seed) of
+// the sweep that is a demo in --data (DIR/<task>/<variant>/episode_<seed>, the demos' layout)
+// is refused. (The default seeds once started at 1000, the shipped demos' first seed.)
+void CheckEvaluationIsHeldOut(const TableArgs& args) {
+  const std::pair<Variant, int> sweeps[] = {{Variant::kCanonical, args.canonical_episodes},
+                                            {Variant::kChallenging, args.challenging_episodes}};
+  for (const std::string& task : TaskNamesOf(args.eval_tasks)) {
+    for (const auto& [variant, episodes] : sweeps) {
+      for (int i = 0; i < episodes; ++i) {
+        const uint64_t seed = args.eval_seed + static_cast<uint64_t>(i);
+        const fs::path demo = EpisodeDir(args.data, task, variant, seed);
+        if (fs::exists(demo)) {
+          throw InputError("--eval-seed " + std::to_string(args.eval_seed) + ": the " +
+                           VariantName(variant) + " evaluation of " + task + " would run on " +
+                           "training scenes (" + demo.string() +
+                           " is a demo of --data); choose held-out seeds");
+        }
+      }
+    }
+  }
 }
 
 // The recipe the flags ask for; refused when OUT/recipe.json holds another one.
@@ -308,6 +332,7 @@ int RunTable(const TableArgs& args) {
   if (!fs::is_directory(args.data)) {
     throw InputError("--data " + args.data.string() + ": no such dataset folder");
   }
+  CheckEvaluationIsHeldOut(args);
   PrepareOutputFolder(args.out);
   const TableRecipe recipe = CheckRecipe(args);
   if (!args.summary_only) {

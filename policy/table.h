@@ -56,7 +56,7 @@ struct TableRecipe {
   std::string eval_tasks = "all";
   int canonical_episodes = 30;    // per task
   int challenging_episodes = 20;  // per task
-  uint64_t eval_seed = 1000;      // seeds eval_seed .. eval_seed + episodes - 1
+  uint64_t eval_seed = 0;         // seeds eval_seed .. eval_seed + episodes - 1 (held out)
   int eval_size_px = 192;
   int max_steps = 25;
   bool operator==(const TableRecipe&) const = default;

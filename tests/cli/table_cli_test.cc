@@ -167,6 +167,14 @@ TEST(TableCliTest, BadInputIsOneLine) {
   ExpectOneLineError(RunGos("table --data /nonexistent" + out), "no such dataset folder");
   ExpectOneLineError(RunGos("table" + data + out + " --eval-tasks nothing"),
                      "--eval-tasks: unknown task 'nothing'");
+  // The demo (open_oven canonical seed 0) is among the evaluation's seeds (0 on, the default):
+  // the rows would be evaluated on a training scene.
+  ExpectOneLineError(
+      RunGos("table" + data + out + " --eval-tasks open_oven"),
+      "--eval-seed 0: the canonical evaluation of open_oven would run on training scenes (" +
+          (Shared().path() / "data" / "open_oven" / "canonical" / "episode_0").string() +
+          " is a demo of --data); choose held-out seeds");
+  EXPECT_FALSE(fs::exists(dir.path() / "t" / "recipe.json"));
 }
 
 }  // namespace
