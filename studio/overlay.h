@@ -1,7 +1,7 @@
 // Token overlays and debug frames, drawn from a trace alone (policy/trace.h): the label maps
 // say which segment each pixel shows, the blocks say which token holds each segment after
 // block k. Used by `gos record` (frames, video), the ImGui studio and the golden tests; the
-// HTML snapshot draws the same thing in JavaScript (studio/snapshot_viewer.js).
+// HTML snapshot draws the same thing in JavaScript (studio/snapshot_viewer_data.js).
 #pragma once
 
 #include <array>
