@@ -10,9 +10,8 @@
 //      physics at 240 Hz with the grasp rule), CheckEpisode after each step, stop at success.
 //   3. Episode lists and shards (PlanEvalEpisodes, ParseShard, SelectShard).
 //   4. Aggregates with a 95% Wilson score interval (Aggregate, WilsonInterval).
-//   5. results.json (policy/eval_results.cc): writer, reader, merge of shards (EvalResultsJson,
-//   ParseEvalResultsJson,
-//      MergeEvalResults, WriteEvalResults).
+//   5. results.json (policy/eval_results.cc): writer, reader, merge of shards
+//      (EvalResultsJson, ParseEvalResultsJson, MergeEvalResults, WriteEvalResults).
 #pragma once
 
 #include <cstdint>
