@@ -165,9 +165,10 @@ void CheckColladaArrays(const std::string& text, const std::filesystem::path& fi
 
 // What assimp 5.2.5's COLLADA reader cannot survive, refused first: XML that is not text or is
 // nested too deep (engine/xml_limits.h), an index list (<p>, <v>, <vcount>, <h>) holding
-// anything but digits and white space -- the reader then repeats one index without advancing
-// until the allocation fails (found by the mesh fuzzer: "<p>0 a 1 2</p>" asked for 6 GB) --
-// and data arrays that accessors overrun (CheckColladaArrays).
+// anything but digits and XML's white space (space, tab, CR, LF) -- the reader then repeats
+// one index without advancing until the allocation fails (found by the mesh fuzzer: "<p>0 a 1
+// 2</p>" asked for 6 GB, and so did vertical tabs, which std::isspace let through) -- and data
+// arrays that accessors overrun (CheckColladaArrays).
 void CheckColladaText(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -180,7 +181,8 @@ void CheckColladaText(const std::filesystem::path& file) {
       const size_t end = std::min(text.find('<', start), text.size());
       for (size_t k = start; k < end; ++k) {
         const unsigned char c = static_cast<unsigned char>(text[k]);
-        if (!std::isdigit(c) && !std::isspace(c)) {
+        const bool xml_space = c == ' ' || c == '\t' || c == '\r' || c == '\n';
+        if (!std::isdigit(c) && !xml_space) {
           throw InputError(file.string() + ": COLLADA index list " +
                            std::string(tag).substr(0, std::strlen(tag) - 1) +
                            "> holds a character that is not a digit (offset " + std::to_string(k) +

@@ -370,6 +370,19 @@ TEST(MeshTest, ColladaThatAssimpCannotSurviveIsRejected) {
                           0),
             0u)
       << message;
+  // Vertical tabs (and form feeds) are std::isspace but not XML white space: assimp asked for
+  // 6 GB on "<p>0 1 \v\v2</p>" (the mesh fuzzer, 2026-12-18).
+  for (const char* separator : {"\v", "\f"}) {
+    std::string spaced = TriangleDae("Z_UP");
+    spaced.replace(spaced.find("<p>0 1 2</p>"), 12, std::string("<p>0 1 ") + separator + "2</p>");
+    EXPECT_NE(
+        message_of(spaced).find("COLLADA index list <p> holds a character that is not a digit"),
+        std::string::npos)
+        << message_of(spaced);
+  }
+  std::string tabs = TriangleDae("Z_UP");
+  tabs.replace(tabs.find("<p>0 1 2</p>"), 12, "<p>0\t1\r\n2</p>");
+  EXPECT_EQ(message_of(tabs), "accepted") << "tab, CR and LF are XML white space";
   EXPECT_NE(message_of("<COLLADA>\xff</COLLADA>").find("not UTF-8 text"), std::string::npos);
   EXPECT_NE(message_of(std::string(200, '<') + "COLLADA").find("bad.dae: "), std::string::npos);
 }
