@@ -20,16 +20,27 @@ namespace gos {
 // ---------------------------------------------------------------------------------------------
 // Targets on views
 
+namespace {
+
+// p_W projected on `view` drawn at `origin` with `pixels_per_view_pixel`; false when it falls
+// behind the camera or outside the image.
+bool DisplayPixelOf(const TraceView& view, const Eigen::Vector3d& p_W, const ImVec2& origin,
+                    float pixels_per_view_pixel, ImVec2* pixel) {
+  const std::optional<std::array<double, 2>> uv = ProjectToView(view, p_W);
+  if (!uv || (*uv)[0] < 0 || (*uv)[1] < 0 || (*uv)[0] > view.width || (*uv)[1] > view.height) {
+    return false;
+  }
+  *pixel = ImVec2(origin.x + static_cast<float>((*uv)[0]) * pixels_per_view_pixel,
+                  origin.y + static_cast<float>((*uv)[1]) * pixels_per_view_pixel);
+  return true;
+}
+
+}  // namespace
+
 void DrawTargetsOnView(ImDrawList* draw, const Trace& step, const TraceView& view,
                        const ImVec2& origin, float pixels_per_view_pixel, bool predicted) {
   const auto at = [&](const Eigen::Vector3d& p_W, ImVec2* pixel) {
-    const std::optional<std::array<double, 2>> uv = ProjectToView(view, p_W);
-    if (!uv || (*uv)[0] < 0 || (*uv)[1] < 0 || (*uv)[0] > view.width || (*uv)[1] > view.height) {
-      return false;
-    }
-    *pixel = ImVec2(origin.x + static_cast<float>((*uv)[0]) * pixels_per_view_pixel,
-                    origin.y + static_cast<float>((*uv)[1]) * pixels_per_view_pixel);
-    return true;
+    return DisplayPixelOf(view, p_W, origin, pixels_per_view_pixel, pixel);
   };
   const float arm = std::max(4.0f, 2.5f * pixels_per_view_pixel);
   const bool expert = step.model == kExpertTraceModel;
@@ -54,12 +65,8 @@ void DrawTargetsOnView(ImDrawList* draw, const Trace& step, const TraceView& vie
 
 void DrawCounterfactualTarget(ImDrawList* draw, const TraceView& view, const Eigen::Vector3d& p_W,
                               const ImVec2& origin, float pixels_per_view_pixel) {
-  const std::optional<std::array<double, 2>> uv = ProjectToView(view, p_W);
-  if (!uv || (*uv)[0] < 0 || (*uv)[1] < 0 || (*uv)[0] > view.width || (*uv)[1] > view.height) {
-    return;
-  }
-  const ImVec2 p(origin.x + static_cast<float>((*uv)[0]) * pixels_per_view_pixel,
-                 origin.y + static_cast<float>((*uv)[1]) * pixels_per_view_pixel);
+  ImVec2 p;
+  if (!DisplayPixelOf(view, p_W, origin, pixels_per_view_pixel, &p)) return;
   const float arm = std::max(5.0f, 3.0f * pixels_per_view_pixel);
   const ImU32 colour = ToImColour(kCounterfactualColour);
   draw->AddQuad(ImVec2(p.x, p.y - arm), ImVec2(p.x + arm, p.y), ImVec2(p.x, p.y + arm),
