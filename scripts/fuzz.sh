@@ -18,7 +18,7 @@ set -euo pipefail
 
 cd "$(dirname "$0")/.."
 readonly targets=(urdf mesh png dataset_meta dataset_observation trace checkpoint_meta
-                  eval_results)
+                  eval_results studio_script)
 readonly build=build-fuzz
 
 install_toolchain() {

@@ -14,8 +14,8 @@
 //                     how the target and heatmap move (needs --checkpoint: the network)
 //   keep N            the same with segment N, one the pass pruned, forced back in
 //
-// Blank lines and lines starting with '#' are ignored; words are separated by blanks, so a
-// path cannot hold one.
+// Blank lines and lines starting with '#' are ignored; words are separated by blanks, and a
+// word in double quotes may hold them (load "my runs/trace.json").
 #pragma once
 
 #include <filesystem>

@@ -7,7 +7,7 @@
 add_library(gos_fuzz_entries STATIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_entries.cc)
 target_include_directories(gos_fuzz_entries PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gos_fuzz_entries
-  PUBLIC gos_policy gos_scenes gos_engine gos_base
+  PUBLIC gos_studio gos_policy gos_scenes gos_engine gos_base
   PRIVATE gos_warnings PkgConfig::TINYXML)
 
 if(GOS_BUILD_FUZZERS)
@@ -24,9 +24,9 @@ if(GOS_BUILD_FUZZERS)
   set_source_files_properties(${GOS_TORCH_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/policy
                               PROPERTIES COMPILE_OPTIONS "-std=c++17;-Wno-c++20-extensions")
   set(GOS_FUZZ_TARGETS urdf mesh png dataset_meta dataset_observation trace checkpoint_meta
-                       eval_results)
+                       eval_results studio_script)
   set(GOS_FUZZ_ENTRIES FuzzUrdf FuzzMesh FuzzPng FuzzDatasetMeta FuzzDatasetObservation
-                       FuzzTrace FuzzCheckpointMeta FuzzEvalResults)
+                       FuzzTrace FuzzCheckpointMeta FuzzEvalResults FuzzStudioScript)
   foreach(target entry IN ZIP_LISTS GOS_FUZZ_TARGETS GOS_FUZZ_ENTRIES)
     add_executable(gos_fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_main.cc)
     target_compile_definitions(gos_fuzz_${target} PRIVATE GOS_FUZZ_ENTRY=${entry})

@@ -22,6 +22,7 @@
 #include "policy/network.h"
 #include "policy/trace.h"
 #include "scenes/dataset.h"
+#include "studio/studio_script.h"
 
 namespace gos::fuzz {
 
@@ -182,6 +183,67 @@ int FuzzEvalResults(const uint8_t* data, size_t size) {
   return 0;
 }
 
+namespace {
+
+// tests/fuzz/trace/episode_small.json: one step, views front (5 segments, 3 blocks, a heatmap)
+// and wrist (3 segments), a pruned segment in each.
+constexpr const char* kStudioFuzzTrace = R"json(
+{"schema":2,"steps":[{"model":"gos","config":"small","schedule":"B3,C2,A",
+"segment_source":"parts","task":"open_oven","variant":"canonical","language":"open the oven door",
+"seed":12345678901234,"step":3,"views":[{"camera":"front","width":96,"height":64,
+"segments":[{"id":0,"name":"table/top","area_px":2000,"bbox_px":[0,30,96,64]},{"id":1,
+"name":"oven/door","area_px":400,"bbox_px":[10,10,40,30]},{"id":2,"name":"oven/handle",
+"area_px":30,"bbox_px":[15,12,35,14]},{"id":3,"name":"","area_px":25,"bbox_px":[50,5,55,10]},
+{"id":4,"name":"panda/hand","area_px":12,"bbox_px":[60,0,64,3]}],"blocks":[{"kind":"merge",
+"tokens":[{"members":[0,3],"goal_attention":0.5},{"members":[1,4],
+"goal_attention":0.3333333333333333},{"members":[2],"goal_attention":0.125}],"groups":[{"token":0,
+"inputs":[0,3],"weights":[0.25,0.75]},{"token":1,"inputs":[1,4],"weights":[0.6,0.4]}],
+"pruned":[]},{"kind":"prune","tokens":[{"members":[0,3],"goal_attention":0.7},{"members":[2],
+"goal_attention":0.25}],"groups":[],"pruned":[{"input":1,"members":[1,4],"score":0.05}]},
+{"kind":"plain","tokens":[{"members":[0,3],"goal_attention":0.6},{"members":[2],
+"goal_attention":0.4}],"groups":[],"pruned":[]}],"heatmap_size":4,"heatmap":[0.0,0.0,0.0,0.0,0.0,
+0.5,0.25,0.0,0.0,0.125,0.125,0.0,0.0,0.0,0.0,0.0],"argmax_px":[30.0,22.5],"labels":[],
+"rgb_png_base64":"","depth_png_base64":""},{"camera":"wrist","width":96,"height":64,
+"segments":[{"id":0,"name":"oven/handle","area_px":900,"bbox_px":[0,0,60,30]},{"id":1,
+"name":"oven/door","area_px":800,"bbox_px":[0,30,96,64]},{"id":2,"name":"","area_px":10,
+"bbox_px":[90,0,95,2]}],"blocks":[{"kind":"merge","tokens":[{"members":[0],"goal_attention":0.4},
+{"members":[1],"goal_attention":0.3},{"members":[2],"goal_attention":0.1}],"groups":[],
+"pruned":[]},{"kind":"prune","tokens":[{"members":[0],"goal_attention":0.5},{"members":[1],
+"goal_attention":0.4}],"groups":[],"pruned":[{"input":2,"members":[2],"score":0.1}]},
+{"kind":"plain","tokens":[{"members":[0],"goal_attention":0.55},{"members":[1],
+"goal_attention":0.45}],"groups":[],"pruned":[]}],"heatmap_size":0,"heatmap":[],"argmax_px":[0.0,
+0.0],"labels":[],"rgb_png_base64":"","depth_png_base64":""}],"action":{"target_W":[0.31,-0.125,
+0.9876543210123],"euler_xyz_deg":[180.0,2.5,92.5],"quaternion_xyzw":[0.7071067811865476,
+0.7071067811865476,0.0,0.0],"gripper_open":false,"ignore_collisions":true}}],"outcome":null})json";
+
+}  // namespace
+
+int FuzzStudioScript(const uint8_t* data, size_t size) {
+  static const std::shared_ptr<const EpisodeTrace> trace =
+      std::make_shared<const EpisodeTrace>(ParseEpisodeTraceJson(kStudioFuzzTrace, "a.json"));
+  const StudioTraceLoader load = [](const fs::path& path) {
+    if (path == "a.json" || path == "b.json") return trace;
+    throw InputError(path.string() + ": no such trace");
+  };
+  Refusable([&] {
+    StudioScript script = ParseStudioScript(Text(data, size), "fuzz.script");
+    StudioSelection selection;
+    CheckStudioScript(selection, load, &script);
+    for (const StudioCommand& command : script.commands) {
+      ApplyStudioCommand(command, &selection);
+      if (!selection.trace) continue;
+      const int steps = static_cast<int>(selection.trace->steps.size());
+      if (selection.step < 0 || selection.step >= steps) OracleFailed("studio_script", "step");
+      const int views = static_cast<int>(selection.trace->steps[selection.step].views.size());
+      if (selection.view < 0 || selection.view >= views) OracleFailed("studio_script", "view");
+      if (selection.block < 0 || selection.block > NumBlocks(selection)) {
+        OracleFailed("studio_script", "block");
+      }
+    }
+  });
+  return 0;
+}
+
 const std::vector<FuzzTarget>& FuzzTargets() {
   static const std::vector<FuzzTarget> targets = {
       {"urdf", FuzzUrdf},
@@ -192,6 +254,7 @@ const std::vector<FuzzTarget>& FuzzTargets() {
       {"trace", FuzzTrace},
       {"checkpoint_meta", FuzzCheckpointMeta},
       {"eval_results", FuzzEvalResults},
+      {"studio_script", FuzzStudioScript},
   };
   return targets;
 }

@@ -33,6 +33,10 @@ int FuzzTrace(const uint8_t* data, size_t size);
 int FuzzCheckpointMeta(const uint8_t* data, size_t size);
 // results.json text -> ParseEvalResultsJson.
 int FuzzEvalResults(const uint8_t* data, size_t size);
+// A studio script -> ParseStudioScript, CheckStudioScript (`load a.json` and `load b.json` give
+// a small two-view episode trace, any other path a loader error), then every command applied.
+// Oracle: after each command the selection names a step, view and block of its trace.
+int FuzzStudioScript(const uint8_t* data, size_t size);
 
 struct FuzzTarget {
   const char* name;  // the corpus folder, tests/fuzz/<name>/, and the fuzzer gos_fuzz_<name>
