@@ -21,6 +21,7 @@
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/diagnosis.h"
+#include "policy/evaluation.h"
 #include "scenes/task.h"
 
 namespace gos {
@@ -32,7 +33,8 @@ struct DiagnoseArgs {
   EpisodeSweepFlags sweep;  // --task, --variant, --episodes, --seed, --max-steps, --segments
   std::string shard = "0/1";
   std::filesystem::path out;  // a folder
-  int size_px = 192;          // rendered size; views are shrunk to the network's after segments
+  int size_px = 0;  // rendered size (0: the checkpoint's demos', PolicyCameraSizePx); views
+                    // are shrunk to the network's after segments
 };
 
 // Per task: successes and the causes of failure, one line each.
@@ -64,11 +66,14 @@ int RunDiagnose(const DiagnoseArgs& args) {
   std::unique_ptr<Policy> policy;
   std::unique_ptr<ActionSource> source;
   DiagnoseRunOptions options;
+  int trained_px = 0;
   if (args.expert) {
     source = std::make_unique<ExpertActionSource>();
     options.model = "expert";
   } else {
-    policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
+    LoadedCheckpoint loaded = LoadCheckpoint(args.checkpoint);
+    trained_px = TrainedCameraSizePx(loaded.meta.training_json);
+    policy = std::make_unique<Policy>(std::move(loaded.policy));
     PolicySourceOptions source_options;
     source_options.segments = args.sweep.segments;
     source = std::make_unique<PolicyActionSource>(*policy, source_options);
@@ -78,7 +83,11 @@ int RunDiagnose(const DiagnoseArgs& args) {
   options.out_dir = args.out;
   options.shard = shard;
   options.eval.max_steps = args.sweep.max_steps;
-  options.eval.scene.camera_size_px = args.size_px;
+  options.eval.scene.camera_size_px = PolicyCameraSizePx(args.size_px, trained_px);
+  if (args.size_px == 0 && trained_px > 0) {
+    std::fprintf(stderr, "gos diagnose: cameras at %d px, the size of the checkpoint's demos\n",
+                 trained_px);
+  }
   const auto start = std::chrono::steady_clock::now();
   options.on_episode = [&](int done, int total, const DiagnosedEpisode& episode) {
     const double elapsed =
@@ -128,8 +137,8 @@ VerbRunner AddDiagnoseFlags(CLI::App* command) {
   command
       ->add_option("--size", args->size_px,
                    "camera width and height, px (segments at this size, then the views are "
-                   "shrunk to the network's)")
-      ->capture_default_str()
+                   "shrunk to the network's; default: the size of the checkpoint's demos, else "
+                   "192)")
       ->check(CLI::Range(8, 4096));
   AddEpisodeSweepFlags(command, &args->sweep);
   return [args] { return RunDiagnose(*args); };

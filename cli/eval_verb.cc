@@ -58,16 +58,18 @@ struct EvalArgs {
   EpisodeSweepFlags sweep;      // --task, --variant, --episodes, --seed, --max-steps, --segments
   std::string shard = "0/1";    // I/N: every N-th episode from the I-th (policy/evaluation.h)
   std::filesystem::path out;    // results.json
-  int size_px = 192;            // camera size (the demos' default)
+  int size_px = 0;              // camera size; 0: the checkpoint's demos' (PolicyCameraSizePx)
   bool oracle = false;          // the expert's reference through the policy's decoding
   double oracle_noise_m = 0;    // with --oracle: noise on the decoded target
   std::filesystem::path junit;  // JUnit XML, one test case per episode; empty: none
 };
 
-// The policy of --checkpoint (kept in *policy), or the scripted expert; names it in *results.
+// The policy of --checkpoint (kept in *policy; the camera size of its demos in *trained_px, 0
+// when it does not say), or the scripted expert; names it in *results.
 std::unique_ptr<ActionSource> MakeActionSource(const EvalArgs& args,
-                                               std::unique_ptr<Policy>* policy,
+                                               std::unique_ptr<Policy>* policy, int* trained_px,
                                                EvalResults* results) {
+  *trained_px = 0;
   if (args.expert) {
     results->model = "expert";
     return std::make_unique<ExpertActionSource>();
@@ -79,7 +81,9 @@ std::unique_ptr<ActionSource> MakeActionSource(const EvalArgs& args,
     options.seed = args.sweep.seed;
     return std::make_unique<OracleActionSource>(options);
   }
-  *policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
+  LoadedCheckpoint loaded = LoadCheckpoint(args.checkpoint);
+  *trained_px = TrainedCameraSizePx(loaded.meta.training_json);
+  *policy = std::make_unique<Policy>(std::move(loaded.policy));
   PolicySourceOptions source_options;
   source_options.segments = args.sweep.segments;
   results->model = ModelVariantName((*policy)->variant());
@@ -166,13 +170,23 @@ int RunEval(const EvalArgs& args) {
   results.shard = std::to_string(shard.index) + "/" + std::to_string(shard.count);
   results.sweep = EvalSweep{tasks, variant, args.sweep.episodes, args.sweep.seed};
   results.max_steps = args.sweep.max_steps;
-  results.camera_size_px = args.size_px;
   std::unique_ptr<Policy> policy;
-  const std::unique_ptr<ActionSource> source = MakeActionSource(args, &policy, &results);
+  int trained_px = 0;
+  const std::unique_ptr<ActionSource> source =
+      MakeActionSource(args, &policy, &trained_px, &results);
+  results.camera_size_px = PolicyCameraSizePx(args.size_px, trained_px);
+  if (args.size_px == 0 && trained_px > 0) {
+    std::fprintf(stderr, "gos eval: cameras at %d px, the size of the checkpoint's demos\n",
+                 trained_px);
+  } else if (trained_px > 0 && args.size_px != trained_px) {
+    std::fprintf(stderr,
+                 "gos eval: note: cameras at %d px, the checkpoint was trained on %d px demos\n",
+                 args.size_px, trained_px);
+  }
 
   EvalOptions options;
   options.max_steps = args.sweep.max_steps;
-  options.scene.camera_size_px = args.size_px;
+  options.scene.camera_size_px = results.camera_size_px;
   const std::vector<EvalEpisodeSpec> episodes =
       SelectShard(PlanEvalEpisodes(tasks, variant, args.sweep.episodes, args.sweep.seed), shard);
   const std::vector<EvalEpisodeResult> done = ResumableEpisodes(args.out, results);
@@ -215,8 +229,10 @@ VerbRunner AddEvalFlags(CLI::App* command) {
                    "the shards with gos eval-merge")
       ->capture_default_str();
   command->add_option("--out", args->out, "results JSON to write")->required();
-  command->add_option("--size", args->size_px, "camera width and height, px")
-      ->capture_default_str()
+  command
+      ->add_option("--size", args->size_px,
+                   "camera width and height, px (default: the size of the checkpoint's demos, "
+                   "else 192)")
       ->check(CLI::Range(8, 4096));
   AddEpisodeSweepFlags(command, &args->sweep);
   command->add_option("--junit", args->junit, "JUnit XML file: one test case per episode");

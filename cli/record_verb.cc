@@ -18,6 +18,7 @@
 #include "cli/output_paths.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
+#include "policy/evaluation.h"
 #include "scenes/task.h"
 #include "studio/episode_recorder.h"
 #include "studio/video.h"
@@ -33,7 +34,7 @@ struct RecordArgs {
   uint64_t seed = 0;
   std::filesystem::path out;  // DIR/frames/*.png, episode.mp4, trace.json, snapshot.html
   bool frames_only = false;   // skip the video and the HTML
-  int size_px = 0;            // camera size; 0: 192 for a policy (shrunk to its size), 96 expert
+  int size_px = 0;  // camera size; 0: a policy's demos' size (else 192), 96 for the expert
   int max_steps = 25;
   int block = -1;       // block whose groups the frames show; -1: the last
   int fps = 2;          // debug (keyframe) frames per second of video
@@ -80,8 +81,11 @@ int RunRecord(const RecordArgs& args) {
   options.task = FindTask(args.task)->name();
   CheckSegmentsFlag(args.segments);
   std::unique_ptr<Policy> policy;
+  int trained_px = 0;  // the camera size of the checkpoint's demos (0: it does not say)
   if (!args.expert) {
-    policy = std::make_unique<Policy>(std::move(LoadCheckpoint(args.checkpoint).policy));
+    LoadedCheckpoint loaded = LoadCheckpoint(args.checkpoint);
+    trained_px = TrainedCameraSizePx(loaded.meta.training_json);
+    policy = std::make_unique<Policy>(std::move(loaded.policy));
   }
   PrepareOutputFolder(args.out, "frames");
   RemoveEarlierRecording(args.out);
@@ -90,7 +94,12 @@ int RunRecord(const RecordArgs& args) {
   options.seed = args.seed;
   options.out = args.out;
   options.frames_only = args.frames_only;
-  options.camera_size_px = args.size_px;
+  // A policy renders at its demos' size unless --size says otherwise; the expert at its own.
+  options.camera_size_px = policy ? PolicyCameraSizePx(args.size_px, trained_px) : args.size_px;
+  if (policy && args.size_px == 0 && trained_px > 0) {
+    std::fprintf(stderr, "gos record: cameras at %d px, the size of the checkpoint's demos\n",
+                 trained_px);
+  }
   options.max_steps = args.max_steps;
   options.block = args.block;
   options.fps = args.fps;
@@ -138,8 +147,9 @@ VerbRunner AddRecordFlags(CLI::App* command) {
                     "write the frames and the trace only (no video, no HTML)");
   command
       ->add_option("--size", args->size_px,
-                   "camera width and height, px (default: 192 with a checkpoint, segmented there "
-                   "and shrunk to its image size as in training; 96 with --expert)")
+                   "camera width and height, px (default with a checkpoint: the size of its "
+                   "demos, else 192, segmented there and shrunk to its image size as in "
+                   "training; 96 with --expert)")
       ->check(CLI::Range(8, 4096));
   command->add_option("--max-steps", args->max_steps, "keyframe steps at most")
       ->capture_default_str()

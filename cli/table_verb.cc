@@ -60,7 +60,8 @@ struct TableArgs {
   std::string eval_tasks = "all";
   int canonical_episodes = 30, challenging_episodes = 20;
   uint64_t eval_seed = 0;  // the project's reporting seeds (the demos start at 1000)
-  int eval_size_px = kPolicyRenderSizePx, max_steps = 25;
+  int eval_size_px = 0;    // 0: the camera size of --data's demos (DemoCameraSizePx)
+  int max_steps = 25;
   int threads = 2, cache_mb = 4096, forward_repeats = 20, token_samples = 24;
   bool summary_only = false;
 };
@@ -113,6 +114,28 @@ void CheckEvaluationIsHeldOut(const TableArgs& args) {
   }
 }
 
+// The camera size of a demos folder: its first episode's (DIR/<task>/<variant>/episode_*/
+// meta.json in path order; gos demos keeps one size per folder). The rows are evaluated at it
+// unless --eval-size says otherwise: a policy sees segments as it was trained on them.
+int DemoCameraSizePx(const fs::path& data) {
+  std::vector<fs::path> metas;
+  for (const fs::directory_entry& task : fs::directory_iterator(data)) {
+    if (!task.is_directory()) continue;
+    for (const fs::directory_entry& variant : fs::directory_iterator(task.path())) {
+      if (!variant.is_directory()) continue;
+      for (const fs::directory_entry& episode : fs::directory_iterator(variant.path())) {
+        if (fs::exists(episode.path() / "meta.json")) metas.push_back(episode.path() / "meta.json");
+      }
+    }
+  }
+  if (metas.empty()) {
+    throw InputError("--data " + data.string() + ": no episodes (<task>/<variant>/episode_*/" +
+                     "meta.json); give --eval-size or a folder of gos demos");
+  }
+  const fs::path first = *std::min_element(metas.begin(), metas.end());
+  return ParseDemoEpisodeJson(ReadText(first), first.string()).camera_size_px;
+}
+
 // The recipe the flags ask for; refused when OUT/recipe.json holds another one.
 TableRecipe CheckRecipe(const TableArgs& args) {
   TableRecipe recipe;
@@ -128,7 +151,7 @@ TableRecipe CheckRecipe(const TableArgs& args) {
   recipe.canonical_episodes = args.canonical_episodes;
   recipe.challenging_episodes = args.challenging_episodes;
   recipe.eval_seed = args.eval_seed;
-  recipe.eval_size_px = args.eval_size_px;
+  recipe.eval_size_px = args.eval_size_px > 0 ? args.eval_size_px : DemoCameraSizePx(args.data);
   recipe.max_steps = args.max_steps;
   const fs::path stored_path = args.out / "recipe.json";
   if (fs::exists(stored_path)) {
@@ -372,8 +395,9 @@ VerbRunner AddTableFlags(CLI::App* command) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   command->add_option("--eval-seed", args->eval_seed, "first held-out seed")->capture_default_str();
-  command->add_option("--eval-size", args->eval_size_px, "camera size of the evaluation, px")
-      ->capture_default_str()
+  command
+      ->add_option("--eval-size", args->eval_size_px,
+                   "camera size of the evaluation, px (default: the size of --data's demos)")
       ->check(CLI::Range(8, 4096));
   command->add_option("--max-steps", args->max_steps, "keyframe steps per evaluation episode")
       ->capture_default_str()

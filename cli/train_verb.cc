@@ -28,6 +28,7 @@
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
+#include "policy/evaluation.h"
 #include "policy/model_config.h"
 #include "policy/network.h"
 #include "policy/training.h"
@@ -141,6 +142,18 @@ TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
   info["tasks"] = nlohmann::json::array();
   for (const auto& [task, count] : episodes_per_task) info["tasks"].push_back(task);
   info["episodes"] = set.episodes().size();
+  // The demos' camera size, which gos eval / record / diagnose then render at by default
+  // (PolicyCameraSizePx); only when every episode has the same.
+  std::set<int> sizes;
+  for (const DemoEpisode& episode : set.episodes()) sizes.insert(episode.camera_size_px);
+  if (sizes.size() == 1) {
+    info["camera_size_px"] = *sizes.begin();
+  } else {
+    std::fprintf(stderr,
+                 "gos train: note: %s mixes %zu camera sizes; the checkpoint records none, so "
+                 "gos eval renders at %d px unless --size says otherwise\n",
+                 args.data.string().c_str(), sizes.size(), kPolicyRenderSizePx);
+  }
   options.info_json = info.dump();
   return options;
 }

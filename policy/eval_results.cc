@@ -384,4 +384,18 @@ EvalResults MergeEvalResults(const std::vector<EvalResults>& parts,
   return merged;
 }
 
+int TrainedCameraSizePx(const std::string& training_json) {
+  const nlohmann::json json = nlohmann::json::parse(training_json, nullptr, false);
+  if (!json.is_object() || !json.contains("camera_size_px")) return 0;
+  const nlohmann::json& size = json.at("camera_size_px");
+  if (!size.is_number_integer()) return 0;
+  const int64_t px = size.get<int64_t>();
+  return px >= 8 && px <= 4096 ? static_cast<int>(px) : 0;  // gos demos' --size range
+}
+
+int PolicyCameraSizePx(int requested_px, int trained_px) {
+  if (requested_px > 0) return requested_px;
+  return trained_px > 0 ? trained_px : kPolicyRenderSizePx;
+}
+
 }  // namespace gos

@@ -221,6 +221,17 @@ TraceStepResult StepResultForTrace(const EvalStep& step);
 // network's image size, as in training.
 inline constexpr int kPolicyRenderSizePx = 192;
 
+// The camera size of the demos a checkpoint was trained on: "camera_size_px" of its training
+// record (LoadedCheckpoint::meta.training_json), which gos train writes when every episode has
+// the same size; 0 when the record does not say (checkpoints written before it did).
+int TrainedCameraSizePx(const std::string& training_json);
+
+// The camera size a policy's episodes render at: `requested_px` when one was asked for (> 0),
+// else the size of the demos it was trained on (`trained_px` > 0), else kPolicyRenderSizePx. A
+// policy evaluated at another size than its demos' sees other segments (more small parts pass
+// the minimum area at 192 px than at 96) than it was trained on.
+int PolicyCameraSizePx(int requested_px, int trained_px);
+
 struct EvalOptions {
   int max_steps = 25;  // keyframe steps per episode
   // Ask the scripted expert for its next keyframe before every step (EvalStep::diagnosis).

@@ -175,6 +175,29 @@ TEST(TableCliTest, BadInputIsOneLine) {
           (Shared().path() / "data" / "open_oven" / "canonical" / "episode_0").string() +
           " is a demo of --data); choose held-out seeds");
   EXPECT_FALSE(fs::exists(dir.path() / "t" / "recipe.json"));
+  // A folder without demos cannot say at what size to evaluate.
+  fs::create_directories(dir.path() / "empty");
+  ExpectOneLineError(RunGos("table --data " + (dir.path() / "empty").string() + out +
+                            " --eval-tasks open_oven --eval-seed 100"),
+                     "no episodes");
+}
+
+// Without --eval-size the rows are evaluated at the camera size of --data's demos (64 px
+// here), the size they were trained on.
+TEST(TableCliTest, TheEvaluationSizeIsTheDemosUnlessGiven) {
+  gos::testing::TempDir dir;
+  const std::string base = "table --data " + (Shared().path() / "data").string() +
+                           " --eval-tasks open_oven --eval-seed 100 --summary-only --out ";
+  const auto table_md = [](const fs::path& folder) {
+    std::ifstream in(folder / "TABLE1.md");
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  ASSERT_EQ(RunGos(base + (dir.path() / "demos_size").string()).exit_code, 0);
+  EXPECT_NE(table_md(dir.path() / "demos_size").find("per task, 64 px cameras"), std::string::npos)
+      << table_md(dir.path() / "demos_size");
+  ASSERT_EQ(RunGos(base + (dir.path() / "given").string() + " --eval-size 48").exit_code, 0);
+  EXPECT_NE(table_md(dir.path() / "given").find("per task, 48 px cameras"), std::string::npos)
+      << table_md(dir.path() / "given");
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
+#include "policy/evaluation.h"
 #include "policy/training.h"
 #include "tests/cli/run_gos.h"
 #include "tests/support/subprocess.h"
@@ -84,6 +85,25 @@ TEST(TrainCliTest, WritesALoadableCheckpointEveryEpochAndResumes) {
   // The trained network runs.
   const PolicySample sample = MakeSyntheticSample(loaded.policy.config(), 4, 32, 1);
   EXPECT_EQ(loaded.policy.Infer({sample}).samples.size(), 1u);
+  // It records its demos' camera size, and gos eval renders at it unless --size says otherwise
+  // (at 192 px it would see other segments than in training).
+  EXPECT_EQ(TrainedCameraSizePx(loaded.meta.training_json), 64);
+  const fs::path results = dir.path() / "results.json";
+  const std::string eval = "eval --checkpoint " + out.string() +
+                           " --task open_oven --episodes 1 --seed 100 --max-steps 1 --out " +
+                           results.string();
+  const RunResult evaluated = RunGos(eval);
+  ASSERT_EQ(evaluated.exit_code, 0) << evaluated.stderr_text;
+  EXPECT_NE(evaluated.stderr_text.find("cameras at 64 px, the size of the checkpoint's demos"),
+            std::string::npos)
+      << evaluated.stderr_text;
+  EXPECT_EQ(ReadEvalResults(results).camera_size_px, 64);
+  const RunResult asked = RunGos(eval + " --size 32");
+  ASSERT_EQ(asked.exit_code, 0) << asked.stderr_text;
+  EXPECT_NE(asked.stderr_text.find("note: cameras at 32 px, the checkpoint was trained on 64 px"),
+            std::string::npos)
+      << asked.stderr_text;
+  EXPECT_EQ(ReadEvalResults(results).camera_size_px, 32);
 
   // --resume takes the stored schedule; --epochs raises the total.
   const RunResult resumed = RunGos(TrainArgs(out, "--epochs 2 --resume"));

@@ -29,6 +29,20 @@ EvalOptions SmallOptions() {
 
 // ---- The loop ---------------------------------------------------------------------------------
 
+TEST(EvaluationTest, APolicyRendersAtItsDemosSizeUnlessAskedOtherwise) {
+  EXPECT_EQ(TrainedCameraSizePx(R"({"epoch":3,"camera_size_px":96})"), 96);
+  // Not recorded (older checkpoints), not a size, out of gos demos' range, not JSON: unknown.
+  for (const char* record :
+       {R"({"epoch":3})", R"({"camera_size_px":"96"})", R"({"camera_size_px":96.5})",
+        R"({"camera_size_px":4})", R"({"camera_size_px":100000})", "{}", "not json", "[96]"}) {
+    EXPECT_EQ(TrainedCameraSizePx(record), 0) << record;
+  }
+  EXPECT_EQ(PolicyCameraSizePx(0, 96), 96);     // the demos' size
+  EXPECT_EQ(PolicyCameraSizePx(128, 96), 128);  // --size wins
+  EXPECT_EQ(PolicyCameraSizePx(0, 0), kPolicyRenderSizePx);
+  EXPECT_EQ(PolicyCameraSizePx(64, 0), 64);
+}
+
 TEST(EvaluationTest, RecordedExpertDemoSucceedsThroughTheLoop) {
   gos::testing::TempDir dir;
   DemoOptions demo_options;
