@@ -409,7 +409,8 @@ TraceExpectations ParseTraceExpectationsJson(const std::string& text,
                      "{\"success\": true}");
   }
   const ExpectationParser parse(source_name);
-  for (const auto& [key, unused] : json.items()) {
+  for (const auto& item : json.items()) {
+    const std::string& key = item.key();  // a structured binding: clang 14 cannot capture it
     if (std::find_if(std::begin(kKnownKeys), std::end(kKnownKeys),
                      [&](const char* known) { return key == known; }) == std::end(kKnownKeys)) {
       parse.Fail(key, "unknown key (known: " + KnownKeys() + ")");
