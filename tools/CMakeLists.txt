@@ -27,9 +27,9 @@ add_executable(make_fridge_meshes make_fridge_meshes.cc)
 target_link_libraries(make_fridge_meshes PRIVATE gos_engine gos_warnings)
 
 # Writes a checkpoint without its optimizer state, for shipping (assets/policy/):
-#   export_checkpoint IN.ckpt OUT.ckpt
+#   export_checkpoint IN.ckpt OUT.ckpt [--camera-size PX]
 add_executable(export_checkpoint export_checkpoint.cc)
-target_link_libraries(export_checkpoint PRIVATE gos_policy gos_warnings)
+target_link_libraries(export_checkpoint PRIVATE gos_policy gos_warnings nlohmann_json::nlohmann_json)
 
 # Goal parts visible in the heatmap views that own a `parts` segment, now and with the rule
 # before (renders, needs EGL):
