@@ -19,7 +19,9 @@ struct ReplayArgs {
 };
 
 int RunReplay(const ReplayArgs& args) {
-  const DemoEpisode episode = DatasetReader::LoadMeta(args.demo);
+  // Every observation's files must be there: a demo without its images is broken, whatever
+  // its keyframes replay to.
+  const DemoEpisode episode = DatasetReader::LoadEpisode(args.demo);
   const ReplayResult replay = ReplayEpisode(episode);
   nlohmann::ordered_json json;
   json["demo"] = episode.dir.string();

@@ -17,6 +17,7 @@
 #include "engine/panda.h"
 #include "engine/renderer.h"
 #include "scenes/camera_rig.h"
+#include "scenes/dataset_validation.h"
 #include "scenes/expert.h"
 #include "scenes/observation_io.h"
 #include "scenes/task_scene.h"
@@ -317,6 +318,7 @@ DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& sou
     }
     episode.keyframes.push_back(keyframe);
   }
+  ValidateDemoEpisode(episode, source);
   return episode;
 }
 
@@ -573,6 +575,7 @@ DemoObservation ReadObservation(const fs::path& dir) {
       for (int c = 0; c < 4; ++c) m(r, c) = X[r][c];
     }
     camera.X_WorldCamera.matrix() = m;
+    ValidateDemoCamera(camera, cameras_file.string());
     observation.cameras.push_back(camera);
   }
   const fs::path segments_file = dir / "segments.json";

@@ -109,6 +109,13 @@ TEST(DemosCliTest, RecordsADatasetThatReplaysAndMatchesRender) {
   if (meta["success"].get<bool>()) {
     EXPECT_TRUE(replayed["success"].get<bool>()) << replayed["reason"];
   }
+  // A demo whose images are gone is broken, not replayed (it used to "succeed").
+  const fs::path copy = dir.path() / "broken" / "open_oven" / "canonical" / "episode_0";
+  fs::create_directories(copy.parent_path());
+  fs::copy(episode, copy, fs::copy_options::recursive);
+  fs::remove(copy / "obs_0001" / "front_rgb.png");
+  ExpectOneLineError(RunGos("replay --demo " + copy.string()),
+                     copy.string() + ": obs_0001/front_rgb.png: missing");
 
   // `gos render --task` writes the demo's first observation.
   const fs::path render = dir.path() / "render";
