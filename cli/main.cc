@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "base/error.h"
+#include "base/message_text.h"
 #include "cli/flag_checks.h"
 #include "cli/verbs.h"
 
@@ -51,11 +52,7 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
     return 0;
   } catch (const CLI::ParseError& error) {
     // CLI11 raises help for a subcommand as CallForHelp too; anything else is bad usage.
-    std::string message = error.what();
-    for (char& c : message) {
-      if (c == '\n') c = ' ';
-    }
-    std::fprintf(stderr, "gos: %s (see gos --help)\n", message.c_str());
+    std::fprintf(stderr, "gos: %s (see gos --help)\n", ShortenForMessage(error.what()).c_str());
     return kExitBadInput;
   }
   return std::nullopt;
@@ -66,7 +63,7 @@ int Run(const VerbRunner& run) {
     return run();
   } catch (const std::exception& error) {
     // Bad input (a file, a value) exits 2; a failing system (EGL, disk) exits 1.
-    std::fprintf(stderr, "gos: error: %s\n", error.what());
+    std::fprintf(stderr, "gos: error: %s\n", ShortenForMessage(error.what()).c_str());
     const bool bad_input = dynamic_cast<const InputError*>(&error) != nullptr ||
                            dynamic_cast<const std::invalid_argument*>(&error) != nullptr;
     return bad_input ? kExitBadInput : kExitFailure;

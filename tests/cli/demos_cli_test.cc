@@ -32,6 +32,12 @@ TEST(DemosCliTest, BadInputIsAOneLineError) {
   gos::testing::TempDir dir;
   const std::string out = " --out " + (dir.path() / "d").string();
   ExpectOneLineError(RunGos("demos --task open_ovn --episodes 1" + out), "unknown task 'open_ovn'");
+  // A 100 KB name is not echoed whole.
+  const RunResult long_name =
+      RunGos("demos --task " + std::string(100'000, 'x') + " --episodes 1" + out);
+  ExpectOneLineError(long_name, "unknown task 'xxxx");
+  EXPECT_LT(long_name.stderr_text.size(), 600u);
+  EXPECT_NE(long_name.stderr_text.find("bytes]..."), std::string::npos);
   ExpectOneLineError(RunGos("demos --task all --variant hard --episodes 1" + out),
                      "unknown variant 'hard'");
   ExpectOneLineError(RunGos("demos --task all --episodes -2" + out), "--episodes");
