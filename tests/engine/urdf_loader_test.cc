@@ -133,6 +133,35 @@ TEST(UrdfLoaderTest, TextThatIsNotXmlIsRejected) {
             std::string::npos);
 }
 
+// Entities are never expanded: an external one cannot read a file into the model (XXE) and
+// nested ones cannot blow up (billion laughs). TinyXML keeps only its five built-in entities;
+// the loader then refuses or reads the name literally, in bounded time and memory.
+TEST(UrdfLoaderTest, EntitiesAreNeitherFetchedNorExpanded) {
+  TempDir dir;
+  const std::string xxe =
+      "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY xxe SYSTEM \"file:///etc/passwd\">]>\n"
+      "<robot name=\"&xxe;\"><link name=\"base\"/></robot>\n";
+  std::string laughs = "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY lol0 \"lol\">";
+  for (int i = 1; i < 10; ++i) {
+    laughs += "<!ENTITY lol" + std::to_string(i) + " \"";
+    for (int k = 0; k < 10; ++k) laughs += "&lol" + std::to_string(i - 1) + ";";
+    laughs += "\">";
+  }
+  laughs += "]>\n<robot name=\"&lol9;\"><link name=\"base\"/></robot>\n";
+  for (const std::string& text : {xxe, laughs}) {
+    try {
+      const RobotModel model = LoadUrdfFile(dir.Write("robot.urdf", text));
+      EXPECT_LT(model.name.size(), 64u) << "an entity was expanded";
+      EXPECT_EQ(model.name.find("root:"), std::string::npos) << "/etc/passwd was read";
+    } catch (const InputError& error) {
+      const std::string message = error.what();
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      EXPECT_EQ(message.find("root:"), std::string::npos) << message;
+      EXPECT_LT(message.size(), 400u) << message;
+    }
+  }
+}
+
 // Every number a URDF holds is finite and plausible (robot_model.h lists the bounds); the
 // message names the file, the element and the field.
 TEST(UrdfLoaderTest, NonFiniteAndAbsurdNumbersAreRejectedNamingTheField) {

@@ -241,6 +241,9 @@ TEST(DemoEpisodeJsonTest, BadMetaIsAOneLineErrorNamingTheFile) {
   json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
   json["observations"][0]["dir"] = "../../etc";
   expect_error(json.dump(), "bad observation folder");
+  json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
+  json["format"] = "gos-demo-1";  // keyframes from arm stops, which dropped waypoints
+  expect_error(json.dump(), "is no longer read; record the demos again with gos demos");
 }
 
 TEST(DatasetSummaryTest, CountsEveryAttemptOnce) {
