@@ -18,7 +18,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -263,10 +262,14 @@ std::string StatusAttribute(const std::string& dom, const std::string& name) {
   const size_t begin = dom.find("<output id=\"gos-status\"");
   if (begin == std::string::npos) return "<missing>";
   const std::string tag = dom.substr(begin, dom.find('>', begin) - begin);
-  const std::regex pattern(" " + name + "=\"([^\"]*)\"");
-  std::smatch match;
-  if (!std::regex_search(tag, match, pattern)) return "<missing>";
-  return match[1];
+  // Plain finds: libstdc++'s std::regex recurses once per character of `[^"]*`, and a long
+  // attribute (a heatmap's values) overflowed the stack under AddressSanitizer.
+  const std::string key = " " + name + "=\"";
+  const size_t value = tag.find(key);
+  if (value == std::string::npos) return "<missing>";
+  const size_t start = value + key.size(), end = tag.find('"', start);
+  if (end == std::string::npos) return "<missing>";
+  return tag.substr(start, end - start);
 }
 
 // The page reported ready, wrote no error, and the browser logged no script error, console
