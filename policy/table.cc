@@ -441,9 +441,14 @@ std::string Table1Markdown(const TableRecipe& recipe, const std::vector<TableRow
   md << "\n## Cost\n\n| Method | GFLOPs | tokens per view | forward ms | training samples/s | "
         "training wall time | epochs |\n|---|---|---|---|---|---|---|\n";
   for (const TableRowResult& row : rows) {
-    md << "| " << PaperRowOf(row.model).label << " | " << Fixed(row.bench.gflops, 3) << " | "
-       << Fixed(row.bench.tokens_per_view, 1) << " | " << Fixed(row.bench.forward_ms, 1) << " | "
-       << Fixed(row.train_samples_per_s, 1) << " | " << Duration(row.train_wall_s) << " | "
+    // A figure not measured yet (a row not benched or not trained) is "-", not 0.
+    const auto measured = [](double value, int digits) {
+      return value > 0 ? Fixed(value, digits) : std::string("-");
+    };
+    md << "| " << PaperRowOf(row.model).label << " | " << measured(row.bench.gflops, 3) << " | "
+       << measured(row.bench.tokens_per_view, 1) << " | " << measured(row.bench.forward_ms, 1)
+       << " | " << measured(row.train_samples_per_s, 1) << " | "
+       << (row.train_wall_s > 0 ? Duration(row.train_wall_s) : std::string("-")) << " | "
        << row.trained_epochs << "/" << recipe.epochs << " |\n";
   }
   md << "\nGFLOPs are analytic (`gos flops`), at the tokens per view measured on the data (the "
