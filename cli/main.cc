@@ -97,6 +97,12 @@ int Main(int argc, char** argv) {
 }  // namespace gos
 
 int main(int argc, char** argv) {
+  // oneDNN (LibTorch's CPU convolutions) caches a primitive, with its scratch buffers, per
+  // input shape, 1024 of them by default. The per-token decoder's batch is the number of valid
+  // tokens, which differs from batch to batch: training sam (about 1,900 tokens a batch) grew
+  // by ~0.5 GB a step until the kernel killed it at 22 GB. 16 shapes bound it (RSS steady at
+  // ~5 GB) and cost nothing measurable; a user's own setting wins.
+  setenv("ONEDNN_PRIMITIVE_CACHE_CAPACITY", "16", /*overwrite=*/0);
   // LibTorch's OpenMP workers busy-wait between parallel regions (libgomp's default). On two
   // cores that spinning starves the data-loading thread and the simulator: training's first
   // epoch ran 3.3x slower (3.5 vs 11.5 samples/s). libgomp reads the policy when it loads, so
