@@ -32,6 +32,27 @@ TEST(ShippedCheckpointTest, IsTheSmallGosNetworkTrainedOnFiveHundredDemos) {
   EXPECT_GE(training.at("episodes").get<int>(), 495) << "100 demos per task";
 }
 
+// Table 1's seven rows (docs/TABLE1.md): each a few MB, the variant its name says, trained to
+// the recipe's 3 epochs on the 96 px demos it records, with both evaluations beside it.
+TEST(ShippedCheckpointTest, TheSevenTableRowsAreShippedWithTheirEvaluations) {
+  const std::filesystem::path dir = kShipped.parent_path() / "table1";
+  for (const ModelVariant variant : kAllModelVariants) {
+    const std::string name = ModelVariantName(variant);
+    const std::filesystem::path checkpoint = dir / (name + "_small.ckpt");
+    ASSERT_TRUE(std::filesystem::exists(checkpoint)) << checkpoint;
+    EXPECT_LT(std::filesystem::file_size(checkpoint), 8u << 20) << checkpoint;
+    const LoadedCheckpoint loaded = LoadCheckpoint(checkpoint, variant);
+    EXPECT_EQ(loaded.policy.config().name, "small") << name;
+    const nlohmann::json training = nlohmann::json::parse(loaded.meta.training_json);
+    EXPECT_EQ(training.at("epoch"), 3) << name;
+    EXPECT_EQ(training.at("camera_size_px"), 96) << name;
+    for (const char* variant_name : {"canonical", "challenging"}) {
+      EXPECT_TRUE(std::filesystem::exists(dir / (name + "_small_eval_" + variant_name + ".json")))
+          << name << " " << variant_name;
+    }
+  }
+}
+
 TEST(ShippedCheckpointTest, PredictsAFiniteActionOnATaskScene) {
   const LoadedCheckpoint loaded = LoadCheckpoint(kShipped);
   const Policy& policy = loaded.policy;
