@@ -15,13 +15,13 @@
 #include <CLI/CLI.hpp>
 
 #include "base/duration_text.h"
+#include "cli/episode_policy.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
 #include "cli/sweep_flags.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/diagnosis.h"
-#include "policy/evaluation.h"
 #include "scenes/task.h"
 
 namespace gos {
@@ -71,9 +71,9 @@ int RunDiagnose(const DiagnoseArgs& args) {
     source = std::make_unique<ExpertActionSource>();
     options.model = "expert";
   } else {
-    LoadedCheckpoint loaded = LoadCheckpoint(args.checkpoint);
-    trained_px = TrainedCameraSizePx(loaded.meta.training_json);
-    policy = std::make_unique<Policy>(std::move(loaded.policy));
+    EpisodePolicy loaded = LoadEpisodePolicy(args.checkpoint);
+    trained_px = loaded.trained_camera_size_px;
+    policy = std::move(loaded.policy);
     PolicySourceOptions source_options;
     source_options.segments = args.sweep.segments;
     source = std::make_unique<PolicyActionSource>(*policy, source_options);
@@ -83,11 +83,7 @@ int RunDiagnose(const DiagnoseArgs& args) {
   options.out_dir = args.out;
   options.shard = shard;
   options.eval.max_steps = args.sweep.max_steps;
-  options.eval.scene.camera_size_px = PolicyCameraSizePx(args.size_px, trained_px);
-  if (args.size_px == 0 && trained_px > 0) {
-    std::fprintf(stderr, "gos diagnose: cameras at %d px, the size of the checkpoint's demos\n",
-                 trained_px);
-  }
+  options.eval.scene.camera_size_px = EpisodeCameraSizePx("diagnose", args.size_px, trained_px);
   const auto start = std::chrono::steady_clock::now();
   options.on_episode = [&](int done, int total, const DiagnosedEpisode& episode) {
     const double elapsed =

@@ -39,6 +39,7 @@
 
 #include "base/duration_text.h"
 #include "base/error.h"
+#include "cli/episode_policy.h"
 #include "cli/eval_junit.h"
 #include "cli/eval_summary.h"
 #include "cli/flag_checks.h"
@@ -81,9 +82,9 @@ std::unique_ptr<ActionSource> MakeActionSource(const EvalArgs& args,
     options.seed = args.sweep.seed;
     return std::make_unique<OracleActionSource>(options);
   }
-  LoadedCheckpoint loaded = LoadCheckpoint(args.checkpoint);
-  *trained_px = TrainedCameraSizePx(loaded.meta.training_json);
-  *policy = std::make_unique<Policy>(std::move(loaded.policy));
+  EpisodePolicy loaded = LoadEpisodePolicy(args.checkpoint);
+  *trained_px = loaded.trained_camera_size_px;
+  *policy = std::move(loaded.policy);
   PolicySourceOptions source_options;
   source_options.segments = args.sweep.segments;
   results->model = ModelVariantName((*policy)->variant());
@@ -174,11 +175,8 @@ int RunEval(const EvalArgs& args) {
   int trained_px = 0;
   const std::unique_ptr<ActionSource> source =
       MakeActionSource(args, &policy, &trained_px, &results);
-  results.camera_size_px = PolicyCameraSizePx(args.size_px, trained_px);
-  if (args.size_px == 0 && trained_px > 0) {
-    std::fprintf(stderr, "gos eval: cameras at %d px, the size of the checkpoint's demos\n",
-                 trained_px);
-  } else if (trained_px > 0 && args.size_px != trained_px) {
+  results.camera_size_px = EpisodeCameraSizePx("eval", args.size_px, trained_px);
+  if (args.size_px > 0 && trained_px > 0 && args.size_px != trained_px) {
     std::fprintf(stderr,
                  "gos eval: note: cameras at %d px, the checkpoint was trained on %d px demos\n",
                  args.size_px, trained_px);

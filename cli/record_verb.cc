@@ -14,11 +14,10 @@
 
 #include "base/duration_text.h"
 #include "base/error.h"
+#include "cli/episode_policy.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
 #include "cli/verbs.h"
-#include "policy/checkpoint.h"
-#include "policy/evaluation.h"
 #include "scenes/task.h"
 #include "studio/episode_recorder.h"
 #include "studio/video.h"
@@ -83,9 +82,9 @@ int RunRecord(const RecordArgs& args) {
   std::unique_ptr<Policy> policy;
   int trained_px = 0;  // the camera size of the checkpoint's demos (0: it does not say)
   if (!args.expert) {
-    LoadedCheckpoint loaded = LoadCheckpoint(args.checkpoint);
-    trained_px = TrainedCameraSizePx(loaded.meta.training_json);
-    policy = std::make_unique<Policy>(std::move(loaded.policy));
+    EpisodePolicy loaded = LoadEpisodePolicy(args.checkpoint);
+    trained_px = loaded.trained_camera_size_px;
+    policy = std::move(loaded.policy);
   }
   PrepareOutputFolder(args.out, "frames");
   RemoveEarlierRecording(args.out);
@@ -95,11 +94,8 @@ int RunRecord(const RecordArgs& args) {
   options.out = args.out;
   options.frames_only = args.frames_only;
   // A policy renders at its demos' size unless --size says otherwise; the expert at its own.
-  options.camera_size_px = policy ? PolicyCameraSizePx(args.size_px, trained_px) : args.size_px;
-  if (policy && args.size_px == 0 && trained_px > 0) {
-    std::fprintf(stderr, "gos record: cameras at %d px, the size of the checkpoint's demos\n",
-                 trained_px);
-  }
+  options.camera_size_px =
+      policy ? EpisodeCameraSizePx("record", args.size_px, trained_px) : args.size_px;
   options.max_steps = args.max_steps;
   options.block = args.block;
   options.fps = args.fps;

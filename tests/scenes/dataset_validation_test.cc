@@ -42,18 +42,24 @@ DemoEpisode ValidEpisode() {
   return episode;
 }
 
-void ExpectRefused(const std::function<void(DemoEpisode*)>& spoil, const std::string& fragment) {
-  DemoEpisode episode = ValidEpisode();
-  spoil(&episode);
+// `call` throws one line of InputError starting with `prefix` and holding `fragment`.
+void ExpectInputError(const std::function<void()>& call, const std::string& prefix,
+                      const std::string& fragment) {
   try {
-    ValidateDemoEpisode(episode, "d/meta.json");
+    call();
     ADD_FAILURE() << "accepted; expected '" << fragment << "'";
   } catch (const InputError& error) {
     const std::string message = error.what();
-    EXPECT_EQ(message.rfind("d/meta.json: ", 0), 0u) << message;
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
     EXPECT_NE(message.find(fragment), std::string::npos) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
+}
+
+void ExpectRefused(const std::function<void(DemoEpisode*)>& spoil, const std::string& fragment) {
+  DemoEpisode episode = ValidEpisode();
+  spoil(&episode);
+  ExpectInputError([&] { ValidateDemoEpisode(episode, "d/meta.json"); }, "d/meta.json: ", fragment);
 }
 
 TEST(DatasetValidationTest, AValidEpisodePasses) {
@@ -115,15 +121,8 @@ TEST(DatasetValidationTest, CamerasMustBeRealPinholesWithRigidPoses) {
                                   const std::string& fragment) {
     Camera camera = rig.front();
     spoil(&camera);
-    try {
-      ValidateDemoCamera(camera, "o/cameras.json");
-      ADD_FAILURE() << "accepted; expected '" << fragment << "'";
-    } catch (const InputError& error) {
-      const std::string message = error.what();
-      EXPECT_EQ(message.rfind("o/cameras.json: camera '" + rig.front().name + "': ", 0), 0u)
-          << message;
-      EXPECT_NE(message.find(fragment), std::string::npos) << message;
-    }
+    ExpectInputError([&] { ValidateDemoCamera(camera, "o/cameras.json"); },
+                     "o/cameras.json: camera '" + rig.front().name + "': ", fragment);
   };
   expect_refused([](Camera* c) { c->fx = 0; }, "focal lengths fx 0");
   expect_refused([](Camera* c) { c->fy = -3; }, "must be positive");
