@@ -24,8 +24,9 @@ inline constexpr const char* kDiagnosisFormat = "gos-diagnosis-1";
 
 // A step "fails" when its target is more than this far from the reference, its rotation more
 // than kFailingRotationRad off, its gripper disagrees, or the executor did not reach it.
-inline constexpr double kFailingTranslationM = 0.03;
-inline constexpr double kFailingRotationRad = 0.35;  // 20 deg
+// Both are the reference's tolerance (kPolicyStepTolerance).
+inline constexpr double kFailingTranslationM = kPolicyStepTolerance.position_m;
+inline constexpr double kFailingRotationRad = kPolicyStepTolerance.rotation_rad;  // 20 deg
 
 struct DiagnosedStep {
   int step = 0;

@@ -315,7 +315,7 @@ EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& sour
       options.motion);
   source.BeginEpisode(task_scene);
   std::optional<ExpertReference> reference;
-  if (options.reference) reference.emplace(task_scene);
+  if (options.reference) reference.emplace(task_scene, options.reference_tolerance);
   std::optional<KeyframeAction> previous_action;
 
   // Stages per step: observation => action (the source); action => joint targets, physics

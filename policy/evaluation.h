@@ -232,10 +232,18 @@ int TrainedCameraSizePx(const std::string& training_json);
 // the minimum area at 192 px than at 96) than it was trained on.
 int PolicyCameraSizePx(int requested_px, int trained_px);
 
+// A policy's step is judged against the expert's reference with one tolerance: a step whose
+// target is further than it from the reference's fails (policy/diagnosis.h), and a via pose
+// reached within it counts as done, so the reference moves on rather than asking for it again
+// (with the expert's own 2 cm a policy 25 mm off a pre-grasp that moved on to the grasp was
+// judged against the pre-grasp: a "gripper" failure that was the grasp's precision).
+inline constexpr ReferenceTolerance kPolicyStepTolerance{0.03, 0.35};  // 3 cm, 20 deg
+
 struct EvalOptions {
   int max_steps = 25;  // keyframe steps per episode
   // Ask the scripted expert for its next keyframe before every step (EvalStep::diagnosis).
   bool reference = false;
+  ReferenceTolerance reference_tolerance = kPolicyStepTolerance;
   SceneOptions scene;  // camera_size_px: the observation size (192: the demos' default)
   MotionOptions motion;
   // Called after every executed step (the scene as the step left it).

@@ -7,31 +7,31 @@
 
 namespace gos {
 
-bool SameKeyframe(const KeyframeAction& a, const KeyframeAction& b) {
+bool SameKeyframe(const KeyframeAction& a, const KeyframeAction& b, ReferenceTolerance tolerance) {
   return a.gripper_open == b.gripper_open &&
-         (a.X_WorldTcp.translation() - b.X_WorldTcp.translation()).norm() <= kAchievedPositionM &&
+         (a.X_WorldTcp.translation() - b.X_WorldTcp.translation()).norm() <= tolerance.position_m &&
          GripperSymmetricAngle(a.X_WorldTcp.linear(), b.X_WorldTcp.linear()) <=
-             kAchievedRotationRad;
+             tolerance.rotation_rad;
 }
 
-bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda) {
+bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda,
+                    ReferenceTolerance tolerance) {
   if (action.ignore_collisions) return false;  // contact moves end where the contact stops them
   if (panda.gripper_commanded_open() != action.gripper_open) return false;
   const Eigen::Isometry3d X_WorldTcp = panda.X_WorldTcp();
-  if ((X_WorldTcp.translation() - action.X_WorldTcp.translation()).norm() > kAchievedPositionM) {
+  if ((X_WorldTcp.translation() - action.X_WorldTcp.translation()).norm() > tolerance.position_m) {
     return false;
   }
   return GripperSymmetricAngle(X_WorldTcp.linear(), action.X_WorldTcp.linear()) <=
-         kAchievedRotationRad;
+         tolerance.rotation_rad;
 }
 
-ExpertReference::ExpertReference(const TaskScene& task_scene)
-    : plan_(PlanExpertWithDetours(task_scene)) {}
+ExpertReference::ExpertReference(const TaskScene& task_scene, ReferenceTolerance tolerance)
+    : tolerance_(tolerance), plan_(PlanExpertWithDetours(task_scene)) {}
 
-int ExpertReference::LatestAchieved(const std::vector<KeyframeAction>& plan, int from,
-                                    const TaskScene& task_scene) {
-  for (int i = static_cast<int>(plan.size()) - 1; i >= from; --i) {
-    if (ActionAchieved(plan[i], task_scene.scene->panda())) return i;
+int ExpertReference::LatestAchieved(int from, const TaskScene& task_scene) const {
+  for (int i = static_cast<int>(plan_.size()) - 1; i >= from; --i) {
+    if (ActionAchieved(plan_[i], task_scene.scene->panda(), tolerance_)) return i;
   }
   return -1;
 }
@@ -48,10 +48,11 @@ bool ExpertReference::StateFitsProgress(const TaskScene& task_scene) const {
 ExpertAnswer ExpertReference::Next(const TaskScene& task_scene, const KeyframeAction* executed) {
   ExpertAnswer answer;
   // Along the plan: the action asked for was done, or the latest achieved one moves it on.
-  if (executed != nullptr && last_answer_ >= 0 && SameKeyframe(*executed, plan_[last_answer_])) {
+  if (executed != nullptr && last_answer_ >= 0 &&
+      SameKeyframe(*executed, plan_[last_answer_], tolerance_)) {
     progress_ = std::max(progress_, last_answer_ + 1);
   }
-  const int achieved = LatestAchieved(plan_, progress_, task_scene);
+  const int achieved = LatestAchieved(progress_, task_scene);
   if (achieved >= 0) progress_ = achieved + 1;
   last_answer_ = -1;
   if (progress_ < static_cast<int>(plan_.size()) && StateFitsProgress(task_scene)) {
@@ -67,7 +68,7 @@ ExpertAnswer ExpertReference::Next(const TaskScene& task_scene, const KeyframeAc
     return answer;
   }
   plan_ = PlanExpertWithDetours(task_scene);
-  progress_ = LatestAchieved(plan_, 0, task_scene) + 1;
+  progress_ = LatestAchieved(0, task_scene) + 1;
   answer.replanned = true;
   answer.phase = "replan";
   if (progress_ >= static_cast<int>(plan_.size())) {

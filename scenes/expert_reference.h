@@ -3,10 +3,10 @@
 //
 // Along the expert's own path the answer is its scripted plan, action by action. Elsewhere it
 // comes from the plan's progress:
-//   - the action asked for last is done when the action executed since matches it (within
-//     kAchievedPositionM and kAchievedRotationRad, the gripper's half-turn symmetry counted,
-//     the same gripper command), wherever the hand ended up: a push against a tongue or a pull
-//     of a heavy door stops short of its target by design;
+//   - the action asked for last is done when the action executed since matches it (within the
+//     reference's tolerance -- kAchievedPositionM and kAchievedRotationRad unless given --, the
+//     gripper's half-turn symmetry counted, the same gripper command), wherever the hand ended up:
+//     a push against a tongue or a pull of a heavy door stops short of its target by design;
 //   - from the state, an action without contact (not ignore_collisions) counts as achieved
 //     when the TCP is within those tolerances of its pose and the gripper is commanded as the
 //     action leaves it; the answer is the action after the latest achieved one at or after the
@@ -31,6 +31,15 @@ namespace gos {
 inline constexpr double kAchievedPositionM = 0.02;
 inline constexpr double kAchievedRotationRad = 0.2;
 
+// How close a pose must be to a keyframe to count as it. The expert's own labels use the
+// defaults; a reference that judges a policy (policy/evaluation.h kPolicyStepTolerance) uses
+// the tolerance its steps are judged by, so that a via pose the judge passes is not asked for
+// again.
+struct ReferenceTolerance {
+  double position_m = kAchievedPositionM;
+  double rotation_rad = kAchievedRotationRad;
+};
+
 struct ExpertAnswer {
   std::optional<KeyframeAction> action;  // nullopt: done (the task's check succeeds)
   int plan_index = -1;                   // into the plan in use
@@ -42,7 +51,7 @@ struct ExpertAnswer {
 class ExpertReference {
  public:
   // Plans from the scene's current state (call it after MakeTaskScene, before any action).
-  explicit ExpertReference(const TaskScene& task_scene);
+  explicit ExpertReference(const TaskScene& task_scene, ReferenceTolerance tolerance = {});
 
   // The expert's next keyframe action from the scene's current state; `executed` is the action
   // executed since the previous call (none before the first). Advances the progress.
@@ -50,23 +59,26 @@ class ExpertReference {
 
   const std::vector<KeyframeAction>& plan() const { return plan_; }
   int progress() const { return progress_; }  // actions of plan() done
+  ReferenceTolerance tolerance() const { return tolerance_; }
 
  private:
   // The latest achieved action index in [from, plan.size()), or -1.
-  static int LatestAchieved(const std::vector<KeyframeAction>& plan, int from,
-                            const TaskScene& task_scene);
+  int LatestAchieved(int from, const TaskScene& task_scene) const;
   bool StateFitsProgress(const TaskScene& task_scene) const;
 
+  ReferenceTolerance tolerance_;
   std::vector<KeyframeAction> plan_;
   int progress_ = 0;
   int last_answer_ = -1;  // index into plan_ of the previous answer; -1 none
 };
 
-// True when `action` has no contact (not ignore_collisions), the TCP is at its pose (within the
-// tolerances above) and the gripper is commanded as the action leaves it.
-bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda);
+// True when `action` has no contact (not ignore_collisions), the TCP is at its pose (within
+// `tolerance`) and the gripper is commanded as the action leaves it.
+bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda,
+                    ReferenceTolerance tolerance = {});
 
-// True when two actions are the same keyframe within the tolerances above.
-bool SameKeyframe(const KeyframeAction& a, const KeyframeAction& b);
+// True when two actions are the same keyframe within `tolerance`.
+bool SameKeyframe(const KeyframeAction& a, const KeyframeAction& b,
+                  ReferenceTolerance tolerance = {});
 
 }  // namespace gos

@@ -67,6 +67,32 @@ TEST(ExpertReferenceTest, AMissedWaypointIsAskedForAgainUntilItIsReached) {
   EXPECT_EQ(answer.plan_index, 1);
 }
 
+TEST(ExpertReferenceTest, AViaPoseCountsAsDoneWithinTheReferencesTolerance) {
+  // A move that ends 25 mm beside the first waypoint (a via pose without contact): outside the
+  // expert's own 2 cm, inside a judge's 3 cm.
+  for (const double position_m : {kAchievedPositionM, 0.03}) {
+    TaskScene task_scene = MakeTaskScene("open_oven", Variant::kCanonical, 2);
+    Scene& scene = *task_scene.scene;
+    ExpertReference reference(task_scene, ReferenceTolerance{position_m, kAchievedRotationRad});
+    const std::vector<KeyframeAction> plan = reference.plan();
+    ASSERT_GE(plan.size(), 3u);
+    ASSERT_FALSE(plan[0].ignore_collisions);
+    MotionExecutor executor(&scene.panda(), [&] { scene.Step(); });
+    KeyframeAction beside_it = plan[0];
+    beside_it.X_WorldTcp.translation() += Eigen::Vector3d(0.025, 0, 0);
+    reference.Next(task_scene);
+    executor.Execute(beside_it);
+    const double off_m =
+        (scene.panda().X_WorldTcp().translation() - plan[0].X_WorldTcp.translation()).norm();
+    ASSERT_GT(off_m, 0.021);
+    ASSERT_LT(off_m, 0.029);
+    const ExpertAnswer answer = reference.Next(task_scene, &beside_it);
+    ASSERT_TRUE(answer.action.has_value());
+    EXPECT_EQ(answer.phase, "plan");
+    EXPECT_EQ(answer.plan_index, position_m < off_m ? 0 : 1) << "tolerance " << position_m;
+  }
+}
+
 TEST(ExpertReferenceTest, AGripperClosedOnNothingMakesTheExpertPlanAfresh) {
   TaskScene task_scene = MakeTaskScene("get_ice_from_fridge", Variant::kCanonical, 1);
   Scene& scene = *task_scene.scene;
