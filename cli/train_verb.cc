@@ -5,7 +5,8 @@
 // Checks, in order, so that bad input fails before any rank waits for the others: the flags,
 // the config, the dataset (a folder with samples of the asked tasks), the checkpoint at --out
 // (must exist with --resume and hold the same model and config; must not exist without it, so a
-// trained checkpoint is never overwritten by accident); then the group joins and training runs.
+// trained checkpoint is never overwritten by accident), the checkpoint of --init (the same
+// model and config; its weights only); then the group joins and training runs.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -46,6 +47,7 @@ struct TrainArgs {
   std::string config = "small";  // small, paper, or a JSON file of ModelConfig fields
   std::filesystem::path out;     // the checkpoint, rewritten at the end of every epoch
   bool resume = false;           // continue `out`
+  std::filesystem::path init;    // start from this checkpoint's weights (fine-tuning); empty: none
   int epochs = 10;
   int batch = 8;
   double lr = 5e-4;
@@ -142,6 +144,8 @@ TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
   info["tasks"] = nlohmann::json::array();
   for (const auto& [task, count] : episodes_per_task) info["tasks"].push_back(task);
   info["episodes"] = set.episodes().size();
+  if (!args.init.empty())
+    info["initialised_from"] = fs::absolute(args.init).lexically_normal().string();
   // The demos' camera size, which gos eval / record / diagnose then render at by default
   // (PolicyCameraSizePx); only when every episode has the same.
   std::set<int> sizes;
@@ -231,12 +235,30 @@ int Train(const TrainArgs& args, ModelVariant variant, const ModelConfig& config
   return 0;
 }
 
+// --init: a checkpoint of the same model and config whose weights training starts from (its
+// optimizer state, schedule and epochs are not used: a fresh run, e.g. fine-tuning on more demos).
+Policy InitialWeights(const fs::path& path, ModelVariant variant, const ModelConfig& config) {
+  LoadedCheckpoint loaded = LoadCheckpoint(path, variant);  // InputError for another model
+  if (ModelConfigToJson(loaded.policy.config()) != ModelConfigToJson(config)) {
+    throw InputError("--init " + path.string() + ": holds a network of config '" +
+                     loaded.policy.config().name + "', not '" + config.name +
+                     "' (the sizes differ)");
+  }
+  return std::move(loaded.policy);
+}
+
 int RunTrain(const TrainArgs& args) {
   const ModelVariant variant = ParseModelVariant(args.model);
   const ModelConfig config = LoadModelConfigFlag(args.config);
   const DataParallelOptions parallel_options = CheckParallelFlags(args);
   const std::vector<std::string> tasks = SplitTasks(args.tasks);
   const bool talk = args.rank == 0;
+  if (args.resume && !args.init.empty()) {
+    throw InputError("--init and --resume: a resumed run continues --out's own weights");
+  }
+  if (!args.init.empty() && !fs::is_regular_file(args.init)) {
+    throw InputError("--init " + args.init.string() + ": no such checkpoint file");
+  }
   // Rank 0 writes the checkpoint: an unwritable --out fails here, not after the first epoch.
   if (args.rank == 0) CheckWritableOutputFile(args.out);
   if (!fs::is_directory(args.data)) {
@@ -271,7 +293,11 @@ int RunTrain(const TrainArgs& args) {
   } else if (fs::exists(args.out)) {
     throw InputError(out_name + ": exists (pass --resume to continue it, or choose another --out)");
   }
-  Policy policy = resumed ? std::move(resumed->policy) : Policy(variant, config, args.seed);
+  std::optional<Policy> initial;
+  if (!args.init.empty() && !resumed) initial.emplace(InitialWeights(args.init, variant, config));
+  Policy policy = resumed   ? std::move(resumed->policy)
+                  : initial ? std::move(*initial)
+                            : Policy(variant, config, args.seed);
   return Train(args, variant, config, parallel_options, std::move(policy), resumed, options, &set,
                episodes_per_task);
 }
@@ -285,6 +311,9 @@ VerbRunner AddTrainFlags(CLI::App* command) {
       ->capture_default_str();
   command->add_option("--out", args->out, "checkpoint to write (every epoch)")->required();
   command->add_flag("--resume", args->resume, "continue the checkpoint at --out");
+  command->add_option("--init", args->init,
+                      "start from this checkpoint's weights (same model and config; a fresh "
+                      "optimizer and schedule: fine-tuning)");
   command->add_option("--epochs", args->epochs, "epochs in all (with --resume: the total)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

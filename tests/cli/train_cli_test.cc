@@ -185,6 +185,44 @@ TEST(TrainCliTest, BadFlagsAndDataGiveOneLineErrors) {
   }
 }
 
+double FinalLoss(const RunResult& run) {
+  const size_t at = run.stdout_text.find(": loss ");
+  return at == std::string::npos ? NAN : std::stod(run.stdout_text.substr(at + 7));
+}
+
+TEST(TrainCliTest, InitStartsAFreshRunFromAnotherCheckpointsWeights) {
+  gos::testing::TempDir dir;
+  const fs::path first = dir.path() / "first.ckpt", tuned = dir.path() / "tuned.ckpt";
+  const RunResult trained = RunGos(TrainArgs(first, "--epochs 2"));
+  ASSERT_EQ(trained.exit_code, 0) << trained.stderr_text;
+  const RunResult init = RunGos(TrainArgs(tuned, "--epochs 1 --init " + first.string()));
+  ASSERT_EQ(init.exit_code, 0) << init.stderr_text;
+  // A fresh schedule (one epoch of its own) from the trained weights: its loss starts where the
+  // first run ended, below the first run's, which started from random weights.
+  LoadedCheckpoint loaded = LoadCheckpoint(tuned, ModelVariant::kGos);
+  TrainerOptions stored;
+  const TrainingProgress progress =
+      ParseTrainingState(loaded.meta.training_json, "tuned.ckpt", &stored);
+  EXPECT_EQ(progress.epoch, 1);
+  EXPECT_NE(loaded.meta.training_json.find("\"initialised_from\""), std::string::npos);
+  const RunResult fresh = RunGos(TrainArgs(dir.path() / "fresh.ckpt", "--epochs 1"));
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.stderr_text;
+  EXPECT_LT(FinalLoss(init), FinalLoss(fresh)) << init.stdout_text << fresh.stdout_text;
+  // Refused: with --resume, a missing file, another config, another model.
+  ExpectOneLineError(RunGos(TrainArgs(tuned, "--resume --init " + first.string())),
+                     "--init and --resume");
+  ExpectOneLineError(
+      RunGos(TrainArgs(dir.path() / "x.ckpt", "--init " + (dir.path() / "absent").string())),
+      "no such checkpoint file");
+  ExpectOneLineError(RunGos("train --data " + Data() + " --config small --out " +
+                            (dir.path() / "y.ckpt").string() + " --init " + first.string()),
+                     "holds a network of config 'tiny', not 'small'");
+  ExpectOneLineError(
+      RunGos("train --data " + Data() + " --model sam --config " + TinyConfig() + " --out " +
+             (dir.path() / "z.ckpt").string() + " --init " + first.string()),
+      "holds a 'gos' network, not 'sam'");
+}
+
 TEST(TrainCliTest, BadCheckpointsGiveOneLineErrors) {
   gos::testing::TempDir dir;
   const fs::path out = dir.path() / "gos.ckpt";
