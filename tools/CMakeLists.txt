@@ -36,3 +36,8 @@ target_link_libraries(export_checkpoint PRIVATE gos_policy gos_warnings nlohmann
 #   segment_coverage TASK|all canonical|challenging SEEDS [FIRST_SEED]
 add_executable(segment_coverage segment_coverage.cc)
 target_link_libraries(segment_coverage PRIVATE gos_policy gos_warnings)
+
+# How well a checkpoint fits its own training samples (offline, no augmentation):
+#   training_fit CKPT EPISODE_DIR...
+add_executable(training_fit training_fit.cc)
+target_link_libraries(training_fit PRIVATE gos_policy gos_warnings)
