@@ -22,6 +22,10 @@
 #include "policy/torch_network.h"
 #include "scenes/camera_rig.h"
 
+// OpenBLAS's thread controls, when the process has it (weak: absent with another BLAS).
+extern "C" void openblas_set_num_threads(int num_threads) __attribute__((weak));
+extern "C" int openblas_get_num_threads() __attribute__((weak));
+
 namespace gos {
 
 namespace {
@@ -163,11 +167,24 @@ GosNetImpl& Policy::net() const { return *net_; }
 PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
                            const PolicyForwardOptions& options) const {
   at::NoGradGuard no_grad;
+  const int threads_before = at::get_num_threads();
+  const bool set_threads = options.threads > 0 && options.threads != threads_before;
+  if (set_threads) at::set_num_threads(options.threads);
+  // OpenBLAS keeps its own pool (sized from OMP_NUM_THREADS at load): set it too, when it is
+  // the BLAS LibTorch was linked to.
+  const bool has_openblas =
+      openblas_get_num_threads != nullptr && openblas_set_num_threads != nullptr;
+  const int blas_threads_before = has_openblas ? openblas_get_num_threads() : 0;
+  const bool set_blas_threads =
+      has_openblas && options.threads > 0 && options.threads != blas_threads_before;
+  if (set_blas_threads) openblas_set_num_threads(options.threads);
   const bool was_training = net_->is_training();
   net_->eval();
   const PolicyBatch batch = BuildPolicyBatch(samples, variant_, config_, tokenizer_);
   const PolicyTensors tensors = net_->forward(batch, options.record_blocks);
   if (was_training) net_->train();
+  if (set_threads) at::set_num_threads(threads_before);
+  if (set_blas_threads) openblas_set_num_threads(blas_threads_before);
 
   PolicyOutput output;
   if (batch.relevance_missing) {
@@ -389,7 +406,9 @@ PolicyBenchResult BenchPolicyForward(ModelVariant variant, const ModelConfig& co
   const Policy policy(variant, config, 0);
   const std::vector<PolicySample> samples = {
       MakeSyntheticSample(config, segments_per_view, config.image_size_px, 1)};
-  policy.Infer(samples);  // warm-up
+  PolicyForwardOptions options;
+  options.threads = threads;
+  policy.Infer(samples, options);  // warm-up
   PolicyBenchResult result;
   result.model = ModelVariantName(variant);
   result.config = config.name;
@@ -399,7 +418,7 @@ PolicyBenchResult BenchPolicyForward(ModelVariant variant, const ModelConfig& co
   std::vector<double> times_ms;
   for (int i = 0; i < repeats; ++i) {
     const auto start = std::chrono::steady_clock::now();
-    policy.Infer(samples);
+    policy.Infer(samples, options);
     times_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count());

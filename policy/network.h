@@ -132,6 +132,10 @@ struct PolicyOutput {
 
 struct PolicyForwardOptions {
   bool record_blocks = false;
+  // LibTorch threads for this forward pass (restored after it); 0: as set in the process. One
+  // by default, so that outputs do not depend on the machine's thread count: on an AVX-512 EPYC
+  // the kernels sum in another order at two threads than at one (docs/RELIABILITY.md).
+  int threads = 1;
 };
 
 // A network of one variant and config with its vocabulary; immutable during inference (many
