@@ -164,27 +164,47 @@ int64_t Policy::num_parameters() const {
 
 GosNetImpl& Policy::net() const { return *net_; }
 
+namespace {
+
+// LibTorch's and OpenBLAS's thread counts for one forward pass, restored when it ends (also when
+// it throws on bad input); 0 leaves both as they are. OpenBLAS keeps its own pool (sized from
+// OMP_NUM_THREADS at load), set when it is the BLAS LibTorch was linked to.
+class ScopedForwardThreads {
+ public:
+  explicit ScopedForwardThreads(int threads)
+      : torch_before_(at::get_num_threads()),
+        blas_before_(HasOpenBlas() ? openblas_get_num_threads() : 0),
+        set_torch_(threads > 0 && threads != torch_before_),
+        set_blas_(threads > 0 && HasOpenBlas() && threads != blas_before_) {
+    if (set_torch_) at::set_num_threads(threads);
+    if (set_blas_) openblas_set_num_threads(threads);
+  }
+  ~ScopedForwardThreads() {
+    if (set_torch_) at::set_num_threads(torch_before_);
+    if (set_blas_) openblas_set_num_threads(blas_before_);
+  }
+  ScopedForwardThreads(const ScopedForwardThreads&) = delete;
+  ScopedForwardThreads& operator=(const ScopedForwardThreads&) = delete;
+
+ private:
+  static bool HasOpenBlas() {
+    return openblas_get_num_threads != nullptr && openblas_set_num_threads != nullptr;
+  }
+  const int torch_before_, blas_before_;
+  const bool set_torch_, set_blas_;
+};
+
+}  // namespace
+
 PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
                            const PolicyForwardOptions& options) const {
   at::NoGradGuard no_grad;
-  const int threads_before = at::get_num_threads();
-  const bool set_threads = options.threads > 0 && options.threads != threads_before;
-  if (set_threads) at::set_num_threads(options.threads);
-  // OpenBLAS keeps its own pool (sized from OMP_NUM_THREADS at load): set it too, when it is
-  // the BLAS LibTorch was linked to.
-  const bool has_openblas =
-      openblas_get_num_threads != nullptr && openblas_set_num_threads != nullptr;
-  const int blas_threads_before = has_openblas ? openblas_get_num_threads() : 0;
-  const bool set_blas_threads =
-      has_openblas && options.threads > 0 && options.threads != blas_threads_before;
-  if (set_blas_threads) openblas_set_num_threads(options.threads);
+  const ScopedForwardThreads threads(options.threads);
   const bool was_training = net_->is_training();
   net_->eval();
   const PolicyBatch batch = BuildPolicyBatch(samples, variant_, config_, tokenizer_);
   const PolicyTensors tensors = net_->forward(batch, options.record_blocks);
   if (was_training) net_->train();
-  if (set_threads) at::set_num_threads(threads_before);
-  if (set_blas_threads) openblas_set_num_threads(blas_threads_before);
 
   PolicyOutput output;
   if (batch.relevance_missing) {

@@ -6,13 +6,14 @@
 //   training_fit CKPT EPISODE_DIR...
 // One line per sample (task, seed, observation, keyframe, translation error mm, rotation error
 // deg, gripper agreement), then the median translation error per task.
-#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "base/bench_support.h"
 #include "base/error.h"
 #include "engine/held_joint_path.h"
 #include "policy/checkpoint.h"
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
         const double rotation_deg =
             gos::GripperSymmetricAngle(q.toRotationMatrix(),
                                        sample.target.rotation_W.toRotationMatrix()) *
-            180 / 3.14159265358979;
+            180 / M_PI;
         std::printf("%s seed %llu obs %d keyframe %d: %.1f mm, %.1f deg, gripper %s\n",
                     episode.task.c_str(), static_cast<unsigned long long>(episode.seed),
                     pair.observation, pair.keyframe, error_mm, rotation_deg,
@@ -54,13 +55,11 @@ int main(int argc, char** argv) {
         all_mm[episode.task].push_back(error_mm);
       }
     }
-    const auto median = [](std::vector<double> v) {
-      std::sort(v.begin(), v.end());
-      return v.empty() ? 0.0 : v[v.size() / 2];
-    };
     for (const auto& [task, errors] : all_mm) {
+      const std::vector<double>& start = errors_mm[task];
       std::printf("%s: median translation error %.1f mm over %zu samples, %.1f mm at the start\n",
-                  task.c_str(), median(errors), errors.size(), median(errors_mm[task]));
+                  task.c_str(), gos::Median(errors), errors.size(),
+                  start.empty() ? NAN : gos::Median(start));
     }
   } catch (const gos::InputError& error) {
     std::fprintf(stderr, "training_fit: %s\n", error.what());
