@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -169,8 +170,9 @@ TEST(TrainingDataTest, RotationBinsRoundTripThroughThePolicysDecoding) {
 TEST(TrainingDataTest, PairsEachObservationWithTheNextKeyframe) {
   DemoEpisode episode;
   // Start, an --every frame, keyframe 0, keyframe 1, an --every frame, keyframe 2 (the last).
-  episode.observations = {{"obs_0000", 0, -1},  {"obs_0001", 100, -1}, {"obs_0002", 150, 0},
-                          {"obs_0003", 200, 1}, {"obs_0004", 300, -1}, {"obs_0005", 380, 2}};
+  episode.observations = {{"obs_0000", 0, -1, std::nullopt},   {"obs_0001", 100, -1, std::nullopt},
+                          {"obs_0002", 150, 0, std::nullopt},  {"obs_0003", 200, 1, std::nullopt},
+                          {"obs_0004", 300, -1, std::nullopt}, {"obs_0005", 380, 2, std::nullopt}};
   episode.keyframes.resize(3);
   episode.keyframes[0].step = 150;
   episode.keyframes[0].observation = 2;
@@ -178,7 +180,8 @@ TEST(TrainingDataTest, PairsEachObservationWithTheNextKeyframe) {
   episode.keyframes[1].observation = 3;
   episode.keyframes[2].step = 380;
   episode.keyframes[2].observation = 5;
-  const std::vector<ObservationPair> expected = {{0, 0}, {1, 0}, {2, 1}, {3, 2}, {4, 2}};
+  const std::vector<ObservationPair> expected = {
+      {0, 0, false}, {1, 0, false}, {2, 1, false}, {3, 2, false}, {4, 2, false}};
   EXPECT_EQ(PairObservationsWithKeyframes(episode), expected);
 
   // Proprio: exact at keyframes, the ready pose at the start, linear in between.
@@ -208,7 +211,9 @@ TEST(TrainingDataTest, PairsEachObservationWithTheNextKeyframe) {
 
 TEST(TrainingDataTest, RecordedLabelsAreTheTargetsOfTheirObservations) {
   DemoEpisode episode;
-  episode.observations = {{"obs_0000", 0, -1}, {"obs_0001", 150, 0}, {"obs_0002", 200, 1}};
+  episode.observations = {{"obs_0000", 0, -1, std::nullopt},
+                          {"obs_0001", 150, 0, std::nullopt},
+                          {"obs_0002", 200, 1, std::nullopt}};
   episode.keyframes.resize(2);
   episode.keyframes[0].step = 150;
   episode.keyframes[0].observation = 1;
