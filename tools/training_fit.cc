@@ -5,7 +5,13 @@
 // the same seeds):
 //   training_fit CKPT EPISODE_DIR...
 // One line per sample (task, seed, observation, keyframe, translation error mm, rotation error
-// deg, gripper agreement), then the median translation error per task.
+// deg, gripper agreement, the median over the views of the heatmap peak's distance to the
+// label's projection in cells, and the error of a log-probability fusion), then per task the
+// medians. The peak distance separates "the views' heatmaps are off" from "the views agree
+// but their sum over the 3D grid picks another point"; the log fusion (log1p(p / eps) summed
+// over the views, i.e. the product of the views' probabilities with a floor eps) is the
+// alternative to Infer's sum of probabilities (policy/backproject.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -16,9 +22,37 @@
 #include "base/bench_support.h"
 #include "base/error.h"
 #include "engine/held_joint_path.h"
+#include "policy/backproject.h"
 #include "policy/checkpoint.h"
+#include "policy/training.h"
 #include "policy/training_data.h"
 #include "scenes/dataset.h"
+
+namespace {
+
+// The distance (cells) from a heatmap's highest cell's centre to (x, y).
+double PeakDistanceCells(const std::vector<float>& heatmap, int size, double x, double y) {
+  const size_t best =
+      static_cast<size_t>(std::max_element(heatmap.begin(), heatmap.end()) - heatmap.begin());
+  const double col = static_cast<double>(best % size) + 0.5,
+               row = static_cast<double>(best / size) + 0.5;
+  return std::hypot(col - x, row - y);
+}
+
+// The target of fusing the views' log-probabilities (floor eps) over the same grid and refinement.
+Eigen::Vector3d LogFusedTarget(const std::vector<gos::Camera>& cameras,
+                               const std::vector<std::vector<float>>& heatmaps, int size, int grid,
+                               double eps) {
+  std::vector<std::vector<float>> logs = heatmaps;
+  for (std::vector<float>& heatmap : logs)
+    for (float& value : heatmap) value = static_cast<float>(std::log1p(value / eps));
+  const gos::WorkspaceBox box;
+  return gos::RefineBackProjection(cameras, logs, size, box, grid,
+                                   gos::BackProjectHeatmaps(cameras, logs, size, box, grid))
+      .target_W;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -31,6 +65,8 @@ int main(int argc, char** argv) {
     const gos::SampleOptions options = gos::SampleOptionsFor(policy.variant(), policy.config());
     std::map<std::string, std::vector<double>> errors_mm;  // task -> start-sample errors
     std::map<std::string, std::vector<double>> all_mm;
+    std::map<std::string, std::vector<double>> peak_cells;  // task -> per-sample view medians
+    std::map<std::string, std::vector<double>> log_fused_mm;
     for (int a = 2; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
       for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(episode)) {
@@ -47,19 +83,43 @@ int main(int argc, char** argv) {
             gos::GripperSymmetricAngle(q.toRotationMatrix(),
                                        sample.target.rotation_W.toRotationMatrix()) *
             180 / M_PI;
-        std::printf("%s seed %llu obs %d keyframe %d: %.1f mm, %.1f deg, gripper %s\n",
-                    episode.task.c_str(), static_cast<unsigned long long>(episode.seed),
-                    pair.observation, pair.keyframe, error_mm, rotation_deg,
-                    action.gripper_open == sample.target.gripper_open ? "agrees" : "differs");
+        const gos::PolicySampleOutput& out = output.samples[0];
+        std::vector<gos::Camera> cameras;
+        std::vector<double> view_cells;
+        for (size_t v = 0; v < out.heatmaps.size(); ++v) {
+          cameras.push_back(sample.input.views[v].camera);
+          const auto xy = gos::HeatmapTargetCoordinates(cameras.back(), out.heatmap_size,
+                                                        sample.target.target_W);
+          if (xy)
+            view_cells.push_back(
+                PeakDistanceCells(out.heatmaps[v], out.heatmap_size, (*xy)[0], (*xy)[1]));
+        }
+        const double peak = view_cells.empty() ? NAN : gos::Median(view_cells);
+        const double log_mm = (LogFusedTarget(cameras, out.heatmaps, out.heatmap_size,
+                                              policy.config().workspace_grid, 1e-3) -
+                               sample.target.target_W)
+                                  .norm() *
+                              1000;
+        std::printf(
+            "%s seed %llu obs %d keyframe %d: %.1f mm, %.1f deg, gripper %s, "
+            "peak %.2f cells, log fusion %.1f mm\n",
+            episode.task.c_str(), static_cast<unsigned long long>(episode.seed), pair.observation,
+            pair.keyframe, error_mm, rotation_deg,
+            action.gripper_open == sample.target.gripper_open ? "agrees" : "differs", peak, log_mm);
+        if (!std::isnan(peak)) peak_cells[episode.task].push_back(peak);
+        log_fused_mm[episode.task].push_back(log_mm);
         if (pair.observation == 0) errors_mm[episode.task].push_back(error_mm);
         all_mm[episode.task].push_back(error_mm);
       }
     }
     for (const auto& [task, errors] : all_mm) {
       const std::vector<double>& start = errors_mm[task];
-      std::printf("%s: median translation error %.1f mm over %zu samples, %.1f mm at the start\n",
-                  task.c_str(), gos::Median(errors), errors.size(),
-                  start.empty() ? NAN : gos::Median(start));
+      std::printf(
+          "%s: median translation error %.1f mm over %zu samples, %.1f mm at the start; "
+          "heatmap peak %.2f cells off; log fusion %.1f mm\n",
+          task.c_str(), gos::Median(errors), errors.size(),
+          start.empty() ? NAN : gos::Median(start), gos::Median(peak_cells[task]),
+          gos::Median(log_fused_mm[task]));
     }
   } catch (const gos::InputError& error) {
     std::fprintf(stderr, "training_fit: %s\n", error.what());
