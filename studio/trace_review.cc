@@ -104,7 +104,11 @@ bool IsGoalName(const std::string& name, const std::vector<std::string>& goal_pa
 
 std::string ShownName(const TraceView& view, int segment) {
   const std::string& name = view.segments[segment].name;
-  return name.empty() ? "#" + std::to_string(segment) : name;
+  if (!name.empty()) return name;
+  // Appended, not "#" + std::to_string(...): gcc 12 warns (-Wrestrict) on that operator+.
+  std::string shown = "#";
+  shown += std::to_string(segment);
+  return shown;
 }
 
 // The members of alive token `token` after block k (k = 0: the segment itself).

@@ -121,7 +121,8 @@ std::string VisualStyleJavaScript() {
       "// Generated from studio/visual_style.{h,cc} (VisualStyleJavaScript); do not edit.\n";
   js += "const GOS_STYLE = Object.freeze({\n  palette: [";
   for (int n = 0; n < kPaletteSize; ++n) {
-    js += (n ? "," : "") + ColourJs(PaletteColours()[n]);
+    if (n) js += ',';
+    js += ColourJs(PaletteColours()[n]);
   }
   js += "],\n  prunedColour: " + ColourJs(kPrunedColour) + ",\n";
   js += "  blendTokenPercent: " + std::to_string(kBlendTokenPercent) + ",\n";
