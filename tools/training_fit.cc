@@ -11,7 +11,7 @@
 // but their sum over the 3D grid picks another point"; the log fusion (log1p(p / eps) summed
 // over the views, i.e. the product of the views' probabilities with a floor eps) is the
 // alternative to Infer's sum of probabilities (policy/backproject.h).
-#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -30,13 +30,11 @@
 
 namespace {
 
-// The distance (cells) from a heatmap's highest cell's centre to (x, y).
-double PeakDistanceCells(const std::vector<float>& heatmap, int size, double x, double y) {
-  const size_t best =
-      static_cast<size_t>(std::max_element(heatmap.begin(), heatmap.end()) - heatmap.begin());
-  const double col = static_cast<double>(best % size) + 0.5,
-               row = static_cast<double>(best / size) + 0.5;
-  return std::hypot(col - x, row - y);
+// The distance (cells) from a heatmap's highest cell's centre to (x, y) in cells.
+double PeakDistanceCells(const std::vector<float>& heatmap, int size, const gos::Camera& camera,
+                         double x, double y) {
+  const std::array<double, 2> peak_px = gos::HeatmapArgmaxPixel(heatmap, size, camera);
+  return std::hypot(peak_px[0] * size / camera.width - x, peak_px[1] * size / camera.height - y);
 }
 
 // The target of fusing the views' log-probabilities (floor eps) over the same grid and refinement.
@@ -91,8 +89,8 @@ int main(int argc, char** argv) {
           const auto xy = gos::HeatmapTargetCoordinates(cameras.back(), out.heatmap_size,
                                                         sample.target.target_W);
           if (xy)
-            view_cells.push_back(
-                PeakDistanceCells(out.heatmaps[v], out.heatmap_size, (*xy)[0], (*xy)[1]));
+            view_cells.push_back(PeakDistanceCells(out.heatmaps[v], out.heatmap_size,
+                                                   cameras.back(), (*xy)[0], (*xy)[1]));
         }
         const double peak = view_cells.empty() ? NAN : gos::Median(view_cells);
         const double log_mm = (LogFusedTarget(cameras, out.heatmaps, out.heatmap_size,
