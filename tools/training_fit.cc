@@ -24,6 +24,7 @@
 #include "engine/held_joint_path.h"
 #include "policy/backproject.h"
 #include "policy/checkpoint.h"
+#include "policy/evaluation.h"
 #include "policy/training.h"
 #include "policy/training_data.h"
 #include "scenes/dataset.h"
@@ -73,15 +74,13 @@ int main(int argc, char** argv) {
         const gos::TrainingSample sample =
             gos::MakeTrainingSample(episode, observation, pair, options);
         const gos::PolicyOutput output = policy.Infer({sample.input});
-        const gos::PolicyAction& action = output.samples[0].action;
+        const gos::PolicySampleOutput& out = output.samples[0];
+        const gos::PolicyAction& action = out.action;
         const double error_mm = (action.target_W - sample.target.target_W).norm() * 1000;
-        const Eigen::Quaterniond q(action.quaternion_xyzw[3], action.quaternion_xyzw[0],
-                                   action.quaternion_xyzw[1], action.quaternion_xyzw[2]);
         const double rotation_deg =
-            gos::GripperSymmetricAngle(q.toRotationMatrix(),
+            gos::GripperSymmetricAngle(gos::KeyframeActionFromPolicy(action).X_WorldTcp.linear(),
                                        sample.target.rotation_W.toRotationMatrix()) *
             180 / M_PI;
-        const gos::PolicySampleOutput& out = output.samples[0];
         std::vector<gos::Camera> cameras;
         std::vector<double> view_cells;
         for (size_t v = 0; v < out.heatmaps.size(); ++v) {
