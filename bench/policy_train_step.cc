@@ -2,7 +2,7 @@
 // sample, on synthetic samples (the Trainer of policy/training.h on samples in memory, no
 // augmentation, no data loading), and the target of issue 13 beside it: every row should train
 // at >= 0.7 x gos's samples/s x (gos GFLOPs / the row's GFLOPs).
-//   build/bench/policy_train_step [--config small|paper] [--threads 2] [--batch 16]
+//   build/bench/policy_train_step [--config small|small_boxes|paper] [--threads 2] [--batch 16]
 //                                 [--samples 48] [--models gos,sam,...] [--vlm-segments 6]
 // The first epoch warms up (allocations); the second is timed. Run it at low priority on a
 // shared machine (nice -n 19) and quote the load average it prints.

@@ -93,7 +93,7 @@ VerbRunner AddInferFlags(CLI::App* command) {
                    "without --checkpoint: default, clip, vlm, sam, merge, prune or gos (untrained)")
       ->capture_default_str()
       ->excludes(checkpoint);
-  command->add_option("--config", args->config, "without --checkpoint: small or paper")
+  command->add_option("--config", args->config, "without --checkpoint: small, small_boxes or paper")
       ->capture_default_str()
       ->excludes(checkpoint);
   command

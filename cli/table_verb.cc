@@ -37,6 +37,7 @@
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/flops.h"
+#include "policy/model_config.h"
 #include "policy/network.h"
 #include "policy/table.h"
 #include "policy/training.h"
@@ -140,7 +141,7 @@ int DemoCameraSizePx(const fs::path& data) {
 TableRecipe CheckRecipe(const TableArgs& args) {
   TableRecipe recipe;
   recipe.data = fs::absolute(args.data).lexically_normal();
-  const bool named_config = args.config == "small" || args.config == "paper";
+  const bool named_config = IsNamedModelConfig(args.config);
   recipe.config =
       named_config ? args.config : fs::absolute(args.config).lexically_normal().string();
   recipe.epochs = args.epochs;
@@ -373,7 +374,9 @@ VerbRunner AddTableFlags(CLI::App* command) {
   command->add_option("--out", args->out, "table folder: rows, table1.json, TABLE1.md, table1.png")
       ->required();
   command->add_option("--rows", args->rows, "rows to run, comma-separated")->capture_default_str();
-  command->add_option("--config", args->config, "small, paper, or a JSON file of config fields")
+  command
+      ->add_option("--config", args->config,
+                   "small, small_boxes, paper, or a JSON file of config fields")
       ->capture_default_str();
   command->add_option("--epochs", args->epochs, "training epochs per row")
       ->capture_default_str()

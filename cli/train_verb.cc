@@ -44,10 +44,11 @@ namespace fs = std::filesystem;
 struct TrainArgs {
   std::filesystem::path data;    // a dataset folder (gos demos); every task in it
   std::string model = "gos";     // default, clip, vlm, sam, merge, prune or gos
-  std::string config = "small";  // small, paper, or a JSON file of ModelConfig fields
+  std::string config = "small";  // small, small_boxes, paper, or a JSON file of ModelConfig fields
   std::filesystem::path out;     // the checkpoint, rewritten at the end of every epoch
   bool resume = false;           // continue `out`
   std::filesystem::path init;    // start from this checkpoint's weights (fine-tuning); empty: none
+  bool init_partial = false;     // --init of another config: copy what matches by name and shape
   int epochs = 10;
   int batch = 8;
   double lr = 5e-4;
@@ -144,8 +145,10 @@ TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
   info["tasks"] = nlohmann::json::array();
   for (const auto& [task, count] : episodes_per_task) info["tasks"].push_back(task);
   info["episodes"] = set.episodes().size();
-  if (!args.init.empty())
+  if (!args.init.empty()) {
     info["initialised_from"] = fs::absolute(args.init).lexically_normal().string();
+    if (args.init_partial) info["initialised_partially"] = true;
+  }
   // The demos' camera size, which gos eval / record / diagnose then render at by default
   // (PolicyCameraSizePx); only when every episode has the same.
   std::set<int> sizes;
@@ -237,8 +240,22 @@ int Train(const TrainArgs& args, ModelVariant variant, const ModelConfig& config
 
 // --init: a checkpoint of the same model and config whose weights training starts from (its
 // optimizer state, schedule and epochs are not used: a fresh run, e.g. fine-tuning on more demos).
-Policy InitialWeights(const fs::path& path, ModelVariant variant, const ModelConfig& config) {
+// With --init-partial the config may differ: the parameters of the same name and shape are
+// copied, the rest (e.g. another decoder) start from --seed's initialisation.
+Policy InitialWeights(const fs::path& path, ModelVariant variant, const ModelConfig& config,
+                      bool partial, uint64_t seed, bool talk) {
   LoadedCheckpoint loaded = LoadCheckpoint(path, variant);  // InputError for another model
+  if (partial) {
+    Policy policy(variant, config, loaded.policy.tokenizer(), seed);
+    const std::vector<std::string> fresh = CopyMatchingParameters(loaded.policy, &policy);
+    if (talk) {
+      std::string names;
+      for (const std::string& name : fresh) names += (names.empty() ? "" : ", ") + name;
+      std::fprintf(stderr, "gos train: --init-partial %s: %zu parameter tensors fresh%s%s\n",
+                   path.string().c_str(), fresh.size(), fresh.empty() ? "" : ": ", names.c_str());
+    }
+    return policy;
+  }
   if (ModelConfigToJson(loaded.policy.config()) != ModelConfigToJson(config)) {
     throw InputError("--init " + path.string() + ": holds a network of config '" +
                      loaded.policy.config().name + "', not '" + config.name +
@@ -255,6 +272,9 @@ int RunTrain(const TrainArgs& args) {
   const bool talk = args.rank == 0;
   if (args.resume && !args.init.empty()) {
     throw InputError("--init and --resume: a resumed run continues --out's own weights");
+  }
+  if (args.init_partial && args.init.empty()) {
+    throw InputError("--init-partial needs --init (the checkpoint to copy parameters from)");
   }
   if (!args.init.empty() && !fs::is_regular_file(args.init)) {
     throw InputError("--init " + args.init.string() + ": no such checkpoint file");
@@ -294,7 +314,9 @@ int RunTrain(const TrainArgs& args) {
     throw InputError(out_name + ": exists (pass --resume to continue it, or choose another --out)");
   }
   std::optional<Policy> initial;
-  if (!args.init.empty() && !resumed) initial.emplace(InitialWeights(args.init, variant, config));
+  if (!args.init.empty() && !resumed) {
+    initial.emplace(InitialWeights(args.init, variant, config, args.init_partial, args.seed, talk));
+  }
   Policy policy = resumed   ? std::move(resumed->policy)
                   : initial ? std::move(*initial)
                             : Policy(variant, config, args.seed);
@@ -307,13 +329,18 @@ VerbRunner AddTrainFlags(CLI::App* command) {
   command->add_option("--data", args->data, "dataset folder (gos demos)")->required();
   command->add_option("--model", args->model, "default, clip, vlm, sam, merge, prune or gos")
       ->capture_default_str();
-  command->add_option("--config", args->config, "small, paper, or a JSON file of config fields")
+  command
+      ->add_option("--config", args->config,
+                   "small, small_boxes, paper, or a JSON file of config fields")
       ->capture_default_str();
   command->add_option("--out", args->out, "checkpoint to write (every epoch)")->required();
   command->add_flag("--resume", args->resume, "continue the checkpoint at --out");
   command->add_option("--init", args->init,
                       "start from this checkpoint's weights (same model and config; a fresh "
                       "optimizer and schedule: fine-tuning)");
+  command->add_flag("--init-partial", args->init_partial,
+                    "with --init: allow another config; copy the parameters of the same name and "
+                    "shape, initialise the rest from --seed");
   command->add_option("--epochs", args->epochs, "epochs in all (with --resume: the total)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

@@ -253,4 +253,24 @@ LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path, ModelVariant 
   return loaded;
 }
 
+std::vector<std::string> CopyMatchingParameters(const Policy& from, Policy* to) {
+  at::NoGradGuard no_grad;
+  std::vector<std::string> fresh;
+  const auto source_parameters = from.net().named_parameters();
+  for (auto& item : to->net().named_parameters()) {
+    const at::Tensor* match = source_parameters.find(item.key());
+    if (match != nullptr && match->sizes() == item.value().sizes()) {
+      item.value().copy_(*match);
+    } else {
+      fresh.push_back(item.key());
+    }
+  }
+  const auto source_buffers = from.net().named_buffers();
+  for (auto& item : to->net().named_buffers()) {
+    const at::Tensor* match = source_buffers.find(item.key());
+    if (match != nullptr && match->sizes() == item.value().sizes()) item.value().copy_(*match);
+  }
+  return fresh;
+}
+
 }  // namespace gos

@@ -55,6 +55,11 @@ struct LoadedCheckpoint {
 // NaN, infinities or values beyond kMaxCheckpointValue (random bytes written over tensors).
 LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& path);
 
+// Copies into `to` every parameter and buffer of `from` that has the same name and shape
+// (fine-tuning into another config: gos train --init-partial); returns the names of `to`'s
+// parameters left as initialised.
+std::vector<std::string> CopyMatchingParameters(const Policy& from, Policy* to);
+
 // Largest |value| a stored parameter or buffer may hold. Trained weights stay far below it;
 // about 4 in 10 random 32-bit patterns read as floats exceed it, so random bytes over a tensor
 // of any size are caught.

@@ -58,7 +58,19 @@ std::vector<int> DecoderChannels(const ModelConfig& config) {
 }
 
 int DecoderGrid(const ModelConfig& config) {
+  if (config.decoder_boxes != 0) return kBoxDecoderGrid;
   return std::max(1, config.heatmap_size_px >> config.decoder_stages);
+}
+
+int BoxDecoderPaintedSegments(ModelVariant variant, int tokens_per_view) {
+  const std::vector<BlockSpec> blocks = ParseBlockSchedule(DefaultBlockSchedule(variant));
+  const std::vector<int> counts = TokenCountsAfterBlocks(blocks, tokens_per_view);
+  int painted = tokens_per_view, count_in = tokens_per_view;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    if (blocks[b].kind == BlockKind::kPrune) painted -= count_in - counts[b];
+    count_in = counts[b];
+  }
+  return std::max(0, painted);
 }
 
 FlopReport CountFlops(ModelVariant variant, const ModelConfig& config, int num_views,
@@ -123,8 +135,12 @@ FlopReport CountFlops(ModelVariant variant, const ModelConfig& config, int num_v
     add("decoder.grid", kFlopsPerMac * views_t * cells * (D * C + C * 9 * u * u + C * F));
     add("decoder.upsample", kFlopsPerMac * views_t * (H * H * 9 * F + H * H * 9 * F));
   } else {
-    // Per-token decoder on the final tokens, and compositing.
-    const double final_tokens = views_t * count_in;
+    // Per-token (or, box decoder, per painted segment and the goal token) local decoder, then
+    // compositing; the box decoder also maps each segment's pre-block token (D x D) and
+    // resamples each local map bilinearly (4 taps a channel) into the heatmap.
+    const bool boxes = config.decoder_boxes != 0;
+    const double painters =
+        boxes ? views_t * (BoxDecoderPaintedSegments(variant, tokens) + 1) : views_t * count_in;
     const std::vector<int> channels = DecoderChannels(config);
     double side = DecoderGrid(config);
     double per_token = D * channels[0] * side * side;
@@ -133,9 +149,10 @@ FlopReport CountFlops(ModelVariant variant, const ModelConfig& config, int num_v
       side *= 2;
       per_token += side * side * 9 * channels[stage] * channels[stage];  // 3x3 refine
     }
-    per_token += H * H * channels.back() * (F + 1);
-    add("decoder.tokens", kFlopsPerMac * final_tokens * per_token);
-    add("decoder.composite", kFlopsPerMac * (final_tokens * F * H * H + views_t * H * H * 9 * F));
+    per_token += side * side * channels.back() * (F + 1);
+    if (boxes) per_token += D * D + H * H * (F + 1) * 4;
+    add("decoder.tokens", kFlopsPerMac * painters * per_token);
+    add("decoder.composite", kFlopsPerMac * (painters * F * H * H + views_t * H * H * 9 * F));
   }
 
   // 5. Heads and the back-projection.

@@ -51,7 +51,18 @@ int MaskEncoderHeads(const ModelConfig& config);
 // channels of the per-token decoder from the coarse map to heatmap size (decoder_stages + 1
 // entries): decoder_channels, halving each stage, never below decoder_features;
 std::vector<int> DecoderChannels(const ModelConfig& config);
-// side of the decoder's coarse map: heatmap_size_px / 2^decoder_stages.
+// side of the decoder's coarse map: heatmap_size_px / 2^decoder_stages, or with the box decoder
+// (decoder_boxes = 1) kBoxDecoderGrid, whatever the heatmap's size.
 int DecoderGrid(const ModelConfig& config);
+
+// The box decoder (ModelConfig::decoder_boxes): each painted segment's local map covers its
+// bounding box widened by kBoxDecoderMargin of its size on every side, and at least
+// kBoxDecoderMinSize of the view per axis (a pre-grasp pose lies beside its part, not on it).
+inline constexpr int kBoxDecoderGrid = 6;
+inline constexpr double kBoxDecoderMargin = 0.5;
+inline constexpr double kBoxDecoderMinSize = 0.25;
+// Segments the box decoder paints per view at most: the segments entering the blocks less one
+// per token a prune block drops (each dropped token takes at least one segment with it).
+int BoxDecoderPaintedSegments(ModelVariant variant, int tokens_per_view);
 
 }  // namespace gos

@@ -170,6 +170,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"decoder_stages", &ModelConfig::decoder_stages, 0, 10},
       {"decoder_channels", &ModelConfig::decoder_channels, 1, 1024},
       {"decoder_features", &ModelConfig::decoder_features, 1, 256},
+      {"decoder_boxes", &ModelConfig::decoder_boxes, 0, 1},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
@@ -230,6 +231,17 @@ ModelConfig SmallConfig() {
   return config;
 }
 
+ModelConfig SmallBoxesConfig() {
+  ModelConfig config;
+  config.name = "small_boxes";
+  // 48 cells as in small: the position comes from the boxes; 96 would cost 2.4x the training
+  // time (6.9 against 16.8 samples/s on 2 cores, the resampled maps' memory traffic).
+  config.decoder_boxes = 1;
+  config.decoder_stages = 1;  // local maps of 12 x 12 around each box
+  config.decoder_channels = 64;
+  return config;
+}
+
 ModelConfig PaperConfig() {
   ModelConfig config;
   config.name = "paper";
@@ -255,10 +267,15 @@ ModelConfig PaperConfig() {
   return config;
 }
 
+bool IsNamedModelConfig(const std::string& name) {
+  return name == "small" || name == "small_boxes" || name == "paper";
+}
+
 ModelConfig ParseModelConfig(const std::string& name) {
   if (name == "small") return SmallConfig();
+  if (name == "small_boxes") return SmallBoxesConfig();
   if (name == "paper") return PaperConfig();
-  throw InputError("unknown config '" + name + "' (known: small, paper)");
+  throw InputError("unknown config '" + name + "' (known: small, small_boxes, paper)");
 }
 
 }  // namespace gos

@@ -53,7 +53,7 @@ std::string DefaultBlockSchedule(ModelVariant variant);
 // Sizes of one network. `small` trains on two CPU cores; `paper` is 192 px, D = 256, with the
 // public GoS code's depths.
 struct ModelConfig {
-  std::string name;        // "small" | "paper"
+  std::string name;        // "small" | "small_boxes" | "paper"
   int image_size_px = 96;  // each view is resized to this (square) before encoding
   int dim = 64;            // token width D
   int heads = 4;
@@ -76,6 +76,13 @@ struct ModelConfig {
   int decoder_stages = 3;
   int decoder_channels = 96;
   int decoder_features = 16;
+  // 0: as above, every final token paints the whole view. 1 (segment variants only): the box
+  // decoder -- every segment a final token still holds paints only around its own bounding box
+  // (kBoxDecoderMargin), from the token's features plus the segment's own pre-block token, at a
+  // local kBoxDecoderGrid * 2^decoder_stages map resampled into the heatmap; the view's goal
+  // token paints the whole view. Position then comes from the box, not from a learned map, and
+  // the heatmap's resolution costs almost nothing (policy/flops.cc).
+  int decoder_boxes = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace
@@ -109,9 +116,13 @@ inline constexpr double kMaxConfigGflops = 600;
 // kMaxConfigGflops for every variant. Throws InputError("<source_name>: config: <problem>").
 void ValidateModelConfig(const ModelConfig& config, const std::string& source_name);
 
+// The configs known by name: "small", "small_boxes", "paper".
+bool IsNamedModelConfig(const std::string& name);
 ModelConfig SmallConfig();
+// The small config with the box decoder (decoder_boxes = 1, one upsampling stage).
+ModelConfig SmallBoxesConfig();
 ModelConfig PaperConfig();
-// Throws InputError("unknown config '...' (known: small, paper)").
+// Throws InputError("unknown config '...' (known: small, small_boxes, paper)").
 ModelConfig ParseModelConfig(const std::string& name);
 
 }  // namespace gos

@@ -381,6 +381,9 @@ GosNetImpl::GosNetImpl(ModelVariant variant, const ModelConfig& config, int voca
     decoder_out_ = decoder_->register_module(
         "out", torch::nn::Conv2d(torch::nn::Conv2dOptions(decoder_channel_list_.back(),
                                                           config.decoder_features + 1, 1)));
+    if (config.decoder_boxes != 0) {
+      decoder_skip_ = decoder_->register_module("skip", torch::nn::Linear(D, D));
+    }
   }
   decoder_combine_ = decoder_->register_module(
       "combine",
@@ -445,6 +448,67 @@ at::Tensor GosNetImpl::DecodeTokens(const at::Tensor& tokens, const at::Tensor& 
       valid.logical_not().unsqueeze(-1).unsqueeze(-1), -1e9);  // [R, N, H, H]
   const at::Tensor weights = at::softmax(alpha, 1).unsqueeze(2);
   return (weights * all.slice(2, 1)).sum(1);  // [R, F, H, H]
+}
+
+at::Tensor GosNetImpl::DecodeBoxes(const at::Tensor& tokens, const at::Tensor& source,
+                                   const at::Tensor& segment_tokens, const at::Tensor& boxes,
+                                   const at::Tensor& goal) {
+  const int64_t R = tokens.size(0), S = source.size(2), D = tokens.size(2);
+  const int64_t H = config_.heatmap_size_px, F = config_.decoder_features;
+  GOS_CHECK(decoder_skip_ && segment_tokens.size(1) == S && boxes.size(1) == S);
+  // Painters: every segment a final token holds (the token's features, "unmerged" to its
+  // members as ToMe does, plus the segment's own pre-block token), then one goal token per view.
+  const at::Tensor held = source.sum(1) > 0.5;                          // [R, S]
+  const at::Tensor index = held.reshape({R * S}).nonzero().squeeze(1);  // [P_s]
+  const at::Tensor unmerged = at::bmm(source.transpose(1, 2), tokens);  // [R, S, D]
+  const at::Tensor segment_in =
+      (unmerged + Affine(decoder_skip_, segment_tokens)).reshape({R * S, D}).index_select(0, index);
+  const at::Tensor y_in = at::cat({segment_in, goal}, 0);  // [P, D], P = P_s + R
+  const at::Tensor painter_view =
+      at::cat({at::div(index, S, "floor"), at::arange(R, index.options())}, 0);  // [P]
+
+  // The painters' boxes in [0, 1] view coordinates: widened segment boxes; the whole view.
+  at::Tensor box = boxes.reshape({R * S, 4}).index_select(0, index);          // x0, y0, x1, y1
+  const at::Tensor centre = (box.slice(1, 0, 2) + box.slice(1, 2, 4)) * 0.5;  // [P_s, 2]
+  const at::Tensor size = ((box.slice(1, 2, 4) - box.slice(1, 0, 2)) * (1 + 2 * kBoxDecoderMargin))
+                              .clamp_min(kBoxDecoderMinSize);
+  const at::Tensor centres =
+      at::cat({centre, at::full({R, 2}, 0.5, centre.options())}, 0);  // [P, 2]
+  const at::Tensor sizes = at::cat({size, at::ones({R, 2}, size.options())}, 0);
+
+  // Local maps [P, F + 1, k, k], k = kBoxDecoderGrid * 2^decoder_stages.
+  const int64_t P = y_in.size(0), g = decoder_grid_;
+  at::Tensor y = at::gelu(Affine(decoder_coarse_, y_in)).view({P, decoder_channel_list_[0], g, g});
+  for (size_t stage = 0; stage < decoder_up_.size(); ++stage) {
+    y = at::gelu(at::pixel_shuffle(decoder_up_[stage]->forward(y), 2));
+    y = at::gelu(decoder_refine_[stage]->forward(y));
+  }
+  y = decoder_out_->forward(y);
+
+  // Each heatmap pixel's centre in every painter's local coordinates ([-1, 1] inside its box),
+  // then the bilinear resampling into the heatmap: [P, F + 1, H, H].
+  const at::Tensor pixel = (at::arange(H, centres.options()) + 0.5) / static_cast<double>(H);
+  const at::Tensor local_x = (pixel.view({1, 1, H}) - centres.select(1, 0).view({P, 1, 1})) /
+                             sizes.select(1, 0).view({P, 1, 1}) * 2;
+  const at::Tensor local_y = (pixel.view({1, H, 1}) - centres.select(1, 1).view({P, 1, 1})) /
+                             sizes.select(1, 1).view({P, 1, 1}) * 2;
+  const at::Tensor grid =
+      at::stack({local_x.expand({P, H, H}), local_y.expand({P, H, H})}, -1);  // [P, H, H, 2]
+  const at::Tensor placed = at::grid_sampler(y, grid, /*bilinear*/ 0, /*zeros*/ 0,
+                                             /*align_corners=*/false);           // [P, F + 1, H, H]
+  const at::Tensor inside = (grid.abs() <= 1).all(-1).to(placed.scalar_type());  // [P, H, H]
+
+  // Per pixel, the softmax of the alpha logits over the painters covering it (the goal token
+  // covers every pixel, so none is empty). Alpha is squashed to [-30, 30] so exp cannot
+  // overflow without a per-view max.
+  const at::Tensor alpha = at::tanh(placed.select(1, 0) / 30.0) * 30.0;
+  const at::Tensor weight = at::exp(alpha) * inside;  // [P, H, H]
+  const at::Tensor numerator =
+      at::zeros({R, F, H, H}, placed.options())
+          .index_add(0, painter_view, placed.slice(1, 1) * weight.unsqueeze(1));
+  const at::Tensor denominator =
+      at::zeros({R, H, H}, placed.options()).index_add(0, painter_view, weight);
+  return numerator / denominator.unsqueeze(1).clamp_min(1e-20);
 }
 
 at::Tensor GosNetImpl::DecodeGrid(const at::Tensor& tokens) {
@@ -558,8 +622,24 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
   const at::Tensor decoded_tokens =
       final_tokens.view({B, V, N, D}).slice(1, 0, Vt).reshape({B * Vt, N, D});
   const at::Tensor decoded_valid = valid.view({B, V, N}).slice(1, 0, Vt).reshape({B * Vt, N});
-  const at::Tensor features =
-      grid_side_ > 0 ? DecodeGrid(decoded_tokens) : DecodeTokens(decoded_tokens, decoded_valid);
+  at::Tensor features;
+  if (grid_side_ > 0) {
+    features = DecodeGrid(decoded_tokens);
+  } else if (config_.decoder_boxes != 0) {
+    const auto translation = [&](const at::Tensor& t) {  // [R, ...] -> [B Vt, ...]
+      std::vector<int64_t> sizes = t.sizes().vec();
+      sizes[0] = V;
+      sizes.insert(sizes.begin(), B);
+      std::vector<int64_t> out = t.sizes().vec();
+      out[0] = B * Vt;
+      return t.view(sizes).slice(1, 0, Vt).reshape(out);
+    };
+    features =
+        DecodeBoxes(decoded_tokens, translation(source), translation(x),
+                    translation(batch.boxes.view({R, S, 4})), translation(sequence.select(1, 0)));
+  } else {
+    features = DecodeTokens(decoded_tokens, decoded_valid);
+  }
   // features: [B Vt, F, H, H]
   const at::Tensor heatmap = decoder_combine_->forward(at::gelu(features));  // [B Vt, 1, H, H]
   out.heatmap_logits = heatmap.view({B, Vt, H, H});

@@ -126,6 +126,13 @@ class GosNetImpl : public torch::nn::Module {
   // [R, F, H, H].
   at::Tensor DecodeTokens(const at::Tensor& tokens, const at::Tensor& valid);
   at::Tensor DecodeGrid(const at::Tensor& tokens);
+  // The box decoder (config.decoder_boxes): final tokens [R, N, D], their source map [R, N, S],
+  // the segments' pre-block tokens [R, S, D] and boxes [R, S, 4] (x0, y0, x1, y1 in [0, 1]),
+  // the goal token after the blocks [R, D] -> [R, F, H, H]. Each held segment paints only
+  // inside its widened box (policy/flops.h), the goal token everywhere.
+  at::Tensor DecodeBoxes(const at::Tensor& tokens, const at::Tensor& source,
+                         const at::Tensor& segment_tokens, const at::Tensor& boxes,
+                         const at::Tensor& goal);
 
  private:
   at::Tensor EncodeMasks(const PolicyBatch& batch);                       // -> [B, V, S, D]
@@ -162,6 +169,7 @@ class GosNetImpl : public torch::nn::Module {
   torch::nn::Linear decoder_coarse_{nullptr};
   std::vector<torch::nn::Conv2d> decoder_up_, decoder_refine_;
   torch::nn::Conv2d decoder_out_{nullptr}, decoder_combine_{nullptr}, decoder_mask_{nullptr};
+  torch::nn::Linear decoder_skip_{nullptr};  // box decoder: a segment's pre-block token, mapped
   int decoder_grid_ = 0;
   int grid_side_ = 0, grid_upsampling_ = 0;  // grid decoder: G and H / G; 0 otherwise
   std::vector<int> decoder_channel_list_;    // channels at each stage, from the coarse map

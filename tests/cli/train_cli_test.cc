@@ -160,13 +160,14 @@ TEST(TrainCliTest, BadFlagsAndDataGiveOneLineErrors) {
                      "no training samples");
   ExpectOneLineError(RunGos(TrainArgs(out, "--resume")), "no checkpoint to resume");
   ExpectOneLineError(RunGos(TrainArgs(out, "--batch 0")), "--batch");
+  ExpectOneLineError(RunGos(TrainArgs(out, "--init-partial")), "--init-partial needs --init");
   ExpectOneLineError(RunGos(TrainArgs(out, "--tasks open_oven,fly")), "unknown task 'fly'");
   ExpectOneLineError(RunGos(TrainArgs(out, "--tasks close_grill")), "no episodes of 'close_grill'");
   ExpectOneLineError(RunGos(TrainArgs(out, "--world-size 2 --rank 2")), "--rank 2 is not below");
   ExpectOneLineError(RunGos(TrainArgs(out, "--world-size 2 --master nowhere")),
                      "--master: 'nowhere' is not HOST:PORT");
   ExpectOneLineError(RunGos("train --data " + Data() + " --config huge --out " + out.string()),
-                     "neither small, paper nor a JSON file");
+                     "neither small, small_boxes, paper nor a JSON file");
   ExpectOneLineError(RunGos("train --data " + Data() + " --model gpt --out " + out.string()),
                      "unknown model 'gpt'");
   // An --out that cannot be written fails at the start (it failed after the first epoch), even

@@ -92,6 +92,9 @@ TEST_F(CheckpointTest, ConfigJsonRefusesUnknownAndBadFields) {
                    "c.json: config has an unknown field 'depth'");
   ExpectInputError([] { ModelConfigFromJson(R"({"dim":"wide"})", "c.json"); },
                    "config.dim is not a valid size");
+  // A checkpoint written before the box decoder has no decoder_boxes: the per-token decoder.
+  EXPECT_EQ(ModelConfigFromJson(R"({"name":"small"})", "old.json").decoder_boxes, 0);
+  EXPECT_EQ(ModelConfigFromJson(ModelConfigToJson(SmallBoxesConfig()), "x").decoder_boxes, 1);
 }
 
 TEST_F(CheckpointTest, OptimizerStateRoundTripsAndIsLeftOutOfTheParameters) {

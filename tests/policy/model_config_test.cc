@@ -57,6 +57,15 @@ TEST(ModelConfigTest, NamesRoundTripAndUnknownOnesAreRefused) {
   EXPECT_EQ(ParseModelConfig("paper").dim, 256);
   EXPECT_EQ(ParseModelConfig("paper").image_size_px, 192);
   EXPECT_THROW(ParseModelConfig("huge"), InputError);
+  const ModelConfig boxes = ParseModelConfig("small_boxes");
+  EXPECT_EQ(boxes.decoder_boxes, 1);
+  EXPECT_EQ(boxes.dim, SmallConfig().dim);
+  EXPECT_EQ(SmallConfig().decoder_boxes, 0);
+  EXPECT_TRUE(IsNamedModelConfig("small_boxes"));
+  EXPECT_FALSE(IsNamedModelConfig("small.json"));
+  ModelConfig wrong = boxes;
+  wrong.decoder_boxes = 2;
+  EXPECT_THROW(ValidateModelConfig(wrong, "x.json"), InputError);
 }
 
 TEST(ModelConfigTest, EveryIntFieldIsListedForCheckpoints) {
