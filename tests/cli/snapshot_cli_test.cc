@@ -94,7 +94,7 @@ TEST(SnapshotCliTest, TwoTracesShareAPageAndAThirdOrABadInfluenceReportIsRefused
   const std::string name = kFrozenTrace.string();  // the path as given names each pane
   EXPECT_EQ(ReadFile(out),
             BuildSnapshotHtml(frozen, "GoS snapshot: open_oven (challenging, seed 0)",
-                              SnapshotExtras{name, &frozen, name, nullptr}));
+                              SnapshotExtras{name, &frozen, name, nullptr, ""}));
   fs::remove(out);
   ExpectBadInput(trace + trace + trace + " --out " + out.string(), "--trace");
   const fs::path bad = dir.Write("influence.json", "{\"format\": \"something else\"}");
