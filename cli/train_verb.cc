@@ -250,7 +250,10 @@ Policy InitialWeights(const fs::path& path, ModelVariant variant, const ModelCon
     const std::vector<std::string> fresh = CopyMatchingParameters(loaded.policy, &policy);
     if (talk) {
       std::string names;
-      for (const std::string& name : fresh) names += (names.empty() ? "" : ", ") + name;
+      for (const std::string& name : fresh) {
+        if (!names.empty()) names += ", ";
+        names += name;
+      }
       std::fprintf(stderr, "gos train: --init-partial %s: %zu parameter tensors fresh%s%s\n",
                    path.string().c_str(), fresh.size(), fresh.empty() ? "" : ": ", names.c_str());
     }

@@ -267,15 +267,32 @@ ModelConfig PaperConfig() {
   return config;
 }
 
+namespace {
+
+struct NamedConfig {
+  const char* name;
+  ModelConfig (*make)();
+};
+constexpr NamedConfig kNamedConfigs[] = {
+    {"small", SmallConfig}, {"small_boxes", SmallBoxesConfig}, {"paper", PaperConfig}};
+
+}  // namespace
+
 bool IsNamedModelConfig(const std::string& name) {
-  return name == "small" || name == "small_boxes" || name == "paper";
+  for (const NamedConfig& entry : kNamedConfigs) {
+    if (name == entry.name) return true;
+  }
+  return false;
 }
 
 ModelConfig ParseModelConfig(const std::string& name) {
-  if (name == "small") return SmallConfig();
-  if (name == "small_boxes") return SmallBoxesConfig();
-  if (name == "paper") return PaperConfig();
-  throw InputError("unknown config '" + name + "' (known: small, small_boxes, paper)");
+  std::string known;
+  for (const NamedConfig& entry : kNamedConfigs) {
+    if (name == entry.name) return entry.make();
+    if (!known.empty()) known += ", ";
+    known += entry.name;
+  }
+  throw InputError("unknown config '" + name + "' (known: " + known + ")");
 }
 
 }  // namespace gos

@@ -613,32 +613,29 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
     }
   }
   const at::Tensor final_tokens = sequence.slice(1, 1);  // [R, N, D]
-  const int64_t N = final_tokens.size(1);
   out.final_valid = valid;
 
   // The decoder on the translation views => heatmap logits.
   const int64_t Vt = config_.translation_views, H = config_.heatmap_size_px;
   const int64_t F = config_.decoder_features;
-  const at::Tensor decoded_tokens =
-      final_tokens.view({B, V, N, D}).slice(1, 0, Vt).reshape({B * Vt, N, D});
-  const at::Tensor decoded_valid = valid.view({B, V, N}).slice(1, 0, Vt).reshape({B * Vt, N});
+  const auto translation = [&](const at::Tensor& t) {  // [R, ...] -> [B Vt, ...]
+    std::vector<int64_t> sizes = t.sizes().vec();
+    sizes[0] = V;
+    sizes.insert(sizes.begin(), B);
+    std::vector<int64_t> out_sizes = t.sizes().vec();
+    out_sizes[0] = B * Vt;
+    return t.view(sizes).slice(1, 0, Vt).reshape(out_sizes);
+  };
+  const at::Tensor decoded_tokens = translation(final_tokens);  // [B Vt, N, D]
   at::Tensor features;
   if (grid_side_ > 0) {
     features = DecodeGrid(decoded_tokens);
   } else if (config_.decoder_boxes != 0) {
-    const auto translation = [&](const at::Tensor& t) {  // [R, ...] -> [B Vt, ...]
-      std::vector<int64_t> sizes = t.sizes().vec();
-      sizes[0] = V;
-      sizes.insert(sizes.begin(), B);
-      std::vector<int64_t> out = t.sizes().vec();
-      out[0] = B * Vt;
-      return t.view(sizes).slice(1, 0, Vt).reshape(out);
-    };
     features =
         DecodeBoxes(decoded_tokens, translation(source), translation(x),
                     translation(batch.boxes.view({R, S, 4})), translation(sequence.select(1, 0)));
   } else {
-    features = DecodeTokens(decoded_tokens, decoded_valid);
+    features = DecodeTokens(decoded_tokens, translation(valid));
   }
   // features: [B Vt, F, H, H]
   const at::Tensor heatmap = decoder_combine_->forward(at::gelu(features));  // [B Vt, 1, H, H]

@@ -1,5 +1,6 @@
 // The box decoder (ModelConfig::decoder_boxes, the small_boxes config): where each segment
-// paints, what it costs, and fine-tuning into it from a small checkpoint.
+// paints, inference, the painted-segment count, and fine-tuning into it from a small
+// checkpoint. Its gradient and FLOP checks sit with the other decoders' in network_test.cc.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -75,35 +76,12 @@ TEST(BoxDecoderTest, ASegmentPaintsOnlyInsideItsWidenedBox) {
   EXPECT_TRUE(at::allclose(DecodeOneView(net, {1, 0, 0}, other_tokens), first));
 }
 
-TEST(BoxDecoderTest, GradientReachesEveryParameterAndInferWorks) {
+TEST(BoxDecoderTest, InferGivesHeatmapsAndAnActionInTheWorkspace) {
   const ModelConfig config = SmallBoxesConfig();
-  at::manual_seed(11);
   const Policy policy(ModelVariant::kGos, config, 1);
-  GosNetImpl& net = policy.net();
-  net.train();
   std::vector<PolicySample> samples = {MakeSyntheticSample(config, 20, kImagePx, 2)};
   samples[0].views[2].segments.resize(7);
   samples[0].views[3].segments.resize(1);
-  const PolicyBatch batch =
-      BuildPolicyBatch(samples, ModelVariant::kGos, config, policy.tokenizer());
-  const PolicyTensors out = net.forward(batch);
-  at::Tensor loss = at::zeros({});
-  for (const at::Tensor& t :
-       {out.heatmap_logits, out.rotation_logits, out.gripper_logits, out.collision_logits}) {
-    loss = loss + (t * at::randn(t.sizes())).sum();
-  }
-  loss.backward();
-  int checked = 0;
-  for (const auto& item : net.named_parameters()) {
-    const at::Tensor& grad = item.value().grad();
-    ASSERT_TRUE(grad.defined()) << item.key();
-    EXPECT_TRUE(at::isfinite(grad).all().item<bool>()) << item.key();
-    EXPECT_GT(grad.abs().sum().item<double>(), 0.0) << item.key() << " has no gradient";
-    ++checked;
-  }
-  EXPECT_GT(checked, 40);
-  net.eval();
-
   const PolicyOutput output = policy.Infer(samples);
   ASSERT_EQ(output.samples.size(), 1u);
   ASSERT_EQ(output.samples[0].heatmaps.size(), 5u);
@@ -126,36 +104,6 @@ TEST(BoxDecoderTest, PaintedSegmentsLoseOnePerPrunedToken) {
   EXPECT_EQ(BoxDecoderPaintedSegments(ModelVariant::kPrune, 20), 4);
   EXPECT_EQ(BoxDecoderPaintedSegments(ModelVariant::kMerge, 20), 20);
   EXPECT_EQ(BoxDecoderPaintedSegments(ModelVariant::kSam, 20), 20);
-}
-
-double WeightNumel(const GosNetImpl& net, const std::string& name) {
-  return static_cast<double>(net.named_parameters()[name].numel());
-}
-
-TEST(BoxDecoderTest, FlopsMatchTheParameterShapes) {
-  const ModelConfig config = SmallBoxesConfig();
-  const Policy policy(ModelVariant::kGos, config, 0);
-  const GosNetImpl& net = policy.net();
-  const double Vt = config.translation_views, H = config.heatmap_size_px;
-  const double F = config.decoder_features, g = kBoxDecoderGrid;
-  ASSERT_EQ(config.decoder_stages, 1);
-  // Per painter: coarse, the stage's 1x1 (before the shuffle) at g x g and 3x3 at 2g x 2g,
-  // out at 2g x 2g, the skip map, the 4-tap resampling of F + 1 channels, the weighting.
-  const double per_painter =
-      WeightNumel(net, "decoder.coarse.weight") + g * g * WeightNumel(net, "decoder.up.0.weight") +
-      4 * g * g * WeightNumel(net, "decoder.refine.0.weight") +
-      4 * g * g * WeightNumel(net, "decoder.out.weight") + WeightNumel(net, "decoder.skip.weight") +
-      H * H * (F + 1) * 4 + H * H * F;
-  const double painters = Vt * (17 + 1);
-  const double combine = Vt * H * H * WeightNumel(net, "decoder.combine.weight");
-  double counted = 0;
-  for (const ModuleFlops& module : CountFlops(ModelVariant::kGos, config).modules) {
-    if (module.module.rfind("decoder.", 0) == 0) counted += module.gflops;
-  }
-  EXPECT_NEAR(counted, 2 * (painters * per_painter + combine) / 1e9, 1e-9);
-  // Cheaper than the per-token decoder of small, which paints the whole 48 x 48 view per token.
-  EXPECT_LT(CountFlops(ModelVariant::kGos, config).total_gflops,
-            CountFlops(ModelVariant::kGos, SmallConfig()).total_gflops);
 }
 
 TEST(BoxDecoderTest, InitPartialCopiesEverythingButTheNewDecoder) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <string>
 
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
@@ -36,14 +37,15 @@ at::Tensor LossOverAllOutputs(const PolicyTensors& out) {
   return loss;
 }
 
-void ExpectGradientReachesEveryParameter(ModelVariant variant) {
-  SCOPED_TRACE(ModelVariantName(variant));
+void ExpectGradientReachesEveryParameter(ModelVariant variant,
+                                         const ModelConfig& config = SmallConfig()) {
+  SCOPED_TRACE(std::string(ModelVariantName(variant)) + " " + config.name);
   at::manual_seed(11);
-  const Policy policy(variant, SmallConfig(), 1);
+  const Policy policy(variant, config, 1);
   GosNetImpl& net = policy.net();
   net.train();
   const std::vector<PolicySample> samples = {SampleWithCounts({20, 20, 12, 7, 20, 3}, 2)};
-  const PolicyBatch batch = BuildPolicyBatch(samples, variant, SmallConfig(), policy.tokenizer());
+  const PolicyBatch batch = BuildPolicyBatch(samples, variant, config, policy.tokenizer());
   const PolicyTensors out = net.forward(batch);
   LossOverAllOutputs(out).backward();
   int checked = 0;
@@ -60,6 +62,9 @@ void ExpectGradientReachesEveryParameter(ModelVariant variant) {
 
 TEST(NetworkTest, GradientReachesEveryParameterGos) {
   ExpectGradientReachesEveryParameter(ModelVariant::kGos);
+}
+TEST(NetworkTest, GradientReachesEveryParameterGosBoxDecoder) {
+  ExpectGradientReachesEveryParameter(ModelVariant::kGos, SmallBoxesConfig());
 }
 TEST(NetworkTest, GradientReachesEveryParameterSam) {
   ExpectGradientReachesEveryParameter(ModelVariant::kSam);
@@ -78,18 +83,20 @@ double WeightNumel(const GosNetImpl& net, const std::string& name) {
   return static_cast<double>(net.named_parameters()[name].numel());
 }
 
+// The GFLOPs of a report's decoder.* modules.
+double DecoderGflops(const FlopReport& report) {
+  double sum = 0;
+  for (const ModuleFlops& module : report.modules) {
+    if (module.module.rfind("decoder.", 0) == 0) sum += module.gflops;
+  }
+  return sum;
+}
+
 TEST(NetworkTest, DecoderFlopsMatchTheParameterShapes) {
   for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
     SCOPED_TRACE(config.name);
     const double Vt = config.translation_views, H = config.heatmap_size_px;
     const double F = config.decoder_features;
-    const auto decoder_gflops = [](const FlopReport& report) {
-      double sum = 0;
-      for (const ModuleFlops& module : report.modules) {
-        if (module.module.rfind("decoder.", 0) == 0) sum += module.gflops;
-      }
-      return sum;
-    };
     // The grid decoder: coarse, mask and out at the grid's cells, then the convex combination
     // (9 taps per pixel and feature) and the 3x3 combine at heatmap size.
     const Policy grid(ModelVariant::kDefault, config, 0);
@@ -99,7 +106,7 @@ TEST(NetworkTest, DecoderFlopsMatchTheParameterShapes) {
         cells * (WeightNumel(net, "decoder.coarse.weight") +
                  WeightNumel(net, "decoder.mask.weight") + WeightNumel(net, "decoder.out.weight")) +
         H * H * 9 * F + H * H * WeightNumel(net, "decoder.combine.weight");
-    EXPECT_NEAR(decoder_gflops(CountFlops(ModelVariant::kDefault, config)), 2 * Vt * per_view / 1e9,
+    EXPECT_NEAR(DecoderGflops(CountFlops(ModelVariant::kDefault, config)), 2 * Vt * per_view / 1e9,
                 1e-12);
 
     // The per-token decoder: per final token, coarse, then per stage the 1x1 conv (before the
@@ -117,9 +124,32 @@ TEST(NetworkTest, DecoderFlopsMatchTheParameterShapes) {
     }
     per_token += H * H * WeightNumel(sam, "decoder.out.weight") + H * H * F;
     const double per_view_tokens = H * H * WeightNumel(sam, "decoder.combine.weight");
-    EXPECT_NEAR(decoder_gflops(CountFlops(ModelVariant::kSam, config, 6, 20)),
+    EXPECT_NEAR(DecoderGflops(CountFlops(ModelVariant::kSam, config, 6, 20)),
                 2 * Vt * (20 * per_token + per_view_tokens) / 1e9, 1e-9);
   }
+}
+
+TEST(NetworkTest, BoxDecoderFlopsMatchTheParameterShapes) {
+  const ModelConfig config = SmallBoxesConfig();
+  const Policy policy(ModelVariant::kGos, config, 0);
+  const GosNetImpl& net = policy.net();
+  const double Vt = config.translation_views, H = config.heatmap_size_px;
+  const double F = config.decoder_features, g = kBoxDecoderGrid;
+  ASSERT_EQ(config.decoder_stages, 1);
+  // Per painter: coarse, the stage's 1x1 (before the shuffle) at g x g and 3x3 at 2g x 2g,
+  // out at 2g x 2g, the skip map, the 4-tap resampling of F + 1 channels, the weighting.
+  const double per_painter =
+      WeightNumel(net, "decoder.coarse.weight") + g * g * WeightNumel(net, "decoder.up.0.weight") +
+      4 * g * g * WeightNumel(net, "decoder.refine.0.weight") +
+      4 * g * g * WeightNumel(net, "decoder.out.weight") + WeightNumel(net, "decoder.skip.weight") +
+      H * H * (F + 1) * 4 + H * H * F;
+  const double painters = Vt * (17 + 1);
+  const double combine = Vt * H * H * WeightNumel(net, "decoder.combine.weight");
+  EXPECT_NEAR(DecoderGflops(CountFlops(ModelVariant::kGos, config)),
+              2 * (painters * per_painter + combine) / 1e9, 1e-9);
+  // Cheaper than the per-token decoder of small, which paints the whole 48 x 48 view per token.
+  EXPECT_LT(CountFlops(ModelVariant::kGos, config).total_gflops,
+            CountFlops(ModelVariant::kGos, SmallConfig()).total_gflops);
 }
 
 TEST(NetworkTest, TheGridDecoderNeedsAHeatmapThatTheGridDivides) {
