@@ -93,7 +93,9 @@ VerbRunner AddInferFlags(CLI::App* command) {
                    "without --checkpoint: default, clip, vlm, sam, merge, prune or gos (untrained)")
       ->capture_default_str()
       ->excludes(checkpoint);
-  command->add_option("--config", args->config, "without --checkpoint: small, small_boxes or paper")
+  command
+      ->add_option("--config", args->config,
+                   "without --checkpoint: small, small_boxes, small_fine or paper")
       ->capture_default_str()
       ->excludes(checkpoint);
   command

@@ -376,7 +376,7 @@ VerbRunner AddTableFlags(CLI::App* command) {
   command->add_option("--rows", args->rows, "rows to run, comma-separated")->capture_default_str();
   command
       ->add_option("--config", args->config,
-                   "small, small_boxes, paper, or a JSON file of config fields")
+                   "small, small_boxes, small_fine, paper, or a JSON file of config fields")
       ->capture_default_str();
   command->add_option("--epochs", args->epochs, "training epochs per row")
       ->capture_default_str()

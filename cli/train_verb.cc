@@ -44,7 +44,7 @@ namespace fs = std::filesystem;
 struct TrainArgs {
   std::filesystem::path data;    // a dataset folder (gos demos); every task in it
   std::string model = "gos";     // default, clip, vlm, sam, merge, prune or gos
-  std::string config = "small";  // small, small_boxes, paper, or a JSON file of ModelConfig fields
+  std::string config = "small";  // a named config (small, ...) or a JSON file of ModelConfig fields
   std::filesystem::path out;     // the checkpoint, rewritten at the end of every epoch
   bool resume = false;           // continue `out`
   std::filesystem::path init;    // start from this checkpoint's weights (fine-tuning); empty: none
@@ -334,7 +334,7 @@ VerbRunner AddTrainFlags(CLI::App* command) {
       ->capture_default_str();
   command
       ->add_option("--config", args->config,
-                   "small, small_boxes, paper, or a JSON file of config fields")
+                   "small, small_boxes, small_fine, paper, or a JSON file of config fields")
       ->capture_default_str();
   command->add_option("--out", args->out, "checkpoint to write (every epoch)")->required();
   command->add_flag("--resume", args->resume, "continue the checkpoint at --out");

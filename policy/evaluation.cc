@@ -91,16 +91,29 @@ std::optional<ProposedAction> PolicyActionSource::NextAction(const TaskScene& ta
   GOS_CHECK(renderer_ != nullptr);
   SegmentOptions segment_options;
   segment_options.max_segments = policy_.config().max_segments;
+  const ModelConfig& config = policy_.config();
+  PolicyObservation observation =
+      MakePolicyObservation(*task_scene.scene, task_scene, policy_.variant(), segment_source_,
+                            *renderer_, segment_options, config.image_size_px);
   batch_.resize(1);
-  batch_[0] = MakePolicySample(*task_scene.scene, task_scene, policy_.variant(), segment_source_,
-                               *renderer_, segment_options, policy_.config().image_size_px);
+  batch_[0] = std::move(observation.sample);
   PolicyForwardOptions forward;
   forward.record_blocks = options_.record_blocks;
-  output_ = policy_.Infer(batch_, forward);
-  for (const std::string& warning : output_.warnings) {
-    if (std::find(warnings_.begin(), warnings_.end(), warning) == warnings_.end()) {
-      warnings_.push_back(warning);
+  const auto infer = [&] {
+    output_ = policy_.Infer(batch_, forward);
+    for (const std::string& warning : output_.warnings) {
+      if (std::find(warnings_.begin(), warnings_.end(), warning) == warnings_.end()) {
+        warnings_.push_back(warning);
+      }
     }
+  };
+  infer();
+  if (config.fine_zoom > 0) {
+    const Eigen::Vector3d coarse_W = output_.samples[0].action.target_W;
+    observation.sample = std::move(batch_[0]);
+    batch_[0] = MakeFineSample(observation, coarse_W, config.fine_zoom, config.translation_views,
+                               config.image_size_px);
+    infer();
   }
   DecodeReachableRotationInPlace(task_scene.scene->panda(), policy_.config().rotation_bins,
                                  &output_.samples[0]);

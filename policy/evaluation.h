@@ -73,7 +73,10 @@ struct PolicySourceOptions {
 };
 
 // Renders the observation (a renderer per episode, one EGL context for all), builds the
-// PolicySample (policy/observation.h), runs Policy::Infer and decodes the action. The policy is
+// PolicySample (policy/observation.h), runs Policy::Infer and decodes the action. With a
+// coarse-to-fine config (ModelConfig::fine_zoom > 0) a second Infer reads the fine windows
+// around the first pass's target (MakeFineSample) and its output is the action; the proposed
+// sample and output are then the second pass's (its views are the windows). The policy is
 // borrowed and must outlive the source.
 class PolicyActionSource : public ActionSource {
  public:

@@ -165,6 +165,11 @@ FlopReport CountFlops(ModelVariant variant, const ModelConfig& config, int num_v
       kFlopsPerMac * grid * grid * grid * views_t * kMacsPerBackProjectionSample);
 
   for (const ModuleFlops& module : report.modules) report.total_gflops += module.gflops;
+  if (config.fine_zoom > 0) {
+    // The coarse-to-fine second pass (policy/fine_pass.h) runs the whole network again.
+    report.modules.push_back({"fine_pass", report.total_gflops});
+    report.total_gflops *= 2;
+  }
   return report;
 }
 

@@ -26,7 +26,8 @@ struct FlopReport {
 };
 
 // Counts for `num_views` views of `tokens_per_view` tokens each (segments; default and clip
-// always use GridTokensPerView(config) and ignore it). A merge block is counted with the most
+// always use GridTokensPerView(config) and ignore it); with fine_zoom > 0 one more module,
+// "fine_pass", the same again (the second pass). A merge block is counted with the most
 // groups it can form (min(out, in - out)) going through its map.
 FlopReport CountFlops(ModelVariant variant, const ModelConfig& config, int num_views = 6,
                       int tokens_per_view = 20);

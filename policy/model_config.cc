@@ -171,6 +171,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"decoder_channels", &ModelConfig::decoder_channels, 1, 1024},
       {"decoder_features", &ModelConfig::decoder_features, 1, 256},
       {"decoder_boxes", &ModelConfig::decoder_boxes, 0, 1},
+      {"fine_zoom", &ModelConfig::fine_zoom, 0, 8},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
@@ -242,6 +243,13 @@ ModelConfig SmallBoxesConfig() {
   return config;
 }
 
+ModelConfig SmallFineConfig() {
+  ModelConfig config;
+  config.name = "small_fine";
+  config.fine_zoom = 2;  // the 192 px renders' 96 px windows: heatmap cells of 16-18 mm
+  return config;
+}
+
 ModelConfig PaperConfig() {
   ModelConfig config;
   config.name = "paper";
@@ -273,8 +281,10 @@ struct NamedConfig {
   const char* name;
   ModelConfig (*make)();
 };
-constexpr NamedConfig kNamedConfigs[] = {
-    {"small", SmallConfig}, {"small_boxes", SmallBoxesConfig}, {"paper", PaperConfig}};
+constexpr NamedConfig kNamedConfigs[] = {{"small", SmallConfig},
+                                         {"small_boxes", SmallBoxesConfig},
+                                         {"small_fine", SmallFineConfig},
+                                         {"paper", PaperConfig}};
 
 }  // namespace
 

@@ -53,7 +53,7 @@ std::string DefaultBlockSchedule(ModelVariant variant);
 // Sizes of one network. `small` trains on two CPU cores; `paper` is 192 px, D = 256, with the
 // public GoS code's depths.
 struct ModelConfig {
-  std::string name;        // "small" | "small_boxes" | "paper"
+  std::string name;        // "small" | "small_boxes" | "small_fine" | "paper"
   int image_size_px = 96;  // each view is resized to this (square) before encoding
   int dim = 64;            // token width D
   int heads = 4;
@@ -83,6 +83,12 @@ struct ModelConfig {
   // token paints the whole view. Position then comes from the box, not from a learned map, and
   // the heatmap's resolution costs almost nothing (policy/flops.cc).
   int decoder_boxes = 0;
+  // 0: one pass. k > 0: a coarse-to-fine second pass (policy/fine_pass.h, after RVT-2): the
+  // network reads again, per translation view, the window 1/k as wide of the full-resolution
+  // render around the first pass's target (at image_size_px, so the render must be k times
+  // larger, or a multiple of that), with zoom_embedding added to every token; the action is the
+  // second pass's. Training shows it such windows around the label for half the samples.
+  int fine_zoom = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace
@@ -116,13 +122,16 @@ inline constexpr double kMaxConfigGflops = 600;
 // kMaxConfigGflops for every variant. Throws InputError("<source_name>: config: <problem>").
 void ValidateModelConfig(const ModelConfig& config, const std::string& source_name);
 
-// The configs known by name: "small", "small_boxes", "paper".
+// The configs known by name: "small", "small_boxes", "small_fine", "paper".
 bool IsNamedModelConfig(const std::string& name);
 ModelConfig SmallConfig();
 // The small config with the box decoder (decoder_boxes = 1, one upsampling stage).
 ModelConfig SmallBoxesConfig();
+// The small config with the coarse-to-fine second pass (fine_zoom = 2: 96 px windows of the
+// 192 px renders).
+ModelConfig SmallFineConfig();
 ModelConfig PaperConfig();
-// Throws InputError("unknown config '...' (known: small, small_boxes, paper)").
+// Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, paper)").
 ModelConfig ParseModelConfig(const std::string& name);
 
 }  // namespace gos

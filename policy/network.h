@@ -92,6 +92,9 @@ struct PolicySample {
   std::vector<PolicyView> views;
   std::vector<double> proprio;
   std::string language;
+  // The translation views are the coarse-to-fine second pass's windows (policy/fine_pass.h;
+  // ModelConfig::fine_zoom): the network adds its zoom embedding to every token.
+  bool fine_pass = false;
 };
 
 struct PolicyAction {

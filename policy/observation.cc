@@ -1,5 +1,6 @@
 #include "policy/observation.h"
 
+#include <algorithm>
 #include <utility>
 #include <vector>
 
@@ -27,33 +28,39 @@ std::string SegmentSourceFor(ModelVariant variant, const std::string& requested)
   return requested;
 }
 
-PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
-                              const std::string& segment_source, Renderer& renderer,
-                              const SegmentOptions& segment_options, int network_image_px) {
+PolicyObservation MakePolicyObservation(const Scene& scene, const TaskScene& task_scene,
+                                        ModelVariant variant, const std::string& segment_source,
+                                        Renderer& renderer, const SegmentOptions& segment_options,
+                                        int network_image_px) {
+  PolicyObservation observation;
   RenderPose pose;
   scene.CalcRenderPose(&pose);
-  const std::vector<Camera> cameras = scene.Cameras();
-  std::vector<RgbdFrame> frames;
-  renderer.Render(pose, cameras, &frames);
+  observation.cameras = scene.Cameras();
+  renderer.Render(pose, observation.cameras, &observation.frames);
+  const std::vector<Camera>& cameras = observation.cameras;
+  ViewSegmenter& segmenter = observation.segmenter;
+  segmenter.parts = PartList(*scene.render_model());
+  segmenter.goal_part_names = task_scene.task->GoalPartNames();
+  segmenter.options = segment_options;
+  segmenter.relevance = variant == ModelVariant::kClip;
   std::vector<std::vector<Segment>> segments(cameras.size());
   if (segment_source != "grid" && UsesSegments(variant)) {
-    segments = ExtractSegments(ParseSegmentSource(segment_source), cameras, frames,
-                               PartList(*scene.render_model()), task_scene.task->GoalPartNames(),
-                               segment_options);
+    segmenter.source = ParseSegmentSource(segment_source);
+    segments = ExtractSegments(*segmenter.source, cameras, observation.frames, segmenter.parts,
+                               segmenter.goal_part_names, segment_options);
   }
-  PolicySample sample;
+  PolicySample& sample = observation.sample;
   sample.views.reserve(cameras.size());
   for (size_t v = 0; v < cameras.size(); ++v) {
     PolicyView view;
     view.camera = cameras[v];
-    view.frame = std::move(frames[v]);
+    view.frame = observation.frames[v];
     view.segments = std::move(segments[v]);
     DownsampleView(DownsampleFactor(view.frame.width, network_image_px), &view.camera, &view.frame,
                    &view.segments);
-    if (variant == ModelVariant::kClip) {
+    if (segmenter.relevance) {
       // The CLIP stand-in, as in training (policy/relevance.h).
-      view.relevance = GoalRelevanceMap(view.frame, PartList(*scene.render_model()),
-                                        task_scene.task->GoalPartNames());
+      view.relevance = GoalRelevanceMap(view.frame, segmenter.parts, segmenter.goal_part_names);
     }
     sample.views.push_back(std::move(view));
   }
@@ -63,6 +70,27 @@ PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, M
   sample.proprio.push_back(fingers[0]);
   sample.proprio.push_back(fingers[1]);
   sample.language = task_scene.episode.language_goal;
+  return observation;
+}
+
+PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
+                              const std::string& segment_source, Renderer& renderer,
+                              const SegmentOptions& segment_options, int network_image_px) {
+  return MakePolicyObservation(scene, task_scene, variant, segment_source, renderer,
+                               segment_options, network_image_px)
+      .sample;
+}
+
+PolicySample MakeFineSample(const PolicyObservation& observation, const Eigen::Vector3d& center_W,
+                            int zoom, int fine_views, int network_image_px) {
+  PolicySample sample = observation.sample;
+  const size_t count = std::min({observation.cameras.size(), sample.views.size(),
+                                 static_cast<size_t>(std::max(0, fine_views))});
+  for (size_t v = 0; v < count; ++v) {
+    sample.views[v] = MakeFineView(observation.cameras[v], observation.frames[v], center_W, zoom,
+                                   network_image_px, observation.segmenter);
+  }
+  sample.fine_pass = true;
   return sample;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/renderer.h"
+#include "policy/fine_pass.h"
 #include "policy/model_config.h"
 #include "policy/network.h"
 #include "policy/segments.h"
@@ -30,5 +31,26 @@ std::string SegmentSourceFor(ModelVariant variant, const std::string& requested)
 PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, ModelVariant variant,
                               const std::string& segment_source, Renderer& renderer,
                               const SegmentOptions& segment_options = {}, int network_image_px = 0);
+
+// The same observation with what a coarse-to-fine second pass needs (ModelConfig::fine_zoom):
+// the full-resolution cameras and frames (with part ids) and how their segments were made.
+struct PolicyObservation {
+  PolicySample sample;            // as MakePolicySample returns it
+  std::vector<Camera> cameras;    // at the rendered size
+  std::vector<RgbdFrame> frames;  // at the rendered size, part ids kept
+  ViewSegmenter segmenter;
+};
+
+PolicyObservation MakePolicyObservation(const Scene& scene, const TaskScene& task_scene,
+                                        ModelVariant variant, const std::string& segment_source,
+                                        Renderer& renderer,
+                                        const SegmentOptions& segment_options = {},
+                                        int network_image_px = 0);
+
+// The second pass's sample: observation.sample with its first `fine_views` views replaced by
+// their fine windows around center_W (MakeFineView) and fine_pass set. InputError as
+// MakeFineView.
+PolicySample MakeFineSample(const PolicyObservation& observation, const Eigen::Vector3d& center_W,
+                            int zoom, int fine_views, int network_image_px);
 
 }  // namespace gos

@@ -233,7 +233,9 @@ PolicyBatch BuildPolicyBatch(const std::vector<PolicySample>& samples, ModelVari
   const int T = config.max_text_tokens;
   batch.text_ids = at::full({B, T}, TextTokenizer::kPad, at::kLong);
   batch.text_valid = at::zeros({B, T}, at::kBool);
+  batch.fine_pass = at::zeros({B}, at::kFloat);
   for (int b = 0; b < B; ++b) {
+    if (samples[b].fine_pass) batch.fine_pass[b] = 1.0f;
     for (int i = 0; i < config.proprio_dim; ++i) {
       batch.proprio[b][i] = static_cast<float>(samples[b].proprio[i]);
     }
@@ -323,6 +325,10 @@ GosNetImpl::GosNetImpl(ModelVariant variant, const ModelConfig& config, int voca
 
   box_embedding_ = register_module("box_embedding", torch::nn::Linear(4, D));
   view_embedding_ = register_module("view_embedding", torch::nn::Embedding(config.num_views, D));
+  if (config.fine_zoom > 0) {
+    // Zero at the start: a network fine-tuned into the second pass begins as the first.
+    zoom_embedding_ = register_parameter("zoom_embedding", at::zeros({D}));
+  }
   proprio_in_ = register_module("proprio_in", torch::nn::Linear(config.proprio_dim, D));
   proprio_out_ = register_module("proprio_out", torch::nn::Linear(D, D));
   per_view_layers_ =
@@ -416,6 +422,9 @@ at::Tensor GosNetImpl::EncodeMasks(const PolicyBatch& batch) {
   tokens = tokens.view({B, V, S, D}) + Affine(box_embedding_, batch.boxes) +
            view_embedding_->weight.view({1, V, 1, D}) +
            Affine(proprio_out_, at::gelu(Affine(proprio_in_, batch.proprio))).view({B, 1, 1, D});
+  if (zoom_embedding_.defined()) {
+    tokens = tokens + batch.fine_pass.view({B, 1, 1, 1}) * zoom_embedding_;
+  }
   return tokens * batch.valid.unsqueeze(-1).to(tokens.scalar_type());
 }
 

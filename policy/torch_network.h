@@ -2,11 +2,12 @@
 // API). Internal header: included only by policy/*.cc and tests.
 //
 // Parameter names are stable (checkpoints, issue 5): mask_encoder.{stem,patchify,position,
-// layers.N,norm,out}, box_embedding, view_embedding, proprio_in, proprio_out,
-// per_view_layers.N, cross_view_layers.N, text_encoder.{embedding,position,layers.N,norm,out},
-// blocks.N.{layers.M,merge_map}, decoder.{coarse,up.N,refine.N,out,combine} (default and clip,
-// the grid decoder: decoder.{coarse,mask,out,combine}), head.{fc1,fc2}.
-// Inside a transformer layer: norm1, attention.{qkv,proj}, norm2, fc1, fc2.
+// layers.N,norm,out}, box_embedding, view_embedding, zoom_embedding (fine_zoom > 0), proprio_in,
+// proprio_out, per_view_layers.N, cross_view_layers.N,
+// text_encoder.{embedding,position,layers.N,norm,out}, blocks.N.{layers.M,merge_map},
+// decoder.{coarse,up.N,refine.N,out,combine} (default and clip, the grid decoder:
+// decoder.{coarse,mask,out,combine}), head.{fc1,fc2}. Inside a transformer layer: norm1,
+// attention.{qkv,proj}, norm2, fc1, fc2.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +42,7 @@ struct PolicyBatch {
   at::Tensor proprio;     // [B, proprio_dim] float
   at::Tensor text_ids;    // [B, max_text_tokens] long, <pad> after the words
   at::Tensor text_valid;  // [B, max_text_tokens] bool
+  at::Tensor fine_pass;   // [B] float: 1 for a fine-pass sample (PolicySample::fine_pass)
   int num_samples = 0, num_views = 0, slots = 0;
   std::vector<std::vector<std::vector<int>>> segment_ids;  // [b][v][s]: Segment::id (grid: cell)
   bool relevance_missing = false;  // clip: some view had no relevance map (zeros were used)
@@ -150,6 +152,7 @@ class GosNetImpl : public torch::nn::Module {
   torch::nn::Linear mask_out_{nullptr};
   torch::nn::Linear box_embedding_{nullptr};
   torch::nn::Embedding view_embedding_{nullptr};
+  at::Tensor zoom_embedding_;  // [D], config.fine_zoom > 0 only: marks a fine-pass sample
   torch::nn::Linear proprio_in_{nullptr}, proprio_out_{nullptr};
   // Across masks of a view, then across all views.
   torch::nn::ModuleList per_view_layers_{nullptr}, cross_view_layers_{nullptr};

@@ -381,6 +381,7 @@ struct Trainer::Impl {
     std::vector<TrainingSample> samples;
     for (const size_t i : shard) {
       samples.push_back(memory.at(i));
+      UseFineViews(MixSeed(AugmentationSeed(epoch), i), &samples.back());
       if (augmentation)
         Augment(*augmentation, MixSeed(AugmentationSeed(epoch), i), &samples.back());
     }

@@ -11,6 +11,7 @@
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"
+#include "policy/fine_pass.h"
 #include "policy/relevance.h"
 #include "policy/rotation_decode.h"
 #include "scenes/camera_rig.h"
@@ -327,6 +328,8 @@ SampleOptions SampleOptionsFor(ModelVariant variant, const ModelConfig& config) 
   options.segments.max_segments = config.max_segments;
   options.rotation_bins = config.rotation_bins;
   options.network_image_px = config.image_size_px;
+  options.fine_zoom = config.fine_zoom;
+  options.fine_views = config.fine_zoom > 0 ? config.translation_views : 0;
   return options;
 }
 
@@ -378,6 +381,34 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
   sample.variant = episode.variant;
   sample.seed = episode.seed;
   sample.observation = pair.observation;
+  sample.target = pair.labelled ? TargetFromLabel(*episode.observations[pair.observation].label,
+                                                  pair.keyframe, options.rotation_bins)
+                                : TargetFromKeyframe(episode.keyframes[pair.keyframe],
+                                                     pair.keyframe, options.rotation_bins);
+  if (options.fine_zoom > 0) {
+    // From the full-resolution frames, before they are shrunk and lose their part ids.
+    ViewSegmenter segmenter;
+    segmenter.source = source;
+    segmenter.parts = observation.segments;
+    segmenter.options = options.segments;
+    segmenter.relevance = options.variant == ModelVariant::kClip;
+    if ((source && *source == SegmentSource::kVlm) || segmenter.relevance) {
+      segmenter.goal_part_names = FindTask(episode.task)->GoalPartNames();
+    }
+    const Eigen::Vector3d center_W =
+        sample.target.target_W +
+        FineWindowJitter(MixSeed(episode.seed, static_cast<uint64_t>(pair.observation)),
+                         options.fine_jitter_m);
+    const size_t count = std::min(cameras.size(), static_cast<size_t>(options.fine_views));
+    for (size_t v = 0; v < count; ++v) {
+      try {
+        sample.fine_views.push_back(MakeFineView(cameras[v], frames[v], center_W, options.fine_zoom,
+                                                 options.network_image_px, segmenter));
+      } catch (const InputError& error) {
+        throw InputError(where + error.what());
+      }
+    }
+  }
   for (size_t v = 0; v < cameras.size(); ++v) {
     PolicyView view;
     view.camera = std::move(cameras[v]);
@@ -401,17 +432,27 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
   sample.input.proprio = ObservationProprio(
       episode, pair.observation, &sample.input.views.back().camera, &sample.proprio_source);
   sample.input.language = episode.language;
-  sample.target = pair.labelled ? TargetFromLabel(*episode.observations[pair.observation].label,
-                                                  pair.keyframe, options.rotation_bins)
-                                : TargetFromKeyframe(episode.keyframes[pair.keyframe],
-                                                     pair.keyframe, options.rotation_bins);
   return sample;
+}
+
+bool UseFineViews(uint64_t seed, TrainingSample* sample) {
+  std::vector<PolicyView> fine = std::move(sample->fine_views);
+  sample->fine_views.clear();
+  if (fine.empty() || (MixSeed(seed, 0x66696e65) & 1) == 0) return false;  // "fine"
+  GOS_CHECK(fine.size() <= sample->input.views.size());
+  for (size_t v = 0; v < fine.size(); ++v) sample->input.views[v] = std::move(fine[v]);
+  sample->input.fine_pass = true;
+  return true;
 }
 
 size_t TrainingSampleBytes(const TrainingSample& sample) {
   size_t bytes = sizeof(TrainingSample) + sample.task.size() + sample.input.language.size() +
                  sample.input.proprio.size() * sizeof(double);
-  for (const PolicyView& view : sample.input.views) {
+  std::vector<const PolicyView*> views;
+  for (const PolicyView& view : sample.input.views) views.push_back(&view);
+  for (const PolicyView& view : sample.fine_views) views.push_back(&view);
+  for (const PolicyView* view_pointer : views) {
+    const PolicyView& view = *view_pointer;
     bytes += sizeof(PolicyView) + view.frame.rgb.size() +
              view.frame.depth_m.size() * sizeof(float) +
              view.frame.part_id.size() * sizeof(uint32_t) + view.relevance.size() * sizeof(float);
@@ -695,8 +736,10 @@ std::shared_ptr<const TrainingSample> TrainingSet::Get(size_t i) {
   }
   if (packed) {
     auto sample = std::make_shared<TrainingSample>(packed->sample);
-    for (size_t v = 0; v < sample->input.views.size(); ++v) {
-      PolicyView& view = sample->input.views[v];
+    const size_t input_views = sample->input.views.size();
+    for (size_t v = 0; v < input_views + sample->fine_views.size(); ++v) {
+      PolicyView& view =
+          v < input_views ? sample->input.views[v] : sample->fine_views[v - input_views];
       const size_t pixels = static_cast<size_t>(view.frame.width) * view.frame.height;
       for (size_t k = 0; k < view.segments.size(); ++k) {
         view.segments[k].mask = UnpackBits(packed->bits[v][k], pixels);
@@ -715,7 +758,11 @@ std::shared_ptr<const TrainingSample> TrainingSet::Get(size_t i) {
   auto to_cache = std::make_shared<PackedSample>();
   to_cache->sample = loaded;
   size_t mask_bytes = 0;
-  for (PolicyView& view : to_cache->sample.input.views) {
+  std::vector<PolicyView*> views_to_pack;
+  for (PolicyView& view : to_cache->sample.input.views) views_to_pack.push_back(&view);
+  for (PolicyView& view : to_cache->sample.fine_views) views_to_pack.push_back(&view);
+  for (PolicyView* view_pointer : views_to_pack) {
+    PolicyView& view = *view_pointer;
     std::vector<std::vector<uint8_t>>& view_bits = to_cache->bits.emplace_back();
     for (Segment& segment : view.segments) {
       view_bits.push_back(PackBits(segment.mask));
@@ -742,6 +789,9 @@ TrainingSet::Batch TrainingSet::GetBatch(const std::vector<size_t>& indices,
         continue;  // reported in errors()
       }
       loaded[k] = *sample;
+      // Half the samples of a fine-pass network are its windows (the same coin for a sample
+      // and seed, with or without augmentation).
+      UseFineViews(MixSeed(augmentation_seed, indices[k]), &*loaded[k]);
       if (augmentation != nullptr) {
         Augment(*augmentation, MixSeed(augmentation_seed, indices[k]), &*loaded[k]);
       }

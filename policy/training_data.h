@@ -83,6 +83,9 @@ const char* ProprioSourceName(ProprioSource source);  // "keyframe", "start", ..
 struct TrainingSample {
   PolicySample input;
   PolicyTarget target;
+  // SampleOptions::fine_zoom > 0: the translation views' fine-pass windows (policy/fine_pass.h)
+  // around the label moved by FineWindowJitter; UseFineViews puts them in `input`.
+  std::vector<PolicyView> fine_views;
   std::string task;
   Variant variant = Variant::kCanonical;
   uint64_t seed = 0;    // the episode's
@@ -141,6 +144,12 @@ struct SampleOptions {
   // Views larger than this (by an integer factor) are shrunk to it after their segments were
   // found at full size (DownsampleView); 0: kept as recorded. The config's image_size_px.
   int network_image_px = 0;
+  // The coarse-to-fine second pass (ModelConfig::fine_zoom; 0: none): the first fine_views
+  // views also get their fine window, centred on the label moved by FineWindowJitter(seed of
+  // the episode and observation, fine_jitter_m) -- the coarse pass's misses are of that size.
+  int fine_zoom = 0;
+  int fine_views = 0;
+  double fine_jitter_m = 0.04;
 };
 
 // The segments a variant reads: none (nullopt) for default and clip (grid tokens), vlm for vlm,
@@ -157,6 +166,10 @@ SampleOptions SampleOptionsFor(ModelVariant variant, const ModelConfig& config);
 // frames that do not fit their cameras.
 TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservation& observation,
                                   const ObservationPair& pair, const SampleOptions& options);
+
+// With a coin drawn from `seed` (half the draws): the sample's fine views replace its first
+// views and input.fine_pass is set; fine_views is emptied either way. Returns whether it did.
+bool UseFineViews(uint64_t seed, TrainingSample* sample);
 
 // Bytes held by a sample's buffers (images, masks, relevance, proprio): what the cache counts.
 size_t TrainingSampleBytes(const TrainingSample& sample);
@@ -286,7 +299,8 @@ class TrainingSet {
   };
   // Copies of samples `indices`, in that order; one that cannot be loaded is left out (its
   // error in errors()). With `augmentation`, sample i is augmented with seed
-  // MixSeed(augmentation_seed, i), so a batch does not depend on its neighbours.
+  // MixSeed(augmentation_seed, i), so a batch does not depend on its neighbours. Samples with
+  // fine views (SampleOptions::fine_zoom) go through UseFineViews with that seed first.
   Batch GetBatch(const std::vector<size_t>& indices,
                  const AugmentationOptions* augmentation = nullptr, uint64_t augmentation_seed = 0);
 

@@ -10,7 +10,9 @@
 // medians. The peak distance separates "the views' heatmaps are off" from "the views agree
 // but their sum over the 3D grid picks another point"; the log fusion (log1p(p / eps) summed
 // over the views, i.e. the product of the views' probabilities with a floor eps) is the
-// alternative to Infer's sum of probabilities (policy/backproject.h).
+// alternative to Infer's sum of probabilities (policy/backproject.h). A coarse-to-fine config
+// (fine_zoom) runs its second pass around the first pass's target, as evaluation does; the
+// first pass's error is printed too.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -25,9 +27,11 @@
 #include "policy/backproject.h"
 #include "policy/checkpoint.h"
 #include "policy/evaluation.h"
+#include "policy/fine_pass.h"
 #include "policy/training.h"
 #include "policy/training_data.h"
 #include "scenes/dataset.h"
+#include "scenes/task.h"
 
 namespace {
 
@@ -51,6 +55,33 @@ Eigen::Vector3d LogFusedTarget(const std::vector<gos::Camera>& cameras,
       .target_W;
 }
 
+// The fine pass's input of a training sample: its translation views replaced by their windows
+// around coarse_W, made from the observation's full-resolution frames.
+gos::PolicySample FineInput(const gos::DemoObservation& observation,
+                            const gos::TrainingSample& sample, const Eigen::Vector3d& coarse_W,
+                            const gos::Policy& policy, const std::string& task) {
+  const gos::ModelConfig& config = policy.config();
+  gos::ViewSegmenter segmenter;
+  segmenter.source = gos::SegmentSourceForVariant(policy.variant());
+  segmenter.parts = observation.segments;
+  segmenter.options = gos::SampleOptionsFor(policy.variant(), config).segments;
+  segmenter.relevance = policy.variant() == gos::ModelVariant::kClip;
+  if (segmenter.relevance || policy.variant() == gos::ModelVariant::kVlm) {
+    segmenter.goal_part_names = gos::FindTask(task)->GoalPartNames();
+  }
+  gos::PolicySample input = sample.input;
+  for (int v = 0; v < config.translation_views; ++v) {
+    const std::string& name = input.views[v].camera.name;
+    for (size_t c = 0; c < observation.cameras.size(); ++c) {
+      if (observation.cameras[c].name != name) continue;
+      input.views[v] = gos::MakeFineView(observation.cameras[c], observation.frames[c], coarse_W,
+                                         config.fine_zoom, config.image_size_px, segmenter);
+    }
+  }
+  input.fine_pass = true;
+  return input;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,6 +97,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> all_mm;
     std::map<std::string, std::vector<double>> peak_cells;  // task -> per-sample view medians
     std::map<std::string, std::vector<double>> log_fused_mm;
+    std::map<std::string, std::vector<double>> coarse_all_mm;  // fine_zoom: the first pass
     for (int a = 2; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
       for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(episode)) {
@@ -73,7 +105,17 @@ int main(int argc, char** argv) {
             gos::DatasetReader::LoadObservation(episode, pair.observation);
         const gos::TrainingSample sample =
             gos::MakeTrainingSample(episode, observation, pair, options);
-        const gos::PolicyOutput output = policy.Infer({sample.input});
+        gos::PolicyOutput output = policy.Infer({sample.input});
+        gos::PolicySample input = sample.input;
+        double coarse_mm = NAN;
+        if (policy.config().fine_zoom > 0) {
+          // The second pass as closed-loop evaluation runs it: windows around the first pass's
+          // target (policy/evaluation.h), from the full-resolution frames.
+          const Eigen::Vector3d coarse_W = output.samples[0].action.target_W;
+          coarse_mm = (coarse_W - sample.target.target_W).norm() * 1000;
+          input = FineInput(observation, sample, coarse_W, policy, episode.task);
+          output = policy.Infer({input});
+        }
         const gos::PolicySampleOutput& out = output.samples[0];
         const gos::PolicyAction& action = out.action;
         const double error_mm = (action.target_W - sample.target.target_W).norm() * 1000;
@@ -84,7 +126,7 @@ int main(int argc, char** argv) {
         std::vector<gos::Camera> cameras;
         std::vector<double> view_cells;
         for (size_t v = 0; v < out.heatmaps.size(); ++v) {
-          cameras.push_back(sample.input.views[v].camera);
+          cameras.push_back(input.views[v].camera);
           const auto xy = gos::HeatmapTargetCoordinates(cameras.back(), out.heatmap_size,
                                                         sample.target.target_W);
           if (xy)
@@ -99,10 +141,12 @@ int main(int argc, char** argv) {
                               1000;
         std::printf(
             "%s seed %llu obs %d keyframe %d: %.1f mm, %.1f deg, gripper %s, "
-            "peak %.2f cells, log fusion %.1f mm\n",
+            "peak %.2f cells, log fusion %.1f mm, first pass %.1f mm\n",
             episode.task.c_str(), static_cast<unsigned long long>(episode.seed), pair.observation,
             pair.keyframe, error_mm, rotation_deg,
-            action.gripper_open == sample.target.gripper_open ? "agrees" : "differs", peak, log_mm);
+            action.gripper_open == sample.target.gripper_open ? "agrees" : "differs", peak, log_mm,
+            coarse_mm);
+        if (!std::isnan(coarse_mm)) coarse_all_mm[episode.task].push_back(coarse_mm);
         if (!std::isnan(peak)) peak_cells[episode.task].push_back(peak);
         log_fused_mm[episode.task].push_back(log_mm);
         if (pair.observation == 0) errors_mm[episode.task].push_back(error_mm);
@@ -113,10 +157,11 @@ int main(int argc, char** argv) {
       const std::vector<double>& start = errors_mm[task];
       std::printf(
           "%s: median translation error %.1f mm over %zu samples, %.1f mm at the start; "
-          "heatmap peak %.2f cells off; log fusion %.1f mm\n",
+          "heatmap peak %.2f cells off; log fusion %.1f mm; first pass %.1f mm\n",
           task.c_str(), gos::Median(errors), errors.size(),
           start.empty() ? NAN : gos::Median(start), gos::Median(peak_cells[task]),
-          gos::Median(log_fused_mm[task]));
+          gos::Median(log_fused_mm[task]),
+          coarse_all_mm[task].empty() ? NAN : gos::Median(coarse_all_mm[task]));
     }
   } catch (const gos::InputError& error) {
     std::fprintf(stderr, "training_fit: %s\n", error.what());

@@ -239,6 +239,38 @@ TEST(EvaluationTest, PolicySourceRunsTheClosedLoop) {
       result.execute_s / result.steps, result.reason.c_str());
 }
 
+// A coarse-to-fine config: each step runs the second pass on windows of the full-resolution
+// render around the first pass's target, and that pass is the step's sample, output and action.
+TEST(EvaluationTest, AFinePassConfigActsOnWindowsAroundItsFirstTarget) {
+  ModelConfig config = SmallFineConfig();
+  config.image_size_px = kSizePx / 2;  // whole views shrunk 2x; windows of 16 px native
+  const Policy policy(ModelVariant::kGos, config, 0);
+  PolicyActionSource source(policy);
+  EvalOptions options = SmallOptions();
+  options.max_steps = 2;
+  int steps = 0;
+  options.on_step = [&](const TaskScene& task_scene, const EvalStep& step) {
+    ASSERT_NE(step.proposed.sample, nullptr);
+    const PolicySample& sample = *step.proposed.sample;
+    EXPECT_TRUE(sample.fine_pass);
+    const std::vector<Camera> cameras = task_scene.scene->Cameras();
+    ASSERT_EQ(sample.views.size(), cameras.size());
+    for (int v = 0; v < config.translation_views; ++v) {
+      EXPECT_EQ(sample.views[v].frame.width, kSizePx / 2);
+      EXPECT_EQ(sample.views[v].camera.fx, cameras[v].fx);  // a window, not a shrunk view
+    }
+    // The wrist has no window: shrunk as in the first pass.
+    EXPECT_EQ(sample.views.back().camera.fx, cameras.back().fx / 2);
+    EXPECT_TRUE(step.proposed.action.X_WorldTcp.translation().isApprox(
+        step.proposed.output->action.target_W));
+    ++steps;
+  };
+  const EvalEpisodeResult result =
+      RunEvalEpisode({"open_oven", Variant::kCanonical, 0}, source, options);
+  EXPECT_EQ(steps, result.steps);
+  EXPECT_GE(result.steps, 1);
+}
+
 // ---- Shards -----------------------------------------------------------------------------------
 
 TEST(EvaluationTest, ShardsParseAndPartitionThePlan) {

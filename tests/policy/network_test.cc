@@ -44,7 +44,11 @@ void ExpectGradientReachesEveryParameter(ModelVariant variant,
   const Policy policy(variant, config, 1);
   GosNetImpl& net = policy.net();
   net.train();
-  const std::vector<PolicySample> samples = {SampleWithCounts({20, 20, 12, 7, 20, 3}, 2)};
+  std::vector<PolicySample> samples = {SampleWithCounts({20, 20, 12, 7, 20, 3}, 2)};
+  if (config.fine_zoom > 0) {  // a second-pass sample too, or zoom_embedding has no gradient
+    samples.push_back(SampleWithCounts({9, 20, 4, 20, 11, 5}, 3));
+    samples.back().fine_pass = true;
+  }
   const PolicyBatch batch = BuildPolicyBatch(samples, variant, config, policy.tokenizer());
   const PolicyTensors out = net.forward(batch);
   LossOverAllOutputs(out).backward();
@@ -66,6 +70,43 @@ TEST(NetworkTest, GradientReachesEveryParameterGos) {
 TEST(NetworkTest, GradientReachesEveryParameterGosBoxDecoder) {
   ExpectGradientReachesEveryParameter(ModelVariant::kGos, SmallBoxesConfig());
 }
+TEST(NetworkTest, GradientReachesEveryParameterGosFinePass) {
+  ExpectGradientReachesEveryParameter(ModelVariant::kGos, SmallFineConfig());
+}
+
+// The second pass differs from the first only by the zoom embedding added to every token: zero
+// at the start (a network fine-tuned into the second pass begins as the first), and a config
+// without a second pass has none, so the flag changes nothing there.
+TEST(NetworkTest, TheFinePassFlagActsThroughTheZoomEmbeddingOnly) {
+  const PolicySample first = SampleWithCounts({20, 14, 12, 7, 20, 3}, 4);
+  PolicySample second = first;
+  second.fine_pass = true;
+  const auto heatmaps = [](const Policy& policy, const PolicySample& sample) {
+    return policy.Infer({sample}).samples.at(0).heatmaps;
+  };
+  at::manual_seed(5);
+  const Policy one_pass(ModelVariant::kGos, SmallConfig(), 1);
+  EXPECT_EQ(one_pass.net().named_parameters().find("zoom_embedding"), nullptr);
+  EXPECT_EQ(heatmaps(one_pass, first), heatmaps(one_pass, second));
+
+  at::manual_seed(5);
+  const Policy two_pass(ModelVariant::kGos, SmallFineConfig(), 1);
+  auto parameters = two_pass.net().named_parameters();  // find() points into this dict
+  at::Tensor* zoom = parameters.find("zoom_embedding");
+  ASSERT_NE(zoom, nullptr);
+  EXPECT_EQ(zoom->abs().sum().item<double>(), 0.0);
+  EXPECT_EQ(heatmaps(two_pass, first), heatmaps(two_pass, second));
+  {
+    at::NoGradGuard no_grad;
+    zoom->normal_(0, 0.5);
+  }
+  EXPECT_NE(heatmaps(two_pass, first), heatmaps(two_pass, second));
+  // The first pass does not read it.
+  at::manual_seed(5);
+  const Policy fresh(ModelVariant::kGos, SmallFineConfig(), 1);
+  EXPECT_EQ(heatmaps(two_pass, first), heatmaps(fresh, first));
+}
+
 TEST(NetworkTest, GradientReachesEveryParameterSam) {
   ExpectGradientReachesEveryParameter(ModelVariant::kSam);
 }

@@ -711,5 +711,101 @@ TEST(TrainingDataTest, TheCacheStaysWithinItsByteBound) {
   EXPECT_EQ(none.cache_stats().misses, 2u);
 }
 
+// ---- The coarse-to-fine second pass's samples ---------------------------------------------------
+
+TEST(TrainingDataTest, FineViewsAreWindowsAroundTheLabelAndHalfTheBatchesUseThem) {
+  TrainingSetOptions options;
+  options.sample.network_image_px = kSizePx / 2;  // whole views shrunk 2x; windows of 32 px native
+  options.sample.fine_zoom = 2;
+  options.sample.fine_views = 5;
+  options.sample.fine_jitter_m = 0;  // windows centred on the label itself
+  TrainingSet set(DatasetRoot(), options);
+  ASSERT_GE(set.size(), 8u);
+  int centred_views = 0;
+  for (size_t i = 0; i < set.size(); ++i) {
+    const std::shared_ptr<const TrainingSample> sample = set.Get(i);
+    ASSERT_EQ(sample->fine_views.size(), 5u);
+    EXPECT_FALSE(sample->input.fine_pass);
+    for (size_t v = 0; v < 5; ++v) {
+      const PolicyView& fine = sample->fine_views[v];
+      const PolicyView& whole = sample->input.views[v];
+      EXPECT_EQ(fine.camera.name, kCameraNames[v]);
+      EXPECT_EQ(fine.frame.width, kSizePx / 2);
+      EXPECT_EQ(fine.camera.fx, 2 * whole.camera.fx);  // the same pixels, twice as many per metre
+      EXPECT_TRUE(fine.frame.part_id.empty());
+      const Eigen::Vector3d whole_px = Project(whole.camera, sample->target.target_W);
+      const Eigen::Vector3d fine_px = Project(fine.camera, sample->target.target_W);
+      // A label a quarter of the view inside the border is at the window's centre; nearer the
+      // border the window stays inside the image, and the label still projects into it.
+      const double inner = kSizePx / 8.0;
+      if (whole_px.x() > inner && whole_px.x() < kSizePx / 2 - inner && whole_px.y() > inner &&
+          whole_px.y() < kSizePx / 2 - inner) {
+        EXPECT_NEAR(fine_px.x(), kSizePx / 4.0, 0.6) << v;
+        EXPECT_NEAR(fine_px.y(), kSizePx / 4.0, 0.6) << v;
+        ++centred_views;
+      }
+      for (const Segment& segment : fine.segments) {
+        EXPECT_EQ(segment.mask.size(), static_cast<size_t>(kSizePx * kSizePx / 4));
+      }
+    }
+    // The cache gives the fine views back as they were made (masks bit-packed in between).
+    const std::shared_ptr<const TrainingSample> again = set.Get(i);
+    for (size_t v = 0; v < 5; ++v) {
+      ASSERT_EQ(again->fine_views[v].segments.size(), sample->fine_views[v].segments.size());
+      for (size_t k = 0; k < sample->fine_views[v].segments.size(); ++k) {
+        EXPECT_EQ(again->fine_views[v].segments[k].mask, sample->fine_views[v].segments[k].mask);
+      }
+      EXPECT_EQ(again->fine_views[v].frame.rgb, sample->fine_views[v].frame.rgb);
+    }
+  }
+  EXPECT_GT(centred_views, 0);
+
+  std::vector<size_t> all(set.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  int fine_samples = 0;
+  const TrainingSet::Batch batch = set.GetBatch(all, nullptr, /*augmentation_seed=*/7);
+  for (size_t k = 0; k < batch.samples.size(); ++k) {
+    const TrainingSample& sample = batch.samples[k];
+    EXPECT_TRUE(sample.fine_views.empty());  // never handed to the network twice
+    const PolicyView& whole = set.Get(batch.indices[k])->input.views[0];
+    if (sample.input.fine_pass) {
+      ++fine_samples;
+      EXPECT_NE(sample.input.views[0].camera.cx, whole.camera.cx);
+    } else {
+      EXPECT_EQ(sample.input.views[0].camera.cx, whole.camera.cx);
+    }
+    // The wrist (the sixth view) has no heatmap and no window.
+    EXPECT_EQ(sample.input.views[5].camera.cx, set.Get(batch.indices[k])->input.views[5].camera.cx);
+  }
+  // A fair coin per sample and seed.
+  EXPECT_GT(fine_samples, static_cast<int>(batch.samples.size()) / 5);
+  EXPECT_LT(fine_samples, static_cast<int>(batch.samples.size()) * 4 / 5);
+  const TrainingSet::Batch same = set.GetBatch(all, nullptr, 7);
+  for (size_t k = 0; k < same.samples.size(); ++k) {
+    EXPECT_EQ(same.samples[k].input.fine_pass, batch.samples[k].input.fine_pass);
+  }
+}
+
+TEST(TrainingDataTest, UseFineViewsIsACoinOnTheSeed) {
+  TrainingSample sample;
+  sample.input.views.resize(6);
+  int used = 0;
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    TrainingSample copy = sample;
+    copy.fine_views.resize(5);
+    copy.fine_views[0].camera.name = "window";
+    const bool fine = UseFineViews(seed, &copy);
+    EXPECT_EQ(fine, copy.input.fine_pass);
+    EXPECT_EQ(copy.input.views[0].camera.name, fine ? "window" : "");
+    EXPECT_TRUE(copy.fine_views.empty());
+    used += fine;
+  }
+  EXPECT_GT(used, 70);
+  EXPECT_LT(used, 130);
+  // Without fine views nothing changes.
+  EXPECT_FALSE(UseFineViews(1, &sample));
+  EXPECT_FALSE(sample.input.fine_pass);
+}
+
 }  // namespace
 }  // namespace gos
