@@ -9,6 +9,7 @@
 
 #include "base/error.h"
 #include "engine/held_joint_path.h"
+#include "policy/fine_pass.h"
 #include "policy/observation.h"
 #include "policy/rotation_decode.h"
 #include "policy/training.h"
@@ -84,6 +85,12 @@ void PolicyActionSource::BeginEpisode(const TaskScene& task_scene) {
   renderer_.reset();
   if (!context_) context_ = EglContext::Create();
   renderer_ = Renderer::Create(task_scene.scene->render_model(), context_);
+  const ModelConfig& config = policy_.config();
+  if (config.fine_zoom > 0) {
+    for (const Camera& camera : task_scene.scene->Cameras()) {
+      CheckFinePassCameraSize(camera.width, config.fine_zoom, config.image_size_px);
+    }
+  }
 }
 
 std::optional<ProposedAction> PolicyActionSource::NextAction(const TaskScene& task_scene,

@@ -55,6 +55,16 @@ std::array<int, 4> FineWindow(const Camera& camera, int zoom, const Eigen::Vecto
   return {x0, y0, x0 + size, y0 + size};
 }
 
+void CheckFinePassCameraSize(int camera_px, int zoom, int network_px) {
+  if (zoom < 1 || network_px < 1 || camera_px % zoom != 0 || (camera_px / zoom) % network_px != 0) {
+    throw InputError("the second pass (fine_zoom " + std::to_string(zoom) + ") reads " +
+                     std::to_string(network_px) + " px windows of renders " + std::to_string(zoom) +
+                     "x as large; " + std::to_string(camera_px) +
+                     " px cameras do not give them (render at " +
+                     std::to_string(zoom * network_px) + " px or a multiple)");
+  }
+}
+
 PolicyView MakeFineView(const Camera& camera, const RgbdFrame& frame,
                         const Eigen::Vector3d& center_W, int zoom, int network_px,
                         const ViewSegmenter& segmenter) {

@@ -38,6 +38,10 @@ struct ViewSegmenter {
 // camera is not square or its width is not a multiple of zoom.
 std::array<int, 4> FineWindow(const Camera& camera, int zoom, const Eigen::Vector3d& p_W);
 
+// Refuses (InputError) renders of `camera_px` that a second pass of `zoom` cannot read at
+// `network_px`: the window camera_px / zoom must be a whole multiple of network_px.
+void CheckFinePassCameraSize(int camera_px, int zoom, int network_px);
+
 // The fine view of one full-resolution view (frame with part ids; camera of the frame's size):
 // the window around center_W cropped (RGB, depth, part ids), its segments found there, then
 // shrunk to network_px (DownsampleView), clip's relevance map made, the part ids dropped. The

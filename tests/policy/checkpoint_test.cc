@@ -95,6 +95,11 @@ TEST_F(CheckpointTest, ConfigJsonRefusesUnknownAndBadFields) {
   // A checkpoint written before the box decoder has no decoder_boxes: the per-token decoder.
   EXPECT_EQ(ModelConfigFromJson(R"({"name":"small"})", "old.json").decoder_boxes, 0);
   EXPECT_EQ(ModelConfigFromJson(ModelConfigToJson(SmallBoxesConfig()), "x").decoder_boxes, 1);
+  // Nor fine_zoom (before the second pass): one pass.
+  EXPECT_EQ(ModelConfigFromJson(R"({"name":"small"})", "old.json").fine_zoom, 0);
+  EXPECT_EQ(ModelConfigFromJson(ModelConfigToJson(SmallFineConfig()), "x").fine_zoom, 2);
+  ExpectInputError([] { ModelConfigFromJson(R"({"name":"small","fine_zoom":9})", "c.json"); },
+                   "fine_zoom is 9 (expected 0 to 8)");
 }
 
 TEST_F(CheckpointTest, OptimizerStateRoundTripsAndIsLeftOutOfTheParameters) {

@@ -127,6 +127,20 @@ TEST(FinePassTest, BadWindowsAreOneLineErrors) {
   EXPECT_THROW(MakeFineView(camera, small, Eigen::Vector3d(0, 0, 1), 2, 48, {}), InputError);
 }
 
+TEST(FinePassTest, CameraSizesThatGiveNoWindowOfTheNetworksSizeAreRefused) {
+  EXPECT_NO_THROW(CheckFinePassCameraSize(192, 2, 96));
+  EXPECT_NO_THROW(CheckFinePassCameraSize(384, 2, 96));  // 192 px windows, shrunk 2x
+  EXPECT_THROW(CheckFinePassCameraSize(96, 2, 96), InputError);
+  EXPECT_THROW(CheckFinePassCameraSize(200, 2, 96), InputError);
+  try {
+    CheckFinePassCameraSize(128, 2, 96);
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("render at 192 px"), std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(FinePassTest, JitterIsDeterministicBoundedAndOfTheRequestedSpread) {
   EXPECT_EQ(FineWindowJitter(3, 0.04), FineWindowJitter(3, 0.04));
   EXPECT_NE(FineWindowJitter(3, 0.04), FineWindowJitter(4, 0.04));

@@ -63,6 +63,9 @@ TEST(ModelConfigTest, NamesRoundTripAndUnknownOnesAreRefused) {
   EXPECT_EQ(SmallConfig().decoder_boxes, 0);
   EXPECT_TRUE(IsNamedModelConfig("small_boxes"));
   EXPECT_FALSE(IsNamedModelConfig("small.json"));
+  EXPECT_EQ(ParseModelConfig("small_fine").fine_zoom, 2);
+  EXPECT_EQ(ParseModelConfig("small_fine").image_size_px, SmallConfig().image_size_px);
+  EXPECT_EQ(SmallConfig().fine_zoom, 0);
   ModelConfig wrong = boxes;
   wrong.decoder_boxes = 2;
   EXPECT_THROW(ValidateModelConfig(wrong, "x.json"), InputError);
