@@ -123,6 +123,29 @@ TEST(PolicyCliTest, InferWritesATraceThatFollowsTheSchedule) {
   EXPECT_TRUE(handle);
 }
 
+// A two-pass config renders at twice its image size and traces its second pass: the
+// translation views are 96 px windows of the 192 px renders, the wrist is shrunk to 96 px.
+TEST(PolicyCliTest, InferOfATwoPassConfigTracesTheSecondPass) {
+  gos::testing::TempDir dir;
+  const std::filesystem::path trace_path = dir.path() / "trace.json";
+  const RunResult result =
+      RunGos("infer --task open_oven --seed 0 --model gos --config small_fine --trace " +
+             trace_path.string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const Trace& trace = ReadTrace(trace_path).steps.at(0);
+  EXPECT_EQ(trace.config, "small_fine");
+  ASSERT_EQ(trace.views.size(), 6u);
+  for (const TraceView& view : trace.views) {
+    EXPECT_EQ(view.width, 96) << view.camera;
+    EXPECT_EQ(view.blocks.size(), 7u) << view.camera;
+  }
+  const gos::testing::TempDir other;
+  ExpectOneLineError(RunGos("infer --task open_oven --model gos --config small_fine --size 96 "
+                            "--trace " +
+                            (other.path() / "t.json").string()),
+                     "render at 192 px");
+}
+
 TEST(PolicyCliTest, BadInputIsAOneLineError) {
   gos::testing::TempDir dir;
   const std::string trace = " --trace " + (dir.path() / "t.json").string();
