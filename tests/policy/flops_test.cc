@@ -47,6 +47,18 @@ TEST(FlopsTest, ModulesSumToTheTotal) {
   }
 }
 
+// The second pass (fine_zoom) runs the whole network again: one more module of the same total.
+TEST(FlopsTest, ATwoPassConfigCostsTwoForwardPasses) {
+  for (const ModelVariant variant : kAllModelVariants) {
+    const FlopReport one = CountFlops(variant, SmallConfig());
+    const FlopReport two = CountFlops(variant, SmallFineConfig());
+    EXPECT_DOUBLE_EQ(two.total_gflops, 2 * one.total_gflops) << ModelVariantName(variant);
+    ASSERT_EQ(two.modules.size(), one.modules.size() + 1);
+    EXPECT_EQ(two.modules.back().module, "fine_pass");
+    EXPECT_DOUBLE_EQ(two.modules.back().gflops, one.total_gflops);
+  }
+}
+
 TEST(FlopsTest, GosNeedsAtLeastThreeTimesFewerFlopsThanSamInBothConfigs) {
   for (const ModelConfig& config : {SmallConfig(), PaperConfig()}) {
     const double sam = CountFlops(ModelVariant::kSam, config).total_gflops;
