@@ -53,7 +53,8 @@ struct TrainArgs {
   int batch = 8;
   double lr = 5e-4;
   double weight_decay = 0.01;
-  int64_t warmup = 200;  // steps
+  int64_t warmup = 200;                     // steps
+  double label_sigma = kHeatmapSigmaCells;  // the heatmap label's Gaussian, cells
   uint64_t seed = 0;
   int threads = 2;
   std::string tasks;  // "a,b": only these; empty: all
@@ -137,6 +138,7 @@ TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
   options.seed = args.seed;
   options.augment = !args.no_augment;
   options.balance_tasks = !args.no_balance;
+  options.label_sigma_cells = args.label_sigma;
   options.threads = args.threads;
   options.prefetch = !args.no_prefetch;
   options.checkpoint = args.out;
@@ -177,6 +179,7 @@ ExplicitTrainerOptions GivenOptions(const std::set<std::string>& flags) {
   options.seed = given("--seed");
   options.augment = given("--no-augment");
   options.balance_tasks = given("--no-balance");
+  options.label_sigma_cells = given("--label-sigma");
   return options;
 }
 
@@ -198,11 +201,11 @@ void PrintRunStart(const TrainArgs& args, ModelVariant variant, const ModelConfi
   std::fprintf(
       stderr,
       "gos train: %s (%s, %s), %lld parameters; %d epochs x %lld steps of %d; "
-      "lr %.2e, warm-up %lld, %d threads%s\n",
+      "lr %.2e, warm-up %lld, label sigma %.2f cells, %d threads%s\n",
       ModelVariantName(variant), config.name.c_str(), trainer.policy().schedule().c_str(),
       static_cast<long long>(trainer.policy().num_parameters()), options.epochs,
       static_cast<long long>(trainer.steps_per_epoch()), options.batch_size, options.learning_rate,
-      static_cast<long long>(options.warmup_steps), options.threads,
+      static_cast<long long>(options.warmup_steps), options.label_sigma_cells, options.threads,
       args.world_size > 1 ? (", rank 0 of " + std::to_string(args.world_size)).c_str() : "");
 }
 
@@ -361,6 +364,11 @@ VerbRunner AddTrainFlags(CLI::App* command) {
                    "linear warm-up steps (at most a tenth of all steps), then cosine decay")
       ->capture_default_str()
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  command
+      ->add_option("--label-sigma", args->label_sigma,
+                   "the heatmap label's Gaussian sigma, heatmap cells")
+      ->capture_default_str()
+      ->check(CLI::Range(0.25, 10.0));
   command->add_option("--seed", args->seed, "initialisation, shuffling, augmentation")
       ->capture_default_str();
   command->add_option("--threads", args->threads, "LibTorch threads")

@@ -24,9 +24,10 @@ struct TrainingTargets {
 
 // Labels from each sample's PolicyTarget, projected through the sample's own (possibly
 // augmented) cameras. Rotation bins are recomputed when the sample was binned for another
-// rotation_bins than the config's.
+// rotation_bins than the config's. The heatmap labels are Gaussians of label_sigma_cells.
 TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
-                                     const ModelConfig& config);
+                                     const ModelConfig& config,
+                                     double label_sigma_cells = kHeatmapSigmaCells);
 
 // Per-head losses summed over the batch's samples (scalars; `total` carries the gradient).
 struct LossSums {

@@ -74,7 +74,7 @@ std::vector<float> GaussianHeatmap(int size, double x, double y, double sigma) {
 // ----------------------------------------------------------------------
 
 TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
-                                     const ModelConfig& config) {
+                                     const ModelConfig& config, double label_sigma_cells) {
   const int64_t B = static_cast<int64_t>(samples.size());
   const int Vt = config.translation_views, H = config.heatmap_size_px;
   const int bins = config.rotation_bins;
@@ -102,7 +102,7 @@ TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
     for (int v = 0; v < Vt; ++v) {
       const auto xy = HeatmapTargetCoordinates(sample.input.views[v].camera, H, target.target_W);
       if (!xy) continue;
-      const std::vector<float> label = GaussianHeatmap(H, (*xy)[0], (*xy)[1]);
+      const std::vector<float> label = GaussianHeatmap(H, (*xy)[0], (*xy)[1], label_sigma_cells);
       std::copy(label.begin(), label.end(), heatmap + (b * Vt + v) * H * H);
       double h = 0;
       for (const float p : label) {
@@ -160,10 +160,11 @@ std::vector<PolicySample> Inputs(std::vector<TrainingSample>* samples) {
 
 }  // namespace
 
-HeadLosses EvaluateLoss(const Policy& policy, const std::vector<TrainingSample>& samples) {
+HeadLosses EvaluateLoss(const Policy& policy, const std::vector<TrainingSample>& samples,
+                        double label_sigma_cells) {
   if (samples.empty()) return {};
   at::NoGradGuard no_grad;
-  const TrainingTargets targets = BuildTrainingTargets(samples, policy.config());
+  const TrainingTargets targets = BuildTrainingTargets(samples, policy.config(), label_sigma_cells);
   std::vector<PolicySample> inputs;
   for (const TrainingSample& sample : samples) inputs.push_back(sample.input);
   const PolicyBatch batch =
@@ -205,6 +206,7 @@ std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgr
   json["seed"] = options.seed;
   json["augment"] = options.augment;
   json["balance_tasks"] = options.balance_tasks;
+  json["label_sigma_cells"] = options.label_sigma_cells;
   const nlohmann::ordered_json extra = nlohmann::ordered_json::parse(extra_json, nullptr, false);
   GOS_CHECK(extra.is_object());
   for (const auto& [key, value] : extra.items()) json[key] = value;
@@ -257,6 +259,15 @@ TrainingProgress ParseTrainingState(const std::string& training_json,
   options->balance_tasks = json.contains("balance_tasks") && json.at("balance_tasks").is_boolean()
                                ? json.at("balance_tasks").get<bool>()
                                : false;
+  // Checkpoints from before --label-sigma used kHeatmapSigmaCells.
+  options->label_sigma_cells = kHeatmapSigmaCells;
+  if (json.contains("label_sigma_cells")) {
+    const double sigma = real("label_sigma_cells");
+    if (!(sigma > 0 && sigma <= 1000)) {
+      throw InputError(source_name + ": checkpoint training.label_sigma_cells is not a width");
+    }
+    options->label_sigma_cells = sigma;
+  }
   return progress;
 }
 
@@ -393,7 +404,7 @@ struct Trainer::Impl {
     PreparedBatch prepared;
     prepared.count = static_cast<int64_t>(samples.size());
     if (samples.empty()) return prepared;
-    prepared.targets = BuildTrainingTargets(samples, policy.config());
+    prepared.targets = BuildTrainingTargets(samples, policy.config(), options.label_sigma_cells);
     prepared.batch =
         BuildPolicyBatch(Inputs(&samples), policy.variant(), policy.config(), policy.tokenizer());
     return prepared;
@@ -625,6 +636,7 @@ void Trainer::Resume(const CheckpointMeta& meta, const std::string& source_name)
   differ("seed", std::to_string(stored.seed), std::to_string(mine.seed));
   differ("augmentation", stored.augment ? "on" : "off", mine.augment ? "on" : "off");
   differ("task balancing", stored.balance_tasks ? "on" : "off", mine.balance_tasks ? "on" : "off");
+  differ("label sigma", text(stored.label_sigma_cells), text(mine.label_sigma_cells));
   if (meta.optimizer_state.empty()) {
     throw InputError(source_name +
                      ": checkpoint holds no optimizer state (not written by gos "
@@ -695,6 +707,7 @@ TrainingResumePlan PlanTrainingResume(const LoadedCheckpoint& checkpoint, const 
   if (!given.seed) options.seed = stored.seed;
   if (!given.augment) options.augment = stored.augment;
   if (!given.balance_tasks) options.balance_tasks = stored.balance_tasks;
+  if (!given.label_sigma_cells) options.label_sigma_cells = stored.label_sigma_cells;
   options.final_lr_fraction = stored.final_lr_fraction;
   options.gradient_clip_norm = stored.gradient_clip_norm;
   return plan;

@@ -10,7 +10,8 @@
 //   heatmap   = mean over the translation views the target projects into (in front of the
 //               camera, inside the image) of the cross-entropy between the view's heatmap
 //               (softmax over its H x H cells) and the label, a Gaussian of sigma
-//               kHeatmapSigmaCells cells at the target's projection, normalised to sum 1;
+//               TrainerOptions::label_sigma_cells (kHeatmapSigmaCells, 1.5, unless
+//               --label-sigma) cells at the target's projection, normalised to sum 1;
 //               reported minus the label's entropy (the cross-entropy's floor), i.e. the KL
 //               divergence: the same gradient, and 0 is a perfect fit. 0 when no view sees the
 //               target.
@@ -76,7 +77,8 @@ struct HeadLosses {
 };
 
 // Mean per-sample losses of a batch under `policy` (no gradient; the network's mode is kept).
-HeadLosses EvaluateLoss(const Policy& policy, const std::vector<TrainingSample>& samples);
+HeadLosses EvaluateLoss(const Policy& policy, const std::vector<TrainingSample>& samples,
+                        double label_sigma_cells = kHeatmapSigmaCells);
 
 // ---- 3. Learning rate ---------------------------------------------------------------------------
 
@@ -107,6 +109,10 @@ struct TrainerOptions {
   // Every task gets the same share of an epoch's sample visits (BalancedIndices), instead of
   // its share of the samples (the grills have 3x the fridge's keyframes).
   bool balance_tasks = true;
+  // The heatmap label's Gaussian, in heatmap cells. 1.5 (RVT's value in pixels) is 3% of the
+  // small config's 48-cell view, where RVT's is 0.7% of its 224 px: a peak 1 cell off then
+  // costs only d^2 / (2 sigma^2) = 0.22 nats per view.
+  double label_sigma_cells = kHeatmapSigmaCells;
   int threads = 2;       // at::set_num_threads for the whole process
   bool prefetch = true;  // load the next batch on a second thread while this one trains
 
@@ -130,7 +136,8 @@ struct TrainingProgress {
 
 // The checkpoint's "training" metadata: the schedule options (epochs, batch_size,
 // learning_rate, weight_decay, warmup_steps, final_lr_fraction, gradient_clip_norm, seed,
-// augment), the progress (epoch, step), and `extra` (a JSON object: loss, data, ...) merged in.
+// augment, balance_tasks, label_sigma_cells -- 1.5 when a checkpoint predates it), the progress
+// (epoch, step), and `extra` (a JSON object: loss, data, ...) merged in.
 std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgress& progress,
                               const std::string& extra_json = "{}");
 
@@ -207,6 +214,7 @@ struct ExplicitTrainerOptions {
   bool seed = false;
   bool augment = false;
   bool balance_tasks = false;
+  bool label_sigma_cells = false;
 };
 
 struct TrainingResumePlan {
@@ -221,9 +229,9 @@ struct TrainingResumePlan {
 //   - the network must be the one the checkpoint holds: a config other than `config` is refused
 //     (InputError "<source_name>: holds a network of config 'A', not 'B' (the sizes differ)");
 //   - each schedule option (epochs, batch size, learning rate, weight decay, warm-up, seed,
-//     augmentation, task balancing) is the checkpoint's unless `given` marks it; a given one keeps its requested
-//     value, and Trainer::Resume then refuses it if it contradicts the checkpoint, except
-//     epochs, which may differ (a larger total stretches the cosine; see finished());
+//     augmentation, task balancing) is the checkpoint's unless `given` marks it; a given one keeps
+//     its requested value, and Trainer::Resume then refuses it if it contradicts the checkpoint,
+//     except epochs, which may differ (a larger total stretches the cosine; see finished());
 //   - final_lr_fraction and gradient_clip_norm are always the checkpoint's (nothing sets them);
 //   - everything else (threads, prefetch, checkpoint path, info, progress, parallel) is
 //     `requested`'s.

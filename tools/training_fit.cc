@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> peak_cells;  // task -> per-sample view medians
     std::map<std::string, std::vector<double>> log_fused_mm;
     std::map<std::string, std::vector<double>> coarse_all_mm;  // fine_zoom: the first pass
+    std::map<std::string, std::vector<double>> label_window_all_mm;  // training's windows
     for (int a = 2; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
       for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(episode)) {
@@ -107,12 +108,23 @@ int main(int argc, char** argv) {
             gos::MakeTrainingSample(episode, observation, pair, options);
         gos::PolicyOutput output = policy.Infer({sample.input});
         gos::PolicySample input = sample.input;
-        double coarse_mm = NAN;
+        double coarse_mm = NAN, label_window_mm = NAN;
         if (policy.config().fine_zoom > 0) {
           // The second pass as closed-loop evaluation runs it: windows around the first pass's
           // target (policy/evaluation.h), from the full-resolution frames.
           const Eigen::Vector3d coarse_W = output.samples[0].action.target_W;
           coarse_mm = (coarse_W - sample.target.target_W).norm() * 1000;
+          // The windows training shows it (around the label moved by FineWindowJitter).
+          gos::PolicySample around_label = sample.input;
+          for (size_t v = 0; v < sample.fine_views.size(); ++v) {
+            around_label.views[v] = sample.fine_views[v];
+          }
+          around_label.fine_pass = true;
+          label_window_mm = (policy.Infer({around_label}).samples[0].action.target_W -
+                             sample.target.target_W)
+                                .norm() *
+                            1000;
+          label_window_all_mm[episode.task].push_back(label_window_mm);
           input = FineInput(observation, sample, coarse_W, policy, episode.task);
           output = policy.Infer({input});
         }
@@ -157,11 +169,13 @@ int main(int argc, char** argv) {
       const std::vector<double>& start = errors_mm[task];
       std::printf(
           "%s: median translation error %.1f mm over %zu samples, %.1f mm at the start; "
-          "heatmap peak %.2f cells off; log fusion %.1f mm; first pass %.1f mm\n",
+          "heatmap peak %.2f cells off; log fusion %.1f mm; first pass %.1f mm; second pass "
+          "on training's windows %.1f mm\n",
           task.c_str(), gos::Median(errors), errors.size(),
           start.empty() ? NAN : gos::Median(start), gos::Median(peak_cells[task]),
           gos::Median(log_fused_mm[task]),
-          coarse_all_mm[task].empty() ? NAN : gos::Median(coarse_all_mm[task]));
+          coarse_all_mm[task].empty() ? NAN : gos::Median(coarse_all_mm[task]),
+          label_window_all_mm[task].empty() ? NAN : gos::Median(label_window_all_mm[task]));
     }
   } catch (const gos::InputError& error) {
     std::fprintf(stderr, "training_fit: %s\n", error.what());

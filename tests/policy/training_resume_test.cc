@@ -46,6 +46,7 @@ LoadedCheckpoint StoredRun() {
   stored.gradient_clip_norm = 2.0;
   stored.seed = 7;
   stored.augment = false;
+  stored.label_sigma_cells = 0.75;
   LoadedCheckpoint checkpoint{Policy(ModelVariant::kGos, TinyConfig(), 0), {}};
   checkpoint.meta.training_json = TrainingStateJson(stored, {3, 30});
   return checkpoint;
@@ -68,6 +69,7 @@ TEST(TrainingResumeTest, OptionsNotGivenComeFromTheCheckpoint) {
   EXPECT_FALSE(plan.options.augment);
   EXPECT_EQ(plan.options.final_lr_fraction, 0.1);
   EXPECT_EQ(plan.options.gradient_clip_norm, 2.0);
+  EXPECT_EQ(plan.options.label_sigma_cells, 0.75);
   // What the checkpoint does not hold stays the caller's.
   EXPECT_EQ(plan.options.threads, 1);
   EXPECT_EQ(plan.options.checkpoint, "run.ckpt");
@@ -94,6 +96,32 @@ TEST(TrainingResumeTest, GivenOptionsKeepTheirValuesButNotTheUnsettableOnes) {
   EXPECT_EQ(plan.options.batch_size, 4);
   EXPECT_EQ(plan.options.final_lr_fraction, 0.1);
   EXPECT_EQ(plan.options.gradient_clip_norm, 2.0);
+}
+
+// A checkpoint from before --label-sigma was trained on labels of kHeatmapSigmaCells; one that
+// holds a width that is not one is refused naming the field.
+TEST(TrainingResumeTest, TheLabelSigmaOfOlderCheckpointsIsTheDefault) {
+  TrainerOptions options;
+  options.label_sigma_cells = 3;
+  ParseTrainingState(R"({"epoch":1,"step":2,"epochs":3,"batch_size":4,"learning_rate":0.001,
+      "weight_decay":0.01,"warmup_steps":5,"final_lr_fraction":0.01,"gradient_clip_norm":1,
+      "seed":0,"augment":true})",
+                     "old.ckpt", &options);
+  EXPECT_EQ(options.label_sigma_cells, kHeatmapSigmaCells);
+  TrainerOptions stored;
+  stored.label_sigma_cells = 0.5;
+  ParseTrainingState(TrainingStateJson(stored, {1, 2}), "new.ckpt", &options);
+  EXPECT_EQ(options.label_sigma_cells, 0.5);
+  std::string json = TrainingStateJson(stored, {1, 2});
+  json.replace(json.find("0.5"), 3, "-1.0");
+  try {
+    ParseTrainingState(json, "bad.ckpt", &options);
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("bad.ckpt: checkpoint training.label_sigma_cells"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(TrainingResumeTest, AReachedEpochCountIsFinished) {

@@ -187,6 +187,28 @@ TEST(TrainingLossTest, PerfectLogitsGiveZeroAndViewsWithoutTheTargetAreSkipped) 
   EXPECT_NEAR(uniform.collision.item<double>(), 2 * std::log(2.0), 1e-5);
 }
 
+// --label-sigma: a narrower Gaussian at the same place (its peak cell higher, its entropy lower),
+// still summing to 1 in every view.
+TEST(TrainingLossTest, TheLabelSigmaNarrowsTheHeatmapLabel) {
+  const ModelConfig config = TinyConfig();
+  const std::vector<TrainingSample> samples = MakeSamples(config, 1);
+  const TrainingTargets wide = BuildTrainingTargets(samples, config);
+  const TrainingTargets narrow = BuildTrainingTargets(samples, config, 0.75);
+  ASSERT_TRUE(at::equal(wide.heatmap_valid, narrow.heatmap_valid));
+  int checked = 0;
+  for (int64_t v = 0; v < config.translation_views; ++v) {
+    if (!wide.heatmap_valid[0][v].item<bool>()) continue;
+    const at::Tensor a = wide.heatmap[0][v], b = narrow.heatmap[0][v];
+    EXPECT_NEAR(b.sum().item<double>(), 1.0, 1e-5);
+    EXPECT_EQ(a.argmax().item<int64_t>(), b.argmax().item<int64_t>());
+    EXPECT_GT(b.max().item<double>(), 2.0 * a.max().item<double>());
+    EXPECT_LT(narrow.heatmap_entropy[0][v].item<double>(),
+              wide.heatmap_entropy[0][v].item<double>() - 0.8);
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
 TEST(LearningRateTest, WarmsUpLinearlyThenDecaysByCosine) {
   const LearningRateSchedule schedule{1e-3, 10, 110, 0.01};
   EXPECT_DOUBLE_EQ(schedule.At(0), 1e-4);
@@ -290,6 +312,12 @@ TEST(TrainerTest, ResumeRefusesOtherOptionsAndCheckpointsWithoutTrainingState) {
   Trainer trainer(std::move(loaded.policy), samples, other);
   ExpectInputError([&] { trainer.Resume(loaded.meta, "a.ckpt"); },
                    "a.ckpt: the checkpoint was trained with batch size 2, not 1");
+  TrainerOptions sharper = options;
+  sharper.label_sigma_cells = 0.75;
+  LoadedCheckpoint again = LoadCheckpoint(options.checkpoint);
+  Trainer sharper_trainer(std::move(again.policy), samples, sharper);
+  ExpectInputError([&] { sharper_trainer.Resume(again.meta, "a.ckpt"); },
+                   "a.ckpt: the checkpoint was trained with label sigma 1.5, not 0.75");
 
   const Policy plain(ModelVariant::kGos, config, 1);
   SaveCheckpoint(dir.path() / "plain.ckpt", plain);
