@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> all_mm;
     std::map<std::string, std::vector<double>> peak_cells;  // task -> per-sample view medians
     std::map<std::string, std::vector<double>> log_fused_mm;
-    std::map<std::string, std::vector<double>> coarse_all_mm;  // fine_zoom: the first pass
+    std::map<std::string, std::vector<double>> coarse_all_mm;        // fine_zoom: the first pass
     std::map<std::string, std::vector<double>> label_window_all_mm;  // training's windows
     for (int a = 2; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
@@ -120,10 +120,10 @@ int main(int argc, char** argv) {
             around_label.views[v] = sample.fine_views[v];
           }
           around_label.fine_pass = true;
-          label_window_mm = (policy.Infer({around_label}).samples[0].action.target_W -
-                             sample.target.target_W)
-                                .norm() *
-                            1000;
+          label_window_mm =
+              (policy.Infer({around_label}).samples[0].action.target_W - sample.target.target_W)
+                  .norm() *
+              1000;
           label_window_all_mm[episode.task].push_back(label_window_mm);
           input = FineInput(observation, sample, coarse_W, policy, episode.task);
           output = policy.Infer({input});
@@ -153,11 +153,12 @@ int main(int argc, char** argv) {
                               1000;
         std::printf(
             "%s seed %llu obs %d keyframe %d: %.1f mm, %.1f deg, gripper %s, "
-            "peak %.2f cells, log fusion %.1f mm, first pass %.1f mm\n",
+            "peak %.2f cells, log fusion %.1f mm",
             episode.task.c_str(), static_cast<unsigned long long>(episode.seed), pair.observation,
             pair.keyframe, error_mm, rotation_deg,
-            action.gripper_open == sample.target.gripper_open ? "agrees" : "differs", peak, log_mm,
-            coarse_mm);
+            action.gripper_open == sample.target.gripper_open ? "agrees" : "differs", peak, log_mm);
+        if (!std::isnan(coarse_mm)) std::printf(", first pass %.1f mm", coarse_mm);
+        std::printf("\n");
         if (!std::isnan(coarse_mm)) coarse_all_mm[episode.task].push_back(coarse_mm);
         if (!std::isnan(peak)) peak_cells[episode.task].push_back(peak);
         log_fused_mm[episode.task].push_back(log_mm);
@@ -169,13 +170,15 @@ int main(int argc, char** argv) {
       const std::vector<double>& start = errors_mm[task];
       std::printf(
           "%s: median translation error %.1f mm over %zu samples, %.1f mm at the start; "
-          "heatmap peak %.2f cells off; log fusion %.1f mm; first pass %.1f mm; second pass "
-          "on training's windows %.1f mm\n",
+          "heatmap peak %.2f cells off; log fusion %.1f mm",
           task.c_str(), gos::Median(errors), errors.size(),
           start.empty() ? NAN : gos::Median(start), gos::Median(peak_cells[task]),
-          gos::Median(log_fused_mm[task]),
-          coarse_all_mm[task].empty() ? NAN : gos::Median(coarse_all_mm[task]),
-          label_window_all_mm[task].empty() ? NAN : gos::Median(label_window_all_mm[task]));
+          gos::Median(log_fused_mm[task]));
+      if (!coarse_all_mm[task].empty()) {
+        std::printf("; first pass %.1f mm; second pass on training's windows %.1f mm",
+                    gos::Median(coarse_all_mm[task]), gos::Median(label_window_all_mm[task]));
+      }
+      std::printf("\n");
     }
   } catch (const gos::InputError& error) {
     std::fprintf(stderr, "training_fit: %s\n", error.what());

@@ -160,6 +160,7 @@ TEST(TrainCliTest, BadFlagsAndDataGiveOneLineErrors) {
                      "no training samples");
   ExpectOneLineError(RunGos(TrainArgs(out, "--resume")), "no checkpoint to resume");
   ExpectOneLineError(RunGos(TrainArgs(out, "--batch 0")), "--batch");
+  ExpectOneLineError(RunGos(TrainArgs(out, "--label-sigma 0.1")), "--label-sigma");
   ExpectOneLineError(RunGos(TrainArgs(out, "--init-partial")), "--init-partial needs --init");
   ExpectOneLineError(RunGos(TrainArgs(out, "--tasks open_oven,fly")), "unknown task 'fly'");
   ExpectOneLineError(RunGos(TrainArgs(out, "--tasks close_grill")), "no episodes of 'close_grill'");
