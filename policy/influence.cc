@@ -98,6 +98,7 @@ PolicySample SampleFromTraceStep(const Trace& step, const StepInput& input) {
   PolicySample sample;
   sample.language = step.language;
   sample.proprio = input.proprio;
+  sample.fine_pass = input.fine_pass;
   for (size_t v = 0; v < step.views.size(); ++v) {
     if (input.cameras[v].name != step.views[v].camera) {
       throw InputError(StepLabel(step) + ": input camera " + std::to_string(v) + " is '" +
@@ -112,6 +113,7 @@ StepInput StepInputOfSample(const PolicySample& sample, int step) {
   StepInput input;
   input.step = step;
   input.proprio = sample.proprio;
+  input.fine_pass = sample.fine_pass;
   for (size_t v = 0; v < sample.views.size(); ++v) {
     const Camera& camera = sample.views[v].camera;
     input.cameras.push_back(
@@ -136,7 +138,9 @@ std::string EpisodeInputsJson(const EpisodeInputs& inputs) {
                          {"cy", c.cy},
                          {"world_from_camera", pose}});
     }
-    json["steps"].push_back({{"step", step.step}, {"proprio", step.proprio}, {"cameras", cameras}});
+    Json entry = {{"step", step.step}, {"proprio", step.proprio}, {"cameras", cameras}};
+    if (step.fine_pass) entry["fine_pass"] = true;
+    json["steps"].push_back(std::move(entry));
   }
   return json.dump() + "\n";
 }
@@ -152,6 +156,7 @@ EpisodeInputs ParseEpisodeInputsJson(const std::string& text, const std::string&
       StepInput input;
       input.step = step.at("step").get<int>();
       input.proprio = step.at("proprio").get<std::vector<double>>();
+      if (step.contains("fine_pass")) input.fine_pass = step.at("fine_pass").get<bool>();
       for (const Json& c : step.at("cameras")) {
         InputCamera camera;
         camera.name = c.at("name").get<std::string>();

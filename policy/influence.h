@@ -38,11 +38,13 @@ struct StepInput {
   int step = 0;  // the trace's step number
   std::vector<InputCamera> cameras;
   std::vector<double> proprio;
+  bool fine_pass = false;  // PolicySample::fine_pass: the views are a second pass's windows
   bool operator==(const StepInput&) const = default;
 };
 
 // DIR/inputs.json: {"format": "gos-inputs-1", "steps": [{"step", "proprio", "cameras": [{"name",
-// "fx", "fy", "cx", "cy", "world_from_camera": 16 numbers row-major}]}]}. Parse throws
+// "fx", "fy", "cx", "cy", "world_from_camera": 16 numbers row-major}], "fine_pass": true only
+// for a two-pass policy's step (absent: false)}]}. Parse throws
 // InputError("<source_name>: ..."); the file is written atomically.
 struct EpisodeInputs {
   std::vector<StepInput> steps;

@@ -68,6 +68,15 @@ TEST(InfluenceTest, InputsRoundTripAndComeFromTheSample) {
   EXPECT_THROW(ParseEpisodeInputsJson("{}", "inputs.json"), InputError);
   const PolicySample sample = SampleFromTraceStep(MakeStep(), inputs.steps[0]);
   EXPECT_EQ(StepInputOfSample(sample, 4).cameras[0], inputs.steps[0].cameras[0]);
+  EXPECT_FALSE(sample.fine_pass);
+  // A two-pass policy's step says so, and its rebuilt sample is a second-pass one again (the
+  // field is left out otherwise, so files of one-pass policies read as before).
+  EXPECT_EQ(EpisodeInputsJson(inputs).find("fine_pass"), std::string::npos);
+  inputs.steps[0].fine_pass = true;
+  const EpisodeInputs fine = ParseEpisodeInputsJson(EpisodeInputsJson(inputs), "inputs.json");
+  EXPECT_TRUE(fine.steps[0].fine_pass);
+  EXPECT_TRUE(SampleFromTraceStep(MakeStep(), fine.steps[0]).fine_pass);
+  EXPECT_TRUE(StepInputOfSample(SampleFromTraceStep(MakeStep(), fine.steps[0]), 4).fine_pass);
 }
 
 TEST(InfluenceTest, RemovingThePeakSegmentMovesTheTargetAndEmptyBackgroundDoesNot) {
