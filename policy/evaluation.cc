@@ -101,7 +101,8 @@ std::optional<ProposedAction> PolicyActionSource::NextAction(const TaskScene& ta
   const ModelConfig& config = policy_.config();
   PolicyObservation observation =
       MakePolicyObservation(*task_scene.scene, task_scene, policy_.variant(), segment_source_,
-                            *renderer_, segment_options, config.image_size_px);
+                            *renderer_, segment_options, config.image_size_px,
+                            /*keep_full_frames=*/config.fine_zoom > 0);
   batch_.resize(1);
   batch_[0] = std::move(observation.sample);
   PolicyForwardOptions forward;

@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "base/error.h"
 #include "policy/relevance.h"
 #include "scenes/dataset.h"
 
@@ -31,7 +32,7 @@ std::string SegmentSourceFor(ModelVariant variant, const std::string& requested)
 PolicyObservation MakePolicyObservation(const Scene& scene, const TaskScene& task_scene,
                                         ModelVariant variant, const std::string& segment_source,
                                         Renderer& renderer, const SegmentOptions& segment_options,
-                                        int network_image_px) {
+                                        int network_image_px, bool keep_full_frames) {
   PolicyObservation observation;
   RenderPose pose;
   scene.CalcRenderPose(&pose);
@@ -54,7 +55,7 @@ PolicyObservation MakePolicyObservation(const Scene& scene, const TaskScene& tas
   for (size_t v = 0; v < cameras.size(); ++v) {
     PolicyView view;
     view.camera = cameras[v];
-    view.frame = observation.frames[v];
+    view.frame = keep_full_frames ? observation.frames[v] : std::move(observation.frames[v]);
     view.segments = std::move(segments[v]);
     DownsampleView(DownsampleFactor(view.frame.width, network_image_px), &view.camera, &view.frame,
                    &view.segments);
@@ -70,6 +71,7 @@ PolicyObservation MakePolicyObservation(const Scene& scene, const TaskScene& tas
   sample.proprio.push_back(fingers[0]);
   sample.proprio.push_back(fingers[1]);
   sample.language = task_scene.episode.language_goal;
+  if (!keep_full_frames) observation.frames.clear();
   return observation;
 }
 
@@ -77,12 +79,13 @@ PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, M
                               const std::string& segment_source, Renderer& renderer,
                               const SegmentOptions& segment_options, int network_image_px) {
   return MakePolicyObservation(scene, task_scene, variant, segment_source, renderer,
-                               segment_options, network_image_px)
+                               segment_options, network_image_px, /*keep_full_frames=*/false)
       .sample;
 }
 
 PolicySample MakeFineSample(const PolicyObservation& observation, const Eigen::Vector3d& center_W,
                             int zoom, int fine_views, int network_image_px) {
+  GOS_CHECK(observation.frames.size() == observation.cameras.size());  // made keep_full_frames
   PolicySample sample = observation.sample;
   const size_t count = std::min({observation.cameras.size(), sample.views.size(),
                                  static_cast<size_t>(std::max(0, fine_views))});

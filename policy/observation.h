@@ -33,23 +33,24 @@ PolicySample MakePolicySample(const Scene& scene, const TaskScene& task_scene, M
                               const SegmentOptions& segment_options = {}, int network_image_px = 0);
 
 // The same observation with what a coarse-to-fine second pass needs (ModelConfig::fine_zoom):
-// the full-resolution cameras and frames (with part ids) and how their segments were made.
+// the full-resolution cameras and, with keep_full_frames, frames (with part ids), and how their
+// segments were made. Without keep_full_frames the frames move into the sample's views
+// (`frames` is left empty): a one-pass policy does not pay for a copy of every render.
 struct PolicyObservation {
   PolicySample sample;            // as MakePolicySample returns it
   std::vector<Camera> cameras;    // at the rendered size
-  std::vector<RgbdFrame> frames;  // at the rendered size, part ids kept
+  std::vector<RgbdFrame> frames;  // at the rendered size, part ids kept; empty unless kept
   ViewSegmenter segmenter;
 };
 
 PolicyObservation MakePolicyObservation(const Scene& scene, const TaskScene& task_scene,
                                         ModelVariant variant, const std::string& segment_source,
-                                        Renderer& renderer,
-                                        const SegmentOptions& segment_options = {},
-                                        int network_image_px = 0);
+                                        Renderer& renderer, const SegmentOptions& segment_options,
+                                        int network_image_px, bool keep_full_frames);
 
-// The second pass's sample: observation.sample with its first `fine_views` views replaced by
-// their fine windows around center_W (MakeFineView) and fine_pass set. InputError as
-// MakeFineView.
+// The second pass's sample (of an observation made with keep_full_frames): observation.sample
+// with its first `fine_views` views replaced by their fine windows around center_W
+// (MakeFineView) and fine_pass set. InputError as MakeFineView.
 PolicySample MakeFineSample(const PolicyObservation& observation, const Eigen::Vector3d& center_W,
                             int zoom, int fine_views, int network_image_px);
 

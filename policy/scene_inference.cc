@@ -39,7 +39,8 @@ EpisodeTrace InferFirstObservationTrace(const Policy& policy, const SceneInferen
   segment_options.max_segments = config.max_segments;
   PolicyObservation observation =
       MakePolicyObservation(*task_scene.scene, task_scene, variant, source, *renderer,
-                            segment_options, config.fine_zoom > 0 ? config.image_size_px : 0);
+                            segment_options, config.fine_zoom > 0 ? config.image_size_px : 0,
+                            /*keep_full_frames=*/config.fine_zoom > 0);
   PolicySample sample = observation.sample;
   if (!options.relevance_dir.empty()) {
     if (variant != ModelVariant::kClip) {

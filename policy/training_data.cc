@@ -333,6 +333,22 @@ SampleOptions SampleOptionsFor(ModelVariant variant, const ModelConfig& config) 
   return options;
 }
 
+ViewSegmenter TrainingSegmenter(const SampleOptions& options, const std::string& task,
+                                const std::vector<SegmentInfo>& parts) {
+  ViewSegmenter segmenter;
+  if (UsesSegments(options.variant)) {
+    segmenter.source =
+        options.segment_source ? options.segment_source : SegmentSourceForVariant(options.variant);
+  }
+  segmenter.parts = parts;
+  segmenter.options = options.segments;
+  segmenter.relevance = options.variant == ModelVariant::kClip;
+  if ((segmenter.source && *segmenter.source == SegmentSource::kVlm) || segmenter.relevance) {
+    segmenter.goal_part_names = FindTask(task)->GoalPartNames();
+  }
+  return segmenter;
+}
+
 TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservation& observation,
                                   const ObservationPair& pair, const SampleOptions& options) {
   GOS_CHECK(pair.observation >= 0 &&
@@ -360,17 +376,11 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
   }
 
   std::vector<std::vector<Segment>> segments(cameras.size());
-  const std::optional<SegmentSource> source =
-      UsesSegments(options.variant)
-          ? (options.segment_source ? options.segment_source
-                                    : SegmentSourceForVariant(options.variant))
-          : std::nullopt;
-  if (source) {
+  const ViewSegmenter segmenter = TrainingSegmenter(options, episode.task, observation.segments);
+  if (segmenter.source) {
     try {
-      std::vector<std::string> goal_part_names;
-      if (*source == SegmentSource::kVlm) goal_part_names = FindTask(episode.task)->GoalPartNames();
-      segments = ExtractSegments(*source, cameras, frames, observation.segments, goal_part_names,
-                                 options.segments);
+      segments = ExtractSegments(*segmenter.source, cameras, frames, segmenter.parts,
+                                 segmenter.goal_part_names, segmenter.options);
     } catch (const InputError& error) {
       throw InputError(where + error.what());
     }
@@ -387,14 +397,6 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
                                                      pair.keyframe, options.rotation_bins);
   if (options.fine_zoom > 0) {
     // From the full-resolution frames, before they are shrunk and lose their part ids.
-    ViewSegmenter segmenter;
-    segmenter.source = source;
-    segmenter.parts = observation.segments;
-    segmenter.options = options.segments;
-    segmenter.relevance = options.variant == ModelVariant::kClip;
-    if ((source && *source == SegmentSource::kVlm) || segmenter.relevance) {
-      segmenter.goal_part_names = FindTask(episode.task)->GoalPartNames();
-    }
     const Eigen::Vector3d center_W =
         sample.target.target_W +
         FineWindowJitter(MixSeed(episode.seed, static_cast<uint64_t>(pair.observation)),

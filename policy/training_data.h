@@ -30,6 +30,7 @@
 #include <Eigen/Geometry>
 
 #include "policy/backproject.h"
+#include "policy/fine_pass.h"
 #include "policy/model_config.h"
 #include "policy/network.h"
 #include "policy/segments.h"
@@ -157,6 +158,13 @@ struct SampleOptions {
 std::optional<SegmentSource> SegmentSourceForVariant(ModelVariant variant);
 // SampleOptions for a network: its variant, max_segments, rotation_bins and image size.
 SampleOptions SampleOptionsFor(ModelVariant variant, const ModelConfig& config);
+
+// How MakeTrainingSample finds an observation's segments, for its whole views and its fine
+// windows: the options' source (SegmentSourceForVariant unless set; none for default and clip),
+// the observation's `parts` (segments.json), the task's goal parts where vlm's filter or clip's
+// relevance map needs them (InputError for an unknown task then).
+ViewSegmenter TrainingSegmenter(const SampleOptions& options, const std::string& task,
+                                const std::vector<SegmentInfo>& parts);
 
 // Builds the sample of `pair` from its already read observation: views in kCameraNames order,
 // the segments of the source (vlm: the task's GoalPartNames()), proprio (ObservationProprio),

@@ -31,7 +31,6 @@
 #include "policy/training.h"
 #include "policy/training_data.h"
 #include "scenes/dataset.h"
-#include "scenes/task.h"
 
 namespace {
 
@@ -61,14 +60,8 @@ gos::PolicySample FineInput(const gos::DemoObservation& observation,
                             const gos::TrainingSample& sample, const Eigen::Vector3d& coarse_W,
                             const gos::Policy& policy, const std::string& task) {
   const gos::ModelConfig& config = policy.config();
-  gos::ViewSegmenter segmenter;
-  segmenter.source = gos::SegmentSourceForVariant(policy.variant());
-  segmenter.parts = observation.segments;
-  segmenter.options = gos::SampleOptionsFor(policy.variant(), config).segments;
-  segmenter.relevance = policy.variant() == gos::ModelVariant::kClip;
-  if (segmenter.relevance || policy.variant() == gos::ModelVariant::kVlm) {
-    segmenter.goal_part_names = gos::FindTask(task)->GoalPartNames();
-  }
+  const gos::ViewSegmenter segmenter = gos::TrainingSegmenter(
+      gos::SampleOptionsFor(policy.variant(), config), task, observation.segments);
   gos::PolicySample input = sample.input;
   for (int v = 0; v < config.translation_views; ++v) {
     const std::string& name = input.views[v].camera.name;
