@@ -95,7 +95,7 @@ VerbRunner AddInferFlags(CLI::App* command) {
       ->excludes(checkpoint);
   command
       ->add_option("--config", args->config,
-                   "without --checkpoint: small, small_boxes, small_fine or paper")
+                   "without --checkpoint: small, small_boxes, small_fine, small_anchor or paper")
       ->capture_default_str()
       ->excludes(checkpoint);
   command

@@ -232,11 +232,16 @@ int Train(const TrainArgs& args, ModelVariant variant, const ModelConfig& config
   const std::vector<EpochStats> epochs = trainer.Run();
   if (talk && !epochs.empty()) {
     const EpochStats& last = epochs.back();
+    char anchor_text[32] = "";
+    if (config.anchor_head != 0) {
+      std::snprintf(anchor_text, sizeof(anchor_text), " anchor %.4f", last.mean.anchor);
+    }
     std::printf(
         "gos train: %s after epoch %d: loss %.4f (heatmap %.4f rotation %.4f gripper %.4f "
-        "collision %.4f), %.1f samples/s\n",
+        "collision %.4f%s), %.1f samples/s\n",
         args.out.string().c_str(), last.epoch, last.mean.total, last.mean.heatmap,
-        last.mean.rotation, last.mean.gripper, last.mean.collision, last.samples_per_s);
+        last.mean.rotation, last.mean.gripper, last.mean.collision, anchor_text,
+        last.samples_per_s);
   }
   return 0;
 }
@@ -336,8 +341,9 @@ VerbRunner AddTrainFlags(CLI::App* command) {
   command->add_option("--model", args->model, "default, clip, vlm, sam, merge, prune or gos")
       ->capture_default_str();
   command
-      ->add_option("--config", args->config,
-                   "small, small_boxes, small_fine, paper, or a JSON file of config fields")
+      ->add_option(
+          "--config", args->config,
+          "small, small_boxes, small_fine, small_anchor, paper, or a JSON file of config fields")
       ->capture_default_str();
   command->add_option("--out", args->out, "checkpoint to write (every epoch)")->required();
   command->add_flag("--resume", args->resume, "continue the checkpoint at --out");

@@ -160,6 +160,10 @@ FlopReport CountFlops(ModelVariant variant, const ModelConfig& config, int num_v
   const double head_out = 3.0 * config.rotation_bins + 4;
   add("head", kFlopsPerMac * (views_t * F * H * H + head_in * config.head_hidden +
                               config.head_hidden * head_out));
+  if (config.anchor_head != 0) {  // computed densely over every slot of a translation view
+    add("anchor",
+        kFlopsPerMac * views_t * S * ((3 * D + 3) * config.head_hidden + config.head_hidden * 4));
+  }
   const double grid = config.workspace_grid;
   add("translation.backprojection",
       kFlopsPerMac * grid * grid * grid * views_t * kMacsPerBackProjectionSample);

@@ -172,6 +172,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"decoder_features", &ModelConfig::decoder_features, 1, 256},
       {"decoder_boxes", &ModelConfig::decoder_boxes, 0, 1},
       {"fine_zoom", &ModelConfig::fine_zoom, 0, 8},
+      {"anchor_head", &ModelConfig::anchor_head, 0, 1},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
@@ -250,6 +251,13 @@ ModelConfig SmallFineConfig() {
   return config;
 }
 
+ModelConfig SmallAnchorConfig() {
+  ModelConfig config;
+  config.name = "small_anchor";
+  config.anchor_head = 1;
+  return config;
+}
+
 ModelConfig PaperConfig() {
   ModelConfig config;
   config.name = "paper";
@@ -284,6 +292,7 @@ struct NamedConfig {
 constexpr NamedConfig kNamedConfigs[] = {{"small", SmallConfig},
                                          {"small_boxes", SmallBoxesConfig},
                                          {"small_fine", SmallFineConfig},
+                                         {"small_anchor", SmallAnchorConfig},
                                          {"paper", PaperConfig}};
 
 }  // namespace

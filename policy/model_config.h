@@ -53,7 +53,7 @@ std::string DefaultBlockSchedule(ModelVariant variant);
 // Sizes of one network. `small` trains on two CPU cores; `paper` is 192 px, D = 256, with the
 // public GoS code's depths.
 struct ModelConfig {
-  std::string name;        // "small" | "small_boxes" | "small_fine" | "paper"
+  std::string name;        // "small" | "small_boxes" | "small_fine" | "small_anchor" | "paper"
   int image_size_px = 96;  // each view is resized to this (square) before encoding
   int dim = 64;            // token width D
   int heads = 4;
@@ -89,6 +89,11 @@ struct ModelConfig {
   // larger, or a multiple of that), with zoom_embedding added to every token; the action is the
   // second pass's. Training shows it such windows around the label for half the samples.
   int fine_zoom = 0;
+  // 0: translation from the heatmaps alone. 1 (segment variants only): the anchor head
+  // (policy/anchor_head.h) -- every segment a final token still holds proposes the target as
+  // its 3D centroid plus a predicted offset, with a probability; the action's translation is
+  // the mode of that mixture. The heatmaps are still decoded and trained (trace, rotation head).
+  int anchor_head = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace
@@ -122,7 +127,7 @@ inline constexpr double kMaxConfigGflops = 600;
 // kMaxConfigGflops for every variant. Throws InputError("<source_name>: config: <problem>").
 void ValidateModelConfig(const ModelConfig& config, const std::string& source_name);
 
-// The configs known by name: "small", "small_boxes", "small_fine", "paper".
+// The configs known by name: "small", "small_boxes", "small_fine", "small_anchor", "paper".
 bool IsNamedModelConfig(const std::string& name);
 ModelConfig SmallConfig();
 // The small config with the box decoder (decoder_boxes = 1, one upsampling stage).
@@ -130,8 +135,11 @@ ModelConfig SmallBoxesConfig();
 // The small config with the coarse-to-fine second pass (fine_zoom = 2: 96 px windows of the
 // 192 px renders).
 ModelConfig SmallFineConfig();
+// The small config with the anchor head (anchor_head = 1).
+ModelConfig SmallAnchorConfig();
 ModelConfig PaperConfig();
-// Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, paper)").
+// Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, small_anchor,
+// paper)").
 ModelConfig ParseModelConfig(const std::string& name);
 
 }  // namespace gos

@@ -196,6 +196,52 @@ class ScopedForwardThreads {
 
 }  // namespace
 
+namespace {
+
+// The anchor head's outputs of a batch, on the host (K = Vt * S components per sample).
+struct AnchorArrays {
+  int64_t slots = 0, count = 0;
+  std::vector<float> probabilities;  // [B, K]
+  std::vector<float> means;          // [B, K, 3]
+  std::vector<bool> valid;           // [B, K]
+  std::vector<float> centroids;      // [B, V, S, 3] (the batch's)
+};
+
+// Sample b's components, its target the mixture's mode (inside the workspace); keeps the
+// heatmaps' target when no segment proposed one.
+void DecodeAnchorTarget(const AnchorArrays& anchors, int b, const PolicyBatch& batch,
+                        const WorkspaceBox& workspace, PolicySampleOutput* sample) {
+  const int64_t S = anchors.slots, K = anchors.count, V = batch.num_views;
+  std::vector<AnchorCandidate> candidates;
+  for (int64_t k = 0; k < K; ++k) {
+    const size_t flat = static_cast<size_t>(b * K + k);
+    if (!anchors.valid[flat]) continue;
+    AnchorCandidate candidate;
+    candidate.view = static_cast<int>(k / S);
+    candidate.segment_id = batch.segment_ids[b][candidate.view][k % S];
+    candidate.probability = anchors.probabilities[flat];
+    const size_t slot = static_cast<size_t>((b * V + candidate.view) * S + k % S);
+    for (int axis = 0; axis < 3; ++axis) {
+      candidate.mean_W[axis] = anchors.means[flat * 3 + axis];
+      candidate.centroid_W[axis] = anchors.centroids[slot * 3 + axis];
+    }
+    candidates.push_back(candidate);
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const AnchorCandidate& a, const AnchorCandidate& c) {
+                     return a.probability > c.probability;
+                   });
+  const AnchorDecision decision = DecodeAnchors(candidates);
+  if (decision.best >= 0) {
+    sample->action.target_W = decision.target_W.cwiseMax(workspace.min_W).cwiseMin(workspace.max_W);
+    sample->translation_score = decision.density;
+    sample->anchor_best = decision.best;
+  }
+  sample->anchors = std::move(candidates);
+}
+
+}  // namespace
+
 PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
                            const PolicyForwardOptions& options) const {
   at::NoGradGuard no_grad;
@@ -220,6 +266,15 @@ PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
   const std::vector<float> gripper = ToVector<float>(tensors.gripper_logits);
   const std::vector<float> collision = ToVector<float>(tensors.collision_logits);
   const std::vector<int64_t> alive = ToVector<int64_t>(tensors.final_valid.sum(1));
+  AnchorArrays anchors;
+  if (tensors.anchor_logits.defined()) {
+    anchors.slots = batch.slots;
+    anchors.count = tensors.anchor_logits.size(1);
+    anchors.probabilities = ToVector<float>(at::softmax(tensors.anchor_logits, -1));
+    anchors.means = ToVector<float>(tensors.anchor_means);
+    anchors.valid = ToVector<bool>(tensors.anchor_valid);
+    anchors.centroids = ToVector<float>(batch.centroids);
+  }
   const WorkspaceBox workspace;
   for (int b = 0; b < B; ++b) {
     PolicySampleOutput sample;
@@ -234,8 +289,9 @@ PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
     const BackProjection target = RefineBackProjection(
         cameras, sample.heatmaps, H, workspace, config_.workspace_grid,
         BackProjectInParallel(cameras, sample.heatmaps, H, workspace, config_.workspace_grid));
-    sample.action.target_W = target.target_W;
+    sample.action.target_W = sample.heatmap_target_W = target.target_W;
     sample.translation_score = target.score;
+    if (tensors.anchor_logits.defined()) DecodeAnchorTarget(anchors, b, batch, workspace, &sample);
 
     sample.rotation_logits.assign(rotation.begin() + static_cast<size_t>(b) * 3 * bins,
                                   rotation.begin() + static_cast<size_t>(b + 1) * 3 * bins);
@@ -401,6 +457,8 @@ PolicySample MakeSyntheticSample(const ModelConfig& config, int segments_per_vie
         for (int x = x0; x < x0 + w; ++x) segment.mask[static_cast<size_t>(y) * image_px + x] = 1;
       }
       segment.area_px = w * h;
+      // The box centre at the frames' mean depth (the anchor head reads centroids).
+      segment.centroid_W = BackProjectPixel(view.camera, x0 + 0.5 * w, y0 + 0.5 * h, 1.3);
       view.segments.push_back(std::move(segment));
     }
     std::sort(view.segments.begin(), view.segments.end(),

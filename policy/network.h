@@ -66,6 +66,7 @@
 #include <Eigen/Core>
 
 #include "engine/render_model.h"
+#include "policy/anchor_head.h"
 #include "policy/model_config.h"
 #include "policy/segments.h"
 #include "policy/text_tokenizer.h"
@@ -120,6 +121,12 @@ struct PolicySampleOutput {
   std::array<float, 2> gripper_logits{0, 0};     // closed, open
   std::array<float, 2> collision_logits{0, 0};   // avoid, ignore
   double translation_score = 0;                  // summed heatmap probability at the target
+  // config.anchor_head: the mixture's components (policy/anchor_head.h), most probable first,
+  // and the one whose mean was the mode (-1: none, the heatmaps' target was used). The action's
+  // target is then the mode; translation_score its density.
+  std::vector<AnchorCandidate> anchors;
+  int anchor_best = -1;
+  Eigen::Vector3d heatmap_target_W = Eigen::Vector3d::Zero();  // the heatmaps' target, always
   PolicyAction action;
   std::vector<int> final_tokens_per_view;  // alive tokens after the last block
   // When PolicyForwardOptions::record_blocks: [view][block] as the trace wants them (tokens'
@@ -193,7 +200,8 @@ std::vector<TraceView> TraceViewsOfSample(const PolicySample& sample, int max_se
 void PreparePolicyRuntime();
 
 // A synthetic observation for benchmarks and tests: the camera rig at `image_px`, random
-// images, `segments_per_view` box segments per view, a task phrasing. Deterministic in seed.
+// images, `segments_per_view` box segments per view (each centroid the box centre
+// back-projected at 1.3 m), a task phrasing. Deterministic in seed.
 PolicySample MakeSyntheticSample(const ModelConfig& config, int segments_per_view, int image_px,
                                  uint64_t seed);
 

@@ -234,6 +234,25 @@ PolicyBatch BuildPolicyBatch(const std::vector<PolicySample>& samples, ModelVari
   batch.text_ids = at::full({B, T}, TextTokenizer::kPad, at::kLong);
   batch.text_valid = at::zeros({B, T}, at::kBool);
   batch.fine_pass = at::zeros({B}, at::kFloat);
+  batch.centroids = at::zeros({B, V, S, 3}, at::kFloat);
+  batch.centroid_valid = at::zeros({B, V, S}, at::kBool);
+  if (!grid) {
+    float* centroid = batch.centroids.data_ptr<float>();
+    bool* centroid_valid = batch.centroid_valid.data_ptr<bool>();
+    for (int b = 0; b < B; ++b) {
+      for (int v = 0; v < V; ++v) {
+        const PolicyView& view = samples[b].views[v];
+        for (size_t s = 0; s < boxes[b][v].size(); ++s) {
+          const Eigen::Vector3d& c_W = view.segments[s].centroid_W;
+          if (!c_W.allFinite()) continue;
+          const int64_t flat = (static_cast<int64_t>(b) * V + v) * S + s;
+          for (int axis = 0; axis < 3; ++axis)
+            centroid[flat * 3 + axis] = static_cast<float>(c_W[axis]);
+          centroid_valid[flat] = true;
+        }
+      }
+    }
+  }
   for (int b = 0; b < B; ++b) {
     if (samples[b].fine_pass) batch.fine_pass[b] = 1.0f;
     for (int i = 0; i < config.proprio_dim; ++i) {
@@ -400,6 +419,13 @@ GosNetImpl::GosNetImpl(ModelVariant variant, const ModelConfig& config, int voca
   head_fc1_ = head_->register_module("fc1", torch::nn::Linear(head_in, config.head_hidden));
   head_fc2_ = head_->register_module(
       "fc2", torch::nn::Linear(config.head_hidden, 3 * config.rotation_bins + 4));
+  if (config.anchor_head != 0) {
+    if (!UsesSegments(variant)) {
+      throw InputError(std::string("config ") + config.name + ": the anchor head needs segments (" +
+                       ModelVariantName(variant) + " reads a grid of image cells)");
+    }
+    anchor_ = register_module("anchor", AnchorHead(D, config.head_hidden));
+  }
 
   // Embedding tables start small (the default is N(0, 1)).
   {
@@ -664,6 +690,16 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
   out.rotation_logits = head.slice(1, 0, 3 * bins).view({B, 3, bins});
   out.gripper_logits = head.slice(1, 3 * bins, 3 * bins + 2);
   out.collision_logits = head.slice(1, 3 * bins + 2, 3 * bins + 4);
+
+  if (anchor_) {  // every held segment of a translation view proposes the target
+    const AnchorTensors anchors = anchor_->forward(
+        decoded_tokens, translation(source), translation(x), translation(sequence.select(1, 0)),
+        translation(batch.centroids.view({R, S, 3})),
+        translation(batch.centroid_valid.view({R, S})));
+    out.anchor_logits = anchors.logits.reshape({B, Vt * S});
+    out.anchor_means = anchors.means.reshape({B, Vt * S, 3});
+    out.anchor_valid = anchors.valid.reshape({B, Vt * S});
+  }
   return out;
 }
 

@@ -6,8 +6,8 @@
 // proprio_out, per_view_layers.N, cross_view_layers.N,
 // text_encoder.{embedding,position,layers.N,norm,out}, blocks.N.{layers.M,merge_map},
 // decoder.{coarse,up.N,refine.N,out,combine} (default and clip, the grid decoder:
-// decoder.{coarse,mask,out,combine}), head.{fc1,fc2}. Inside a transformer layer: norm1,
-// attention.{qkv,proj}, norm2, fc1, fc2.
+// decoder.{coarse,mask,out,combine}), head.{fc1,fc2}, anchor.{fc1,fc2} (anchor_head only). Inside a
+// transformer layer: norm1, attention.{qkv,proj}, norm2, fc1, fc2.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +26,7 @@
 #include "policy/network.h"
 #include "policy/text_tokenizer.h"
 #include "policy/token_ops.h"
+#include "policy/torch_anchor_head.h"
 
 namespace gos {
 
@@ -43,6 +44,10 @@ struct PolicyBatch {
   at::Tensor text_ids;    // [B, max_text_tokens] long, <pad> after the words
   at::Tensor text_valid;  // [B, max_text_tokens] bool
   at::Tensor fine_pass;   // [B] float: 1 for a fine-pass sample (PolicySample::fine_pass)
+  // Segment variants: each slot's Segment::centroid_W (world, m; 0 where none) and whether it
+  // has one (a valid slot whose segment had depth). Grid variants: all invalid.
+  at::Tensor centroids;       // [B, V, S, 3] float
+  at::Tensor centroid_valid;  // [B, V, S] bool
   int num_samples = 0, num_views = 0, slots = 0;
   std::vector<std::vector<std::vector<int>>> segment_ids;  // [b][v][s]: Segment::id (grid: cell)
   bool relevance_missing = false;  // clip: some view had no relevance map (zeros were used)
@@ -103,11 +108,16 @@ struct BlockRecord {
 };
 
 struct PolicyTensors {
-  at::Tensor heatmap_logits;        // [B, Vt, H, H], Vt = translation_views
-  at::Tensor rotation_logits;       // [B, 3, rotation_bins] (Euler x, y, z)
-  at::Tensor gripper_logits;        // [B, 2]: closed, open
-  at::Tensor collision_logits;      // [B, 2]: avoid collisions, ignore collisions
-  at::Tensor final_valid;           // [B * V, N_final] bool
+  at::Tensor heatmap_logits;    // [B, Vt, H, H], Vt = translation_views
+  at::Tensor rotation_logits;   // [B, 3, rotation_bins] (Euler x, y, z)
+  at::Tensor gripper_logits;    // [B, 2]: closed, open
+  at::Tensor collision_logits;  // [B, 2]: avoid collisions, ignore collisions
+  at::Tensor final_valid;       // [B * V, N_final] bool
+  // config.anchor_head: the mixture over the translation views' slots, K = Vt * S (view-major;
+  // policy/anchor_head.h). Undefined otherwise.
+  at::Tensor anchor_logits;         // [B, K], -1e9 where a slot proposes nothing
+  at::Tensor anchor_means;          // [B, K, 3] world m
+  at::Tensor anchor_valid;          // [B, K] bool
   std::vector<BlockRecord> blocks;  // filled when asked
 };
 
@@ -179,6 +189,7 @@ class GosNetImpl : public torch::nn::Module {
   // Rotation / gripper / collision head.
   std::shared_ptr<torch::nn::Module> head_;
   torch::nn::Linear head_fc1_{nullptr}, head_fc2_{nullptr};
+  AnchorHead anchor_{nullptr};  // config.anchor_head only
 };
 TORCH_MODULE(GosNet);
 

@@ -20,6 +20,7 @@ struct TrainingTargets {
   at::Tensor rotation;         // [B, 3] long: bins of the Euler angles x, y, z
   at::Tensor gripper;          // [B] long: 0 closed, 1 open
   at::Tensor collision;        // [B] long: 0 avoid, 1 ignore
+  at::Tensor target_W;         // [B, 3] float: the TCP target, world m (the anchor head's label)
 };
 
 // Labels from each sample's PolicyTarget, projected through the sample's own (possibly
@@ -32,6 +33,7 @@ TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
 // Per-head losses summed over the batch's samples (scalars; `total` carries the gradient).
 struct LossSums {
   at::Tensor total, heatmap, rotation, gripper, collision;
+  at::Tensor anchor;  // 0 without the anchor head
 };
 
 // tensors: the forward of the batch the targets were built from.

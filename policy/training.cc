@@ -22,6 +22,7 @@
 
 #include "base/duration_text.h"
 #include "base/error.h"
+#include "policy/anchor_head.h"
 #include "policy/backproject.h"
 #include "policy/distributed.h"
 #include "policy/torch_network.h"
@@ -38,6 +39,14 @@ constexpr uint64_t kAugmentationStream = 0x4155474d454e54ULL;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// " anchor 0.1234" for a network with the anchor head; "" otherwise (progress lines).
+std::string AnchorLossText(const Policy& policy, const HeadLosses& loss) {
+  if (policy.config().anchor_head == 0) return "";
+  char text[32];
+  std::snprintf(text, sizeof(text), " anchor %.4f", loss.anchor);
+  return text;
 }
 
 }  // namespace
@@ -85,6 +94,8 @@ TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
   targets.rotation = at::zeros({B, 3}, at::kLong);
   targets.gripper = at::zeros({B}, at::kLong);
   targets.collision = at::zeros({B}, at::kLong);
+  targets.target_W = at::zeros({B, 3}, at::kFloat);
+  float* target_W = targets.target_W.data_ptr<float>();
   float* heatmap = targets.heatmap.data_ptr<float>();
   bool* valid = targets.heatmap_valid.data_ptr<bool>();
   float* entropy = targets.heatmap_entropy.data_ptr<float>();
@@ -117,9 +128,27 @@ TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
     for (int axis = 0; axis < 3; ++axis) rotation[b * 3 + axis] = rotation_bins[axis];
     gripper[b] = target.gripper_open ? 1 : 0;
     collision[b] = target.ignore_collisions ? 1 : 0;
+    for (int axis = 0; axis < 3; ++axis)
+      target_W[b * 3 + axis] = static_cast<float>(target.target_W[axis]);
   }
   return targets;
 }
+
+namespace {
+
+// The anchor mixture's negative log-likelihood of target_W [B, 3] per sample: [B].
+at::Tensor AnchorLoss(const PolicyTensors& tensors, const at::Tensor& target_W) {
+  const at::Tensor squared =
+      (tensors.anchor_means - target_W.unsqueeze(1)).pow(2).sum(-1);  // [B, K] m^2
+  const at::Tensor penalty =
+      at::sqrt(1 + squared / (kAnchorSigmaM * kAnchorSigmaM)) - 1;  // AnchorPenalty
+  const at::Tensor log_p = at::log_softmax(tensors.anchor_logits, -1);
+  const at::Tensor terms = (log_p - penalty).masked_fill(tensors.anchor_valid.logical_not(), -1e9);
+  const at::Tensor any = tensors.anchor_valid.any(1).to(at::kFloat);  // [B]
+  return -at::logsumexp(terms, 1) * any;
+}
+
+}  // namespace
 
 LossSums SumPolicyLoss(const PolicyTensors& tensors, const TrainingTargets& targets) {
   const int64_t B = tensors.heatmap_logits.size(0), Vt = tensors.heatmap_logits.size(1);
@@ -145,7 +174,9 @@ LossSums SumPolicyLoss(const PolicyTensors& tensors, const TrainingTargets& targ
   sums.rotation = rotation.sum();
   sums.gripper = gripper.sum();
   sums.collision = collision.sum();
-  sums.total = sums.heatmap + sums.rotation + sums.gripper + sums.collision;
+  sums.anchor = tensors.anchor_logits.defined() ? AnchorLoss(tensors, targets.target_W).sum()
+                                                : at::zeros({}, at::kFloat);
+  sums.total = sums.heatmap + sums.rotation + sums.gripper + sums.collision + sums.anchor;
   return sums;
 }
 
@@ -171,9 +202,9 @@ HeadLosses EvaluateLoss(const Policy& policy, const std::vector<TrainingSample>&
       BuildPolicyBatch(inputs, policy.variant(), policy.config(), policy.tokenizer());
   const LossSums sums = SumPolicyLoss(policy.net().forward(batch), targets);
   const double n = static_cast<double>(samples.size());
-  return {sums.total.item<double>() / n, sums.heatmap.item<double>() / n,
-          sums.rotation.item<double>() / n, sums.gripper.item<double>() / n,
-          sums.collision.item<double>() / n};
+  return {sums.total.item<double>() / n,     sums.heatmap.item<double>() / n,
+          sums.rotation.item<double>() / n,  sums.gripper.item<double>() / n,
+          sums.collision.item<double>() / n, sums.anchor.item<double>() / n};
 }
 
 // ---- 3. Learning rate
@@ -415,7 +446,7 @@ struct Trainer::Impl {
   // the global mean losses and sample count.
   std::pair<HeadLosses, int64_t> Gradients(PreparedBatch prepared) {
     for (at::Tensor& parameter : parameters) parameter.mutable_grad() = at::Tensor();
-    constexpr int kSums = 6;  // total, heatmap, rotation, gripper, collision, count
+    constexpr int kSums = 7;  // total, heatmap, rotation, gripper, collision, anchor, count
     at::Tensor flat = at::zeros({num_values + kSums}, at::kFloat);
     float* sums = flat.data_ptr<float>() + num_values;
     if (prepared.count > 0) {
@@ -427,7 +458,8 @@ struct Trainer::Impl {
       sums[2] = loss.rotation.item<float>();
       sums[3] = loss.gripper.item<float>();
       sums[4] = loss.collision.item<float>();
-      sums[5] = static_cast<float>(prepared.count);
+      sums[5] = loss.anchor.item<float>();
+      sums[6] = static_cast<float>(prepared.count);
       int64_t offset = 0;
       for (const at::Tensor& parameter : parameters) {
         const int64_t n = parameter.numel();
@@ -437,11 +469,12 @@ struct Trainer::Impl {
       }
     }
     if (world_size() > 1) options.parallel->AllReduceSum(flat.data_ptr<float>(), flat.numel());
-    const int64_t count = static_cast<int64_t>(std::lround(sums[5]));
+    const int64_t count = static_cast<int64_t>(std::lround(sums[6]));
     HeadLosses mean;
     if (count > 0) {
       flat.slice(0, 0, num_values).div_(static_cast<double>(count));
-      mean = {sums[0] / count, sums[1] / count, sums[2] / count, sums[3] / count, sums[4] / count};
+      mean = {sums[0] / count, sums[1] / count, sums[2] / count,
+              sums[3] / count, sums[4] / count, sums[5] / count};
     }
     gradient = flat.slice(0, 0, num_values);
     int64_t offset = 0;
@@ -493,11 +526,12 @@ struct Trainer::Impl {
     const double per_step = run_steps > 0 ? run_seconds / run_steps : 0;
     std::fprintf(stderr,
                  "%s: %s %d/%d step %lld/%lld loss %.4f (heatmap %.4f rotation %.4f gripper %.4f "
-                 "collision %.4f) lr %.2e %.1f samples/s ETA %s\n",
+                 "collision %.4f%s) lr %.2e %.1f samples/s ETA %s\n",
                  options.progress_prefix.c_str(), what, epoch, options.epochs,
                  static_cast<long long>(step_in_epoch), static_cast<long long>(steps_per_epoch()),
-                 loss.total, loss.heatmap, loss.rotation, loss.gripper, loss.collision, lr,
-                 samples_per_s, FormatDuration(per_step * (total_steps - progress.step)).c_str());
+                 loss.total, loss.heatmap, loss.rotation, loss.gripper, loss.collision,
+                 AnchorLossText(policy, loss).c_str(), lr, samples_per_s,
+                 FormatDuration(per_step * (total_steps - progress.step)).c_str());
   }
 
   EpochStats RunEpoch() {
@@ -541,6 +575,7 @@ struct Trainer::Impl {
         sum.rotation += mean.rotation * count;
         sum.gripper += mean.gripper * count;
         sum.collision += mean.collision * count;
+        sum.anchor += mean.anchor * count;
       } else {
         ++progress.step;  // every sample of the batch failed to load: keep the schedule
       }
@@ -551,15 +586,15 @@ struct Trainer::Impl {
       if (printing() && s + 1 < steps && Seconds(last_print) >= options.progress_interval_s) {
         last_print = Clock::now();
         const double n = std::max<double>(1, static_cast<double>(stats.samples));
-        PrintLine(
-            "epoch", epoch + 1, s + 1,
-            {sum.total / n, sum.heatmap / n, sum.rotation / n, sum.gripper / n, sum.collision / n},
-            lr, stats.samples / Seconds(start));
+        PrintLine("epoch", epoch + 1, s + 1,
+                  {sum.total / n, sum.heatmap / n, sum.rotation / n, sum.gripper / n,
+                   sum.collision / n, sum.anchor / n},
+                  lr, stats.samples / Seconds(start));
       }
     }
     const double n = std::max<double>(1, static_cast<double>(stats.samples));
-    stats.mean = {sum.total / n, sum.heatmap / n, sum.rotation / n, sum.gripper / n,
-                  sum.collision / n};
+    stats.mean = {sum.total / n,   sum.heatmap / n,   sum.rotation / n,
+                  sum.gripper / n, sum.collision / n, sum.anchor / n};
     stats.seconds = Seconds(start);
     stats.samples_per_s = stats.samples / std::max(1e-9, stats.seconds);
     last_epoch = stats.mean;
@@ -589,6 +624,7 @@ struct Trainer::Impl {
                      {"rotation", last_epoch.rotation},
                      {"gripper", last_epoch.gripper},
                      {"collision", last_epoch.collision}};
+    if (policy.config().anchor_head != 0) extra["loss"]["anchor"] = last_epoch.anchor;
     if (samples_per_s > 0) extra["samples_per_s"] = samples_per_s;
     CheckpointMeta meta;
     meta.training_json = TrainingStateJson(options, progress, extra.dump());

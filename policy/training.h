@@ -17,7 +17,10 @@
 //               target.
 //   rotation  = the sum over the 3 Euler angles of the cross-entropy on rotation_bins bins;
 //   gripper   = cross-entropy on (closed, open);
-//   collision = cross-entropy on (avoid, ignore).
+//   collision = cross-entropy on (avoid, ignore);
+//   anchor    = (config.anchor_head only) the anchor mixture's negative log-likelihood of the
+//               target (policy/anchor_head.h): 0 for a certain component exactly on it; 0 when
+//               no segment proposes anything.
 // A batch's loss is the mean over its samples. With data parallelism every rank sums its
 // shard's losses and gradients, the sums are all-reduced with the sample count, and every rank
 // divides by the global count: the gradient is that of one process on the whole batch.
@@ -69,11 +72,12 @@ std::vector<float> GaussianHeatmap(int size, double x, double y, double sigma = 
 // ---- 2. The loss per head -----------------------------------------------------------------------
 
 struct HeadLosses {
-  double total = 0;  // heatmap + rotation + gripper + collision
+  double total = 0;  // heatmap + rotation + gripper + collision + anchor
   double heatmap = 0;
   double rotation = 0;
   double gripper = 0;
   double collision = 0;
+  double anchor = 0;  // 0 without the anchor head
 };
 
 // Mean per-sample losses of a batch under `policy` (no gradient; the network's mode is kept).

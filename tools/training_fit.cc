@@ -12,7 +12,8 @@
 // over the views, i.e. the product of the views' probabilities with a floor eps) is the
 // alternative to Infer's sum of probabilities (policy/backproject.h). A coarse-to-fine config
 // (fine_zoom) runs its second pass around the first pass's target, as evaluation does; the
-// first pass's error is printed too.
+// first pass's error is printed too. An anchor-head config (anchor_head) also prints the
+// heatmaps' own target, the best proposed component and the one nearest the heatmaps' target.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -75,6 +76,33 @@ gos::PolicySample FineInput(const gos::DemoObservation& observation,
   return input;
 }
 
+// The anchor head (policy/anchor_head.h) against the label: the heatmaps' own target, the
+// component mean nearest the label among those with probability >= 1% (is a right answer
+// proposed at all?), and the one of those nearest the heatmaps' target (snapping).
+struct AnchorFit {
+  double heatmap_mm = NAN, best_mm = NAN, best_probability = 0, snapped_mm = NAN;
+};
+
+AnchorFit FitAnchors(const gos::PolicySampleOutput& out, const Eigen::Vector3d& label_W) {
+  AnchorFit fit;
+  fit.heatmap_mm = (out.heatmap_target_W - label_W).norm() * 1000;
+  double snap_distance = INFINITY;
+  for (const gos::AnchorCandidate& candidate : out.anchors) {
+    if (candidate.probability < 0.01) continue;
+    const double error_mm = (candidate.mean_W - label_W).norm() * 1000;
+    if (std::isnan(fit.best_mm) || error_mm < fit.best_mm) {
+      fit.best_mm = error_mm;
+      fit.best_probability = candidate.probability;
+    }
+    const double to_heatmap = (candidate.mean_W - out.heatmap_target_W).norm();
+    if (to_heatmap < snap_distance) {
+      snap_distance = to_heatmap;
+      fit.snapped_mm = error_mm;
+    }
+  }
+  return fit;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,6 +120,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> log_fused_mm;
     std::map<std::string, std::vector<double>> coarse_all_mm;        // fine_zoom: the first pass
     std::map<std::string, std::vector<double>> label_window_all_mm;  // training's windows
+    std::map<std::string, std::vector<AnchorFit>> anchor_fits;       // anchor_head
     for (int a = 2; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
       for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(episode)) {
@@ -151,6 +180,13 @@ int main(int argc, char** argv) {
             pair.keyframe, error_mm, rotation_deg,
             action.gripper_open == sample.target.gripper_open ? "agrees" : "differs", peak, log_mm);
         if (!std::isnan(coarse_mm)) std::printf(", first pass %.1f mm", coarse_mm);
+        if (!out.anchors.empty()) {
+          const AnchorFit fit = FitAnchors(out, sample.target.target_W);
+          std::printf(
+              ", heatmaps %.1f mm, best component %.1f mm (p %.2f), nearest the heatmaps' %.1f mm",
+              fit.heatmap_mm, fit.best_mm, fit.best_probability, fit.snapped_mm);
+          anchor_fits[episode.task].push_back(fit);
+        }
         std::printf("\n");
         if (!std::isnan(coarse_mm)) coarse_all_mm[episode.task].push_back(coarse_mm);
         if (!std::isnan(peak)) peak_cells[episode.task].push_back(peak);
@@ -170,6 +206,16 @@ int main(int argc, char** argv) {
       if (!coarse_all_mm[task].empty()) {
         std::printf("; first pass %.1f mm; second pass on training's windows %.1f mm",
                     gos::Median(coarse_all_mm[task]), gos::Median(label_window_all_mm[task]));
+      }
+      if (!anchor_fits[task].empty()) {
+        std::vector<double> heatmap, best, snapped;
+        for (const AnchorFit& fit : anchor_fits[task]) {
+          heatmap.push_back(fit.heatmap_mm);
+          best.push_back(fit.best_mm);
+          snapped.push_back(fit.snapped_mm);
+        }
+        std::printf("; heatmaps %.1f mm; best component %.1f mm; nearest the heatmaps' %.1f mm",
+                    gos::Median(heatmap), gos::Median(best), gos::Median(snapped));
       }
       std::printf("\n");
     }

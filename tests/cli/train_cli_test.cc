@@ -168,7 +168,7 @@ TEST(TrainCliTest, BadFlagsAndDataGiveOneLineErrors) {
   ExpectOneLineError(RunGos(TrainArgs(out, "--world-size 2 --master nowhere")),
                      "--master: 'nowhere' is not HOST:PORT");
   ExpectOneLineError(RunGos("train --data " + Data() + " --config huge --out " + out.string()),
-                     "neither small, small_boxes, small_fine, paper nor a JSON file");
+                     "neither small, small_boxes, small_fine, small_anchor, paper nor a JSON file");
   ExpectOneLineError(RunGos("train --data " + Data() + " --model gpt --out " + out.string()),
                      "unknown model 'gpt'");
   // An --out that cannot be written fails at the start (it failed after the first epoch), even

@@ -66,6 +66,12 @@ TEST(ModelConfigTest, NamesRoundTripAndUnknownOnesAreRefused) {
   EXPECT_EQ(ParseModelConfig("small_fine").fine_zoom, 2);
   EXPECT_EQ(ParseModelConfig("small_fine").image_size_px, SmallConfig().image_size_px);
   EXPECT_EQ(SmallConfig().fine_zoom, 0);
+  EXPECT_EQ(ParseModelConfig("small_anchor").anchor_head, 1);
+  EXPECT_EQ(ParseModelConfig("small_anchor").dim, SmallConfig().dim);
+  EXPECT_EQ(SmallConfig().anchor_head, 0);
+  ModelConfig two_anchors = SmallAnchorConfig();
+  two_anchors.anchor_head = 2;
+  EXPECT_THROW(ValidateModelConfig(two_anchors, "x.json"), InputError);
   ModelConfig wrong = boxes;
   wrong.decoder_boxes = 2;
   EXPECT_THROW(ValidateModelConfig(wrong, "x.json"), InputError);

@@ -1,0 +1,44 @@
+#include "policy/torch_anchor_head.h"
+
+#include "policy/anchor_head.h"
+#include "policy/backproject.h"
+
+namespace gos {
+
+AnchorHeadImpl::AnchorHeadImpl(int dim, int hidden) {
+  fc1_ = register_module("fc1", torch::nn::Linear(3 * dim + 3, hidden));
+  fc2_ = register_module("fc2", torch::nn::Linear(hidden, 4));
+}
+
+AnchorTensors AnchorHeadImpl::forward(const at::Tensor& final_tokens, const at::Tensor& source,
+                                      const at::Tensor& segment_tokens, const at::Tensor& goal,
+                                      const at::Tensor& centroids_W,
+                                      const at::Tensor& centroid_valid) {
+  const int64_t R = segment_tokens.size(0), S = segment_tokens.size(1);
+  const int64_t D = segment_tokens.size(2);
+  // Which final token holds each segment: [R, S]; held where its source column is not empty.
+  const at::Tensor column = source.detach();
+  const at::Tensor held = std::get<0>(column.max(1)) > 0;
+  const at::Tensor holder = column.argmax(1);
+  const at::Tensor holder_tokens =
+      final_tokens.gather(1, holder.unsqueeze(-1).expand({R, S, D}));  // [R, S, D]
+  const WorkspaceBox workspace;
+  const Eigen::Vector3d centre = 0.5 * (workspace.min_W + workspace.max_W);
+  const at::Tensor centre_W =
+      at::tensor({static_cast<float>(centre.x()), static_cast<float>(centre.y()),
+                  static_cast<float>(centre.z())});
+  AnchorTensors out;
+  out.valid = held.logical_and(centroid_valid);
+  const at::Tensor where = out.valid.unsqueeze(-1);
+  const at::Tensor centroids = at::where(where, centroids_W, centre_W.expand({R, S, 3}));
+  const at::Tensor features =
+      at::cat({holder_tokens, segment_tokens, goal.unsqueeze(1).expand({R, S, D}),
+               (centroids - centre_W) / kAnchorCentroidScaleM},
+              -1);                                                          // [R, S, 3 D + 3]
+  const at::Tensor raw = fc2_->forward(at::gelu(fc1_->forward(features)));  // [R, S, 4]
+  out.logits = raw.select(-1, 0).masked_fill(out.valid.logical_not(), -1e9);
+  out.means = centroids + kAnchorOffsetScaleM * raw.slice(-1, 1, 4);
+  return out;
+}
+
+}  // namespace gos

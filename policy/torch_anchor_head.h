@@ -1,0 +1,34 @@
+// The anchor head's LibTorch module (policy/anchor_head.h documents the head). Internal header:
+// included only by policy/*.cc and tests.
+#pragma once
+
+#include <ATen/ATen.h>
+#include <torch/nn/module.h>
+#include <torch/nn/modules/linear.h>
+
+namespace gos {
+
+// R rows (sample x view), N final tokens, S segment slots, D token width.
+struct AnchorTensors {
+  at::Tensor logits;  // [R, S]: -1e9 where the slot proposes nothing
+  at::Tensor means;   // [R, S, 3] world m: centroid + offset
+  at::Tensor valid;   // [R, S] bool: a held segment with a centroid
+};
+
+class AnchorHeadImpl : public torch::nn::Module {
+ public:
+  AnchorHeadImpl(int dim, int hidden);
+
+  // final_tokens [R, N, D] and their source map [R, N, S] (a pruned segment's column is 0),
+  // segment_tokens [R, S, D] (before the blocks), goal [R, D] (after them), centroids_W
+  // [R, S, 3] and centroid_valid [R, S] (slot holds a segment whose centroid is known).
+  AnchorTensors forward(const at::Tensor& final_tokens, const at::Tensor& source,
+                        const at::Tensor& segment_tokens, const at::Tensor& goal,
+                        const at::Tensor& centroids_W, const at::Tensor& centroid_valid);
+
+ private:
+  torch::nn::Linear fc1_{nullptr}, fc2_{nullptr};
+};
+TORCH_MODULE(AnchorHead);
+
+}  // namespace gos

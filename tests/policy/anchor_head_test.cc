@@ -1,0 +1,190 @@
+#include "policy/anchor_head.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <ATen/ATen.h>
+#include <torch/optim/adamw.h>
+
+#include "base/error.h"
+#include "policy/backproject.h"
+#include "policy/network.h"
+#include "policy/torch_network.h"
+#include "policy/torch_training.h"
+#include "policy/training.h"
+
+namespace gos {
+namespace {
+
+constexpr int kImagePx = 64;
+
+AnchorCandidate Candidate(int view, double probability, const Eigen::Vector3d& mean_W) {
+  AnchorCandidate candidate;
+  candidate.view = view;
+  candidate.probability = probability;
+  candidate.mean_W = mean_W;
+  candidate.centroid_W = mean_W;
+  return candidate;
+}
+
+TEST(AnchorHeadTest, PenaltyIsQuadraticNearAndLinearFar) {
+  EXPECT_DOUBLE_EQ(AnchorPenalty(0), 0);
+  const double near = 0.003;  // 3 mm: d^2 / (2 sigma^2) = 0.005
+  EXPECT_NEAR(AnchorPenalty(near), near * near / (2 * kAnchorSigmaM * kAnchorSigmaM), 1e-4);
+  EXPECT_NEAR(AnchorPenalty(1.0), 1.0 / kAnchorSigmaM - 1, 0.02);
+  EXPECT_LT(AnchorPenalty(0.01), AnchorPenalty(0.02));
+}
+
+// Three views agreeing on a point outvote one more confident view elsewhere, and the
+// mean-shift step lands on the agreeing views' probability-weighted mean.
+TEST(AnchorHeadTest, AgreeingViewsOutvoteAConfidentOutlier) {
+  const Eigen::Vector3d handle(0.40, 0.10, 1.05);
+  std::vector<AnchorCandidate> candidates = {
+      Candidate(0, 0.40, Eigen::Vector3d(0.10, -0.30, 1.30)),
+      Candidate(1, 0.20, handle + Eigen::Vector3d(0.004, 0, 0)),
+      Candidate(2, 0.20, handle + Eigen::Vector3d(-0.004, 0.002, 0)),
+      Candidate(3, 0.20, handle + Eigen::Vector3d(0, -0.002, 0.003)),
+  };
+  const AnchorDecision decision = DecodeAnchors(candidates);
+  ASSERT_GE(decision.best, 1);
+  EXPECT_LT((decision.target_W - handle).norm(), 0.003);
+  EXPECT_GT(decision.density, 0.4);
+
+  // Alone, the outlier is the answer.
+  candidates.resize(1);
+  const AnchorDecision alone = DecodeAnchors(candidates);
+  EXPECT_EQ(alone.best, 0);
+  EXPECT_LT((alone.target_W - candidates[0].mean_W).norm(), 1e-12);
+}
+
+TEST(AnchorHeadTest, NoCandidatesNoDecisionAndTinyProbabilitiesStillDecide) {
+  EXPECT_EQ(DecodeAnchors({}).best, -1);
+  const AnchorDecision tiny = DecodeAnchors({Candidate(0, 1e-6, Eigen::Vector3d(0.2, 0, 1)),
+                                             Candidate(1, 2e-6, Eigen::Vector3d(0.5, 0, 1))});
+  EXPECT_EQ(tiny.best, 1);
+}
+
+// The synthetic sample with the centroids of some segments unknown (no depth).
+PolicySample SampleWithUnknownCentroids(uint64_t seed) {
+  PolicySample sample = MakeSyntheticSample(SmallAnchorConfig(), 20, kImagePx, seed);
+  for (PolicyView& view : sample.views) {
+    view.segments[3].centroid_W.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  return sample;
+}
+
+TEST(AnchorHeadTest, HeldSegmentsWithCentroidsPropose) {
+  at::manual_seed(3);
+  const ModelConfig config = SmallAnchorConfig();
+  const Policy policy(ModelVariant::kGos, config, 1);
+  const PolicySample sample = SampleWithUnknownCentroids(5);
+  const PolicyBatch batch =
+      BuildPolicyBatch({sample}, ModelVariant::kGos, config, policy.tokenizer());
+  const PolicyTensors out = policy.net().forward(batch);
+  const int64_t K = config.translation_views * batch.slots;
+  ASSERT_TRUE(out.anchor_logits.defined());
+  EXPECT_EQ(out.anchor_logits.sizes(), (std::vector<int64_t>{1, K}));
+  EXPECT_EQ(out.anchor_means.sizes(), (std::vector<int64_t>{1, K, 3}));
+  const at::Tensor valid = out.anchor_valid.view({config.translation_views, batch.slots});
+  // The segment without a centroid never proposes; GoS's prune blocks drop some segments, so
+  // fewer than the 19 with centroids per view propose, but every view has some.
+  EXPECT_FALSE(valid.select(1, 3).any().item<bool>());
+  const int64_t proposing = valid.sum().item<int64_t>();
+  EXPECT_LT(proposing, config.translation_views * 19);
+  EXPECT_GT(proposing, config.translation_views * 5);
+  // A held segment's mean starts within a few offsets' scale of its centroid.
+  const at::Tensor centroids =
+      batch.centroids.slice(1, 0, config.translation_views).reshape({K, 3});
+  const at::Tensor offsets = (out.anchor_means.view({K, 3}) - centroids).norm(2, 1);
+  EXPECT_LT(offsets.masked_select(out.anchor_valid.view({K})).max().item<double>(),
+            5 * kAnchorOffsetScaleM);
+
+  // Infer: the components most probable first, the target their mode inside the workspace.
+  const PolicyOutput inferred = policy.Infer({sample});
+  const PolicySampleOutput& result = inferred.samples[0];
+  EXPECT_EQ(static_cast<int64_t>(result.anchors.size()), proposing);
+  ASSERT_GE(result.anchor_best, 0);
+  for (size_t i = 1; i < result.anchors.size(); ++i) {
+    EXPECT_GE(result.anchors[i - 1].probability, result.anchors[i].probability);
+  }
+  const AnchorDecision decision = DecodeAnchors(result.anchors);
+  const WorkspaceBox workspace;
+  EXPECT_LT((result.action.target_W -
+             decision.target_W.cwiseMax(workspace.min_W).cwiseMin(workspace.max_W))
+                .norm(),
+            1e-9);
+}
+
+TEST(AnchorHeadTest, GradientReachesTheAnchorHeadAndTheEncoder) {
+  at::manual_seed(4);
+  const ModelConfig config = SmallAnchorConfig();
+  const Policy policy(ModelVariant::kGos, config, 1);
+  GosNetImpl& net = policy.net();
+  net.train();
+  TrainingSample sample;
+  sample.input = SampleWithUnknownCentroids(6);
+  sample.target.target_W = Eigen::Vector3d(0.35, 0.05, 1.1);
+  const TrainingTargets targets = BuildTrainingTargets({sample}, config);
+  const LossSums loss = SumPolicyLoss(
+      net.forward(BuildPolicyBatch({sample.input}, ModelVariant::kGos, config, policy.tokenizer())),
+      targets);
+  EXPECT_GT(loss.anchor.item<double>(), 0);
+  loss.anchor.backward();
+  for (const char* name : {"anchor.fc1.weight", "anchor.fc2.weight", "mask_encoder.out.weight"}) {
+    const at::Tensor* parameter = net.named_parameters().find(name);
+    ASSERT_NE(parameter, nullptr) << name;
+    ASSERT_TRUE(parameter->grad().defined()) << name;
+    EXPECT_GT(parameter->grad().abs().sum().item<double>(), 0) << name;
+  }
+  net.eval();
+}
+
+// The head learns a target set off a segment: 120 steps on one sample bring the decoded target
+// within 2 cm of a label 8 cm from the segment it is set off (the loss first spreads the mass over
+// two components, one 7 cm off, then settles on the right one).
+TEST(AnchorHeadTest, LearnsAnOffsetFromASegment) {
+  at::manual_seed(7);
+  const ModelConfig config = SmallAnchorConfig();
+  const Policy policy(ModelVariant::kGos, config, 1);
+  GosNetImpl& net = policy.net();
+  TrainingSample sample;
+  sample.input = MakeSyntheticSample(config, 12, kImagePx, 8);
+  sample.target.target_W =
+      sample.input.views[0].segments[0].centroid_W + Eigen::Vector3d(0.05, -0.04, 0.05);
+  const TrainingTargets targets = BuildTrainingTargets({sample}, config);
+  const PolicyBatch batch =
+      BuildPolicyBatch({sample.input}, ModelVariant::kGos, config, policy.tokenizer());
+  torch::optim::AdamW optimizer(net.parameters(), torch::optim::AdamWOptions(1e-3));
+  net.train();
+  double first = 0, last = 0;
+  for (int step = 0; step < 120; ++step) {
+    optimizer.zero_grad();
+    const LossSums loss = SumPolicyLoss(net.forward(batch), targets);
+    (loss.anchor).backward();
+    optimizer.step();
+    (step == 0 ? first : last) = loss.anchor.item<double>();
+  }
+  net.eval();
+  EXPECT_LT(last, 0.5 * first);
+  const PolicyOutput out = policy.Infer({sample.input});
+  EXPECT_LT((out.samples[0].action.target_W - sample.target.target_W).norm(), 0.02);
+}
+
+TEST(AnchorHeadTest, GridVariantsAreRefused) {
+  EXPECT_THROW(Policy(ModelVariant::kDefault, SmallAnchorConfig(), 1), InputError);
+  EXPECT_NO_THROW(Policy(ModelVariant::kSam, SmallAnchorConfig(), 1));
+}
+
+TEST(AnchorHeadTest, WithoutTheHeadNothingChanges) {
+  const Policy policy(ModelVariant::kGos, SmallConfig(), 1);
+  EXPECT_EQ(policy.net().named_parameters().find("anchor.fc1.weight"), nullptr);
+  const PolicyOutput out = policy.Infer({MakeSyntheticSample(SmallConfig(), 8, kImagePx, 2)});
+  EXPECT_TRUE(out.samples[0].anchors.empty());
+  EXPECT_EQ(out.samples[0].anchor_best, -1);
+}
+
+}  // namespace
+}  // namespace gos
