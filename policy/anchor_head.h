@@ -10,13 +10,18 @@
 //             the blocks, (centroid - workspace centre) / 0.5 m]            (3 D + 3 values)
 //   output = MLP (head_hidden) -> a logit and an offset (kAnchorOffsetScaleM x 3 outputs, m)
 //   mean_k = centroid_k + offset_k (world, m);  p = softmax of the logits over all components
-// of the sample's translation views. Training minimises the mixture's negative log-likelihood
-// of the label y with a pseudo-Huber kernel of width kAnchorSigmaM:
-//   loss = -log sum_k p_k exp(-AnchorPenalty(|y - mean_k|))
-// (0 for a certain, exact component; the kernel's gradient is bounded, so far components do not
-// blow up early training). The action is the mixture's mode (DecodeAnchors): the component mean
-// where the density is highest, then one mean-shift step, so the views that agree on a point
-// outvote a single confident one. Ideas from mixture density networks and object-centric
+// of the sample's translation views. Training supervises both parts directly (a mixture
+// likelihood, EM-style, was tried first and learnt too slowly: after 2 epochs from v5 no
+// component came within 27 mm of the label on training samples). The assignment
+// q = softmax of -|centroid_k - y| / kAnchorAssignM is softly the segments nearest the label y
+// (so the offsets to learn are the shortest ones, and a part seen in several views is assigned
+// in all of them):
+//   loss = KL(q || p) + sum_k q_k AnchorPenalty(|y - mean_k|)
+// (0 for p = q and exact means; the pseudo-Huber kernel's gradient is bounded, so far means do
+// not blow up early training). The action is the mixture's mode (DecodeAnchors): the component
+// mean where the p-weighted kernel density is highest, then one mean-shift step, so the views
+// that agree on a point outvote a single confident one. Ideas from mixture density networks
+// and object-centric
 // action heads; the heatmaps are still decoded (and trained) for the trace and the rotation head.
 #pragma once
 
@@ -27,6 +32,7 @@
 namespace gos {
 
 inline constexpr double kAnchorSigmaM = 0.03;         // the kernel's width (m)
+inline constexpr double kAnchorAssignM = 0.03;        // the assignment's length scale (m)
 inline constexpr double kAnchorOffsetScaleM = 0.1;    // the MLP's offset outputs are in 10 cm
 inline constexpr double kAnchorCentroidScaleM = 0.5;  // centroids enter relative to the centre
 

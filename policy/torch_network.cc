@@ -699,6 +699,7 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
     out.anchor_logits = anchors.logits.reshape({B, Vt * S});
     out.anchor_means = anchors.means.reshape({B, Vt * S, 3});
     out.anchor_valid = anchors.valid.reshape({B, Vt * S});
+    out.anchor_centroids = translation(batch.centroids.view({R, S, 3})).reshape({B, Vt * S, 3});
   }
   return out;
 }

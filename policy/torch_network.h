@@ -118,6 +118,7 @@ struct PolicyTensors {
   at::Tensor anchor_logits;         // [B, K], -1e9 where a slot proposes nothing
   at::Tensor anchor_means;          // [B, K, 3] world m
   at::Tensor anchor_valid;          // [B, K] bool
+  at::Tensor anchor_centroids;      // [B, K, 3] world m: the proposing segments' centroids
   std::vector<BlockRecord> blocks;  // filled when asked
 };
 

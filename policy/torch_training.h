@@ -8,6 +8,7 @@
 
 #include "policy/model_config.h"
 #include "policy/torch_network.h"
+#include "policy/training.h"
 #include "policy/training_data.h"
 
 namespace gos {

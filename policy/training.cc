@@ -136,16 +136,23 @@ TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
 
 namespace {
 
-// The anchor mixture's negative log-likelihood of target_W [B, 3] per sample: [B].
+// The anchor head's loss per sample, [B] (policy/anchor_head.h): the KL divergence from the
+// assignment q (softly the components whose centroids are nearest target_W) to the predicted
+// probabilities, plus the q-weighted pseudo-Huber penalty of the components' means.
 at::Tensor AnchorLoss(const PolicyTensors& tensors, const at::Tensor& target_W) {
-  const at::Tensor squared =
-      (tensors.anchor_means - target_W.unsqueeze(1)).pow(2).sum(-1);  // [B, K] m^2
-  const at::Tensor penalty =
-      at::sqrt(1 + squared / (kAnchorSigmaM * kAnchorSigmaM)) - 1;  // AnchorPenalty
+  const at::Tensor invalid = tensors.anchor_valid.logical_not();
+  const at::Tensor y = target_W.unsqueeze(1);                                // [B, 1, 3]
+  const at::Tensor centroid_m = (tensors.anchor_centroids - y).norm(2, -1);  // [B, K]
+  const at::Tensor log_q =
+      at::log_softmax((-centroid_m / kAnchorAssignM).masked_fill(invalid, -1e9), -1);
+  const at::Tensor q = log_q.exp().masked_fill(invalid, 0);
   const at::Tensor log_p = at::log_softmax(tensors.anchor_logits, -1);
-  const at::Tensor terms = (log_p - penalty).masked_fill(tensors.anchor_valid.logical_not(), -1e9);
+  const at::Tensor assign = (q * (log_q - log_p)).masked_fill(invalid, 0).sum(1);
+  const at::Tensor squared = (tensors.anchor_means - y).pow(2).sum(-1);  // [B, K] m^2
+  const at::Tensor penalty = at::sqrt(1 + squared / (kAnchorSigmaM * kAnchorSigmaM)) - 1;
+  const at::Tensor offset = (q * penalty).masked_fill(invalid, 0).sum(1);
   const at::Tensor any = tensors.anchor_valid.any(1).to(at::kFloat);  // [B]
-  return -at::logsumexp(terms, 1) * any;
+  return (assign + offset) * any;
 }
 
 }  // namespace

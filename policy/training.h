@@ -18,9 +18,9 @@
 //   rotation  = the sum over the 3 Euler angles of the cross-entropy on rotation_bins bins;
 //   gripper   = cross-entropy on (closed, open);
 //   collision = cross-entropy on (avoid, ignore);
-//   anchor    = (config.anchor_head only) the anchor mixture's negative log-likelihood of the
-//               target (policy/anchor_head.h): 0 for a certain component exactly on it; 0 when
-//               no segment proposes anything.
+//   anchor    = (config.anchor_head only) KL from the assignment to the segments nearest the
+//               target to the anchor probabilities, plus the assigned components' pseudo-Huber
+//               error (policy/anchor_head.h); 0 when no segment proposes anything.
 // A batch's loss is the mean over its samples. With data parallelism every rank sums its
 // shard's losses and gradients, the sums are all-reduced with the sample count, and every rank
 // divides by the global count: the gradient is that of one process on the whole batch.

@@ -142,9 +142,9 @@ TEST(AnchorHeadTest, GradientReachesTheAnchorHeadAndTheEncoder) {
   net.eval();
 }
 
-// The head learns a target set off a segment: 120 steps on one sample bring the decoded target
-// within 2 cm of a label 8 cm from the segment it is set off (the loss first spreads the mass over
-// two components, one 7 cm off, then settles on the right one).
+// The head learns a target set off a segment: 200 steps on one sample bring the decoded target
+// within 2 cm of a label 8 cm from the segment it is set off (after 120 steps the assigned
+// components' means were still 2-5 cm off).
 TEST(AnchorHeadTest, LearnsAnOffsetFromASegment) {
   at::manual_seed(7);
   const ModelConfig config = SmallAnchorConfig();
@@ -160,7 +160,7 @@ TEST(AnchorHeadTest, LearnsAnOffsetFromASegment) {
   torch::optim::AdamW optimizer(net.parameters(), torch::optim::AdamWOptions(1e-3));
   net.train();
   double first = 0, last = 0;
-  for (int step = 0; step < 120; ++step) {
+  for (int step = 0; step < 200; ++step) {
     optimizer.zero_grad();
     const LossSums loss = SumPolicyLoss(net.forward(batch), targets);
     (loss.anchor).backward();
