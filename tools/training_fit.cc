@@ -81,12 +81,22 @@ gos::PolicySample FineInput(const gos::DemoObservation& observation,
 // proposed at all?), and the one of those nearest the heatmaps' target (snapping).
 struct AnchorFit {
   double heatmap_mm = NAN, best_mm = NAN, best_probability = 0, snapped_mm = NAN;
+  // The component whose centroid is nearest the label (what training assigns most weight):
+  // that distance, and its mean's error (how well its offset was learnt).
+  double nearest_centroid_mm = NAN, nearest_mean_mm = NAN;
 };
 
 AnchorFit FitAnchors(const gos::PolicySampleOutput& out, const Eigen::Vector3d& label_W) {
   AnchorFit fit;
   fit.heatmap_mm = (out.heatmap_target_W - label_W).norm() * 1000;
   double snap_distance = INFINITY;
+  for (const gos::AnchorCandidate& candidate : out.anchors) {
+    const double centroid_mm = (candidate.centroid_W - label_W).norm() * 1000;
+    if (std::isnan(fit.nearest_centroid_mm) || centroid_mm < fit.nearest_centroid_mm) {
+      fit.nearest_centroid_mm = centroid_mm;
+      fit.nearest_mean_mm = (candidate.mean_W - label_W).norm() * 1000;
+    }
+  }
   for (const gos::AnchorCandidate& candidate : out.anchors) {
     if (candidate.probability < 0.01) continue;
     const double error_mm = (candidate.mean_W - label_W).norm() * 1000;
@@ -183,8 +193,10 @@ int main(int argc, char** argv) {
         if (!out.anchors.empty()) {
           const AnchorFit fit = FitAnchors(out, sample.target.target_W);
           std::printf(
-              ", heatmaps %.1f mm, best component %.1f mm (p %.2f), nearest the heatmaps' %.1f mm",
-              fit.heatmap_mm, fit.best_mm, fit.best_probability, fit.snapped_mm);
+              ", heatmaps %.1f mm, best component %.1f mm (p %.2f), nearest the heatmaps' %.1f mm, "
+              "nearest centroid %.1f mm (its mean %.1f mm)",
+              fit.heatmap_mm, fit.best_mm, fit.best_probability, fit.snapped_mm,
+              fit.nearest_centroid_mm, fit.nearest_mean_mm);
           anchor_fits[episode.task].push_back(fit);
         }
         std::printf("\n");
@@ -208,14 +220,19 @@ int main(int argc, char** argv) {
                     gos::Median(coarse_all_mm[task]), gos::Median(label_window_all_mm[task]));
       }
       if (!anchor_fits[task].empty()) {
-        std::vector<double> heatmap, best, snapped;
+        std::vector<double> heatmap, best, snapped, centroid, mean;
         for (const AnchorFit& fit : anchor_fits[task]) {
           heatmap.push_back(fit.heatmap_mm);
           best.push_back(fit.best_mm);
           snapped.push_back(fit.snapped_mm);
+          centroid.push_back(fit.nearest_centroid_mm);
+          mean.push_back(fit.nearest_mean_mm);
         }
-        std::printf("; heatmaps %.1f mm; best component %.1f mm; nearest the heatmaps' %.1f mm",
-                    gos::Median(heatmap), gos::Median(best), gos::Median(snapped));
+        std::printf(
+            "; heatmaps %.1f mm; best component %.1f mm; nearest the heatmaps' %.1f mm; "
+            "nearest centroid %.1f mm, its mean %.1f mm",
+            gos::Median(heatmap), gos::Median(best), gos::Median(snapped), gos::Median(centroid),
+            gos::Median(mean));
       }
       std::printf("\n");
     }
