@@ -232,16 +232,9 @@ int Train(const TrainArgs& args, ModelVariant variant, const ModelConfig& config
   const std::vector<EpochStats> epochs = trainer.Run();
   if (talk && !epochs.empty()) {
     const EpochStats& last = epochs.back();
-    char anchor_text[32] = "";
-    if (config.anchor_head != 0) {
-      std::snprintf(anchor_text, sizeof(anchor_text), " anchor %.4f", last.mean.anchor);
-    }
-    std::printf(
-        "gos train: %s after epoch %d: loss %.4f (heatmap %.4f rotation %.4f gripper %.4f "
-        "collision %.4f%s), %.1f samples/s\n",
-        args.out.string().c_str(), last.epoch, last.mean.total, last.mean.heatmap,
-        last.mean.rotation, last.mean.gripper, last.mean.collision, anchor_text,
-        last.samples_per_s);
+    std::printf("gos train: %s after epoch %d: %s, %.1f samples/s\n", args.out.string().c_str(),
+                last.epoch, HeadLossesText(last.mean, config.anchor_head != 0).c_str(),
+                last.samples_per_s);
   }
   return 0;
 }

@@ -21,8 +21,8 @@
 // not blow up early training). The action is the mixture's mode (DecodeAnchors): the component
 // mean where the p-weighted kernel density is highest, then one mean-shift step, so the views
 // that agree on a point outvote a single confident one. Ideas from mixture density networks
-// and object-centric
-// action heads; the heatmaps are still decoded (and trained) for the trace and the rotation head.
+// and object-centric action heads; the heatmaps are still decoded (and trained) for the trace
+// and the rotation head.
 #pragma once
 
 #include <vector>

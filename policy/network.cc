@@ -204,14 +204,14 @@ struct AnchorArrays {
   std::vector<float> probabilities;  // [B, K]
   std::vector<float> means;          // [B, K, 3]
   std::vector<bool> valid;           // [B, K]
-  std::vector<float> centroids;      // [B, V, S, 3] (the batch's)
+  std::vector<float> centroids;      // [B, K, 3]
 };
 
 // Sample b's components, its target the mixture's mode (inside the workspace); keeps the
 // heatmaps' target when no segment proposed one.
 void DecodeAnchorTarget(const AnchorArrays& anchors, int b, const PolicyBatch& batch,
                         const WorkspaceBox& workspace, PolicySampleOutput* sample) {
-  const int64_t S = anchors.slots, K = anchors.count, V = batch.num_views;
+  const int64_t S = anchors.slots, K = anchors.count;
   std::vector<AnchorCandidate> candidates;
   for (int64_t k = 0; k < K; ++k) {
     const size_t flat = static_cast<size_t>(b * K + k);
@@ -220,10 +220,9 @@ void DecodeAnchorTarget(const AnchorArrays& anchors, int b, const PolicyBatch& b
     candidate.view = static_cast<int>(k / S);
     candidate.segment_id = batch.segment_ids[b][candidate.view][k % S];
     candidate.probability = anchors.probabilities[flat];
-    const size_t slot = static_cast<size_t>((b * V + candidate.view) * S + k % S);
     for (int axis = 0; axis < 3; ++axis) {
       candidate.mean_W[axis] = anchors.means[flat * 3 + axis];
-      candidate.centroid_W[axis] = anchors.centroids[slot * 3 + axis];
+      candidate.centroid_W[axis] = anchors.centroids[flat * 3 + axis];
     }
     candidates.push_back(candidate);
   }
@@ -273,7 +272,7 @@ PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
     anchors.probabilities = ToVector<float>(at::softmax(tensors.anchor_logits, -1));
     anchors.means = ToVector<float>(tensors.anchor_means);
     anchors.valid = ToVector<bool>(tensors.anchor_valid);
-    anchors.centroids = ToVector<float>(batch.centroids);
+    anchors.centroids = ToVector<float>(tensors.anchor_centroids);
   }
   const WorkspaceBox workspace;
   for (int b = 0; b < B; ++b) {

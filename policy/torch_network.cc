@@ -692,14 +692,14 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
   out.collision_logits = head.slice(1, 3 * bins + 2, 3 * bins + 4);
 
   if (anchor_) {  // every held segment of a translation view proposes the target
+    const at::Tensor centroids = translation(batch.centroids.view({R, S, 3}));  // [B Vt, S, 3]
     const AnchorTensors anchors = anchor_->forward(
         decoded_tokens, translation(source), translation(x), translation(sequence.select(1, 0)),
-        translation(batch.centroids.view({R, S, 3})),
-        translation(batch.centroid_valid.view({R, S})));
+        centroids, translation(batch.centroid_valid.view({R, S})));
     out.anchor_logits = anchors.logits.reshape({B, Vt * S});
     out.anchor_means = anchors.means.reshape({B, Vt * S, 3});
     out.anchor_valid = anchors.valid.reshape({B, Vt * S});
-    out.anchor_centroids = translation(batch.centroids.view({R, S, 3})).reshape({B, Vt * S, 3});
+    out.anchor_centroids = centroids.reshape({B, Vt * S, 3});
   }
   return out;
 }

@@ -41,15 +41,36 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-// " anchor 0.1234" for a network with the anchor head; "" otherwise (progress lines).
-std::string AnchorLossText(const Policy& policy, const HeadLosses& loss) {
-  if (policy.config().anchor_head == 0) return "";
-  char text[32];
-  std::snprintf(text, sizeof(text), " anchor %.4f", loss.anchor);
-  return text;
+// Every head's loss divided by `divisor` (means from sums).
+HeadLosses Divided(const HeadLosses& loss, double divisor) {
+  return {loss.total / divisor,   loss.heatmap / divisor,   loss.rotation / divisor,
+          loss.gripper / divisor, loss.collision / divisor, loss.anchor / divisor};
+}
+
+// sum += loss * factor, head by head.
+void AddScaled(const HeadLosses& loss, double factor, HeadLosses* sum) {
+  sum->total += loss.total * factor;
+  sum->heatmap += loss.heatmap * factor;
+  sum->rotation += loss.rotation * factor;
+  sum->gripper += loss.gripper * factor;
+  sum->collision += loss.collision * factor;
+  sum->anchor += loss.anchor * factor;
 }
 
 }  // namespace
+
+std::string HeadLossesText(const HeadLosses& loss, bool with_anchor) {
+  char text[160];
+  std::snprintf(text, sizeof(text),
+                "loss %.4f (heatmap %.4f rotation %.4f gripper %.4f collision %.4f", loss.total,
+                loss.heatmap, loss.rotation, loss.gripper, loss.collision);
+  std::string out = text;
+  if (with_anchor) {
+    std::snprintf(text, sizeof(text), " anchor %.4f", loss.anchor);
+    out += text;
+  }
+  return out + ")";
+}
 
 // ---- 1. Heatmap labels --------------------------------------------------------------------------
 
@@ -209,9 +230,10 @@ HeadLosses EvaluateLoss(const Policy& policy, const std::vector<TrainingSample>&
       BuildPolicyBatch(inputs, policy.variant(), policy.config(), policy.tokenizer());
   const LossSums sums = SumPolicyLoss(policy.net().forward(batch), targets);
   const double n = static_cast<double>(samples.size());
-  return {sums.total.item<double>() / n,     sums.heatmap.item<double>() / n,
-          sums.rotation.item<double>() / n,  sums.gripper.item<double>() / n,
-          sums.collision.item<double>() / n, sums.anchor.item<double>() / n};
+  return Divided(
+      {sums.total.item<double>(), sums.heatmap.item<double>(), sums.rotation.item<double>(),
+       sums.gripper.item<double>(), sums.collision.item<double>(), sums.anchor.item<double>()},
+      n);
 }
 
 // ---- 3. Learning rate
@@ -531,13 +553,10 @@ struct Trainer::Impl {
                  double lr, double samples_per_s) const {
     const int64_t total_steps = options.epochs * steps_per_epoch();
     const double per_step = run_steps > 0 ? run_seconds / run_steps : 0;
-    std::fprintf(stderr,
-                 "%s: %s %d/%d step %lld/%lld loss %.4f (heatmap %.4f rotation %.4f gripper %.4f "
-                 "collision %.4f%s) lr %.2e %.1f samples/s ETA %s\n",
+    std::fprintf(stderr, "%s: %s %d/%d step %lld/%lld %s lr %.2e %.1f samples/s ETA %s\n",
                  options.progress_prefix.c_str(), what, epoch, options.epochs,
                  static_cast<long long>(step_in_epoch), static_cast<long long>(steps_per_epoch()),
-                 loss.total, loss.heatmap, loss.rotation, loss.gripper, loss.collision,
-                 AnchorLossText(policy, loss).c_str(), lr, samples_per_s,
+                 HeadLossesText(loss, policy.config().anchor_head != 0).c_str(), lr, samples_per_s,
                  FormatDuration(per_step * (total_steps - progress.step)).c_str());
   }
 
@@ -577,12 +596,7 @@ struct Trainer::Impl {
       if (count > 0) {
         Step();
         stats.samples += count;
-        sum.total += mean.total * count;
-        sum.heatmap += mean.heatmap * count;
-        sum.rotation += mean.rotation * count;
-        sum.gripper += mean.gripper * count;
-        sum.collision += mean.collision * count;
-        sum.anchor += mean.anchor * count;
+        AddScaled(mean, static_cast<double>(count), &sum);
       } else {
         ++progress.step;  // every sample of the batch failed to load: keep the schedule
       }
@@ -593,15 +607,11 @@ struct Trainer::Impl {
       if (printing() && s + 1 < steps && Seconds(last_print) >= options.progress_interval_s) {
         last_print = Clock::now();
         const double n = std::max<double>(1, static_cast<double>(stats.samples));
-        PrintLine("epoch", epoch + 1, s + 1,
-                  {sum.total / n, sum.heatmap / n, sum.rotation / n, sum.gripper / n,
-                   sum.collision / n, sum.anchor / n},
-                  lr, stats.samples / Seconds(start));
+        PrintLine("epoch", epoch + 1, s + 1, Divided(sum, n), lr, stats.samples / Seconds(start));
       }
     }
     const double n = std::max<double>(1, static_cast<double>(stats.samples));
-    stats.mean = {sum.total / n,   sum.heatmap / n,   sum.rotation / n,
-                  sum.gripper / n, sum.collision / n, sum.anchor / n};
+    stats.mean = Divided(sum, n);
     stats.seconds = Seconds(start);
     stats.samples_per_s = stats.samples / std::max(1e-9, stats.seconds);
     last_epoch = stats.mean;

@@ -80,6 +80,10 @@ struct HeadLosses {
   double anchor = 0;  // 0 without the anchor head
 };
 
+// "loss 1.2345 (heatmap 0.1234 rotation 0.1234 gripper 0.1234 collision 0.1234)", with
+// " anchor 0.1234" before the parenthesis closes when with_anchor (progress lines, gos train).
+std::string HeadLossesText(const HeadLosses& loss, bool with_anchor);
+
 // Mean per-sample losses of a batch under `policy` (no gradient; the network's mode is kept).
 HeadLosses EvaluateLoss(const Policy& policy, const std::vector<TrainingSample>& samples,
                         double label_sigma_cells = kHeatmapSigmaCells);
