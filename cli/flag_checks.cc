@@ -98,9 +98,8 @@ void CheckSeedRange(uint64_t first, int count) {
 ModelConfig LoadModelConfigFlag(const std::string& config_flag) {
   if (IsNamedModelConfig(config_flag)) return ParseModelConfig(config_flag);
   if (!std::filesystem::is_regular_file(config_flag)) {
-    throw InputError(
-        "--config: '" + config_flag +
-        "' is neither small, small_boxes, small_fine, small_anchor, paper nor a JSON file");
+    throw InputError("--config: '" + config_flag + "' is neither a named config (" +
+                     NamedModelConfigList() + ") nor a JSON file");
   }
   std::ifstream in(config_flag);
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -50,10 +50,7 @@ VerbRunner AddFlopsFlags(CLI::App* command) {
   const auto args = std::make_shared<FlopsArgs>();
   command->add_option("--model", args->model, "default, clip, vlm, sam, merge, prune or gos")
       ->capture_default_str();
-  command
-      ->add_option("--config", args->config,
-                   "small, small_boxes, small_fine, small_anchor or paper")
-      ->capture_default_str();
+  command->add_option("--config", args->config, NamedModelConfigList())->capture_default_str();
   command->add_option("--segments", args->segments, "segments per view")
       ->capture_default_str()
       ->check(CLI::Range(1, 20));

@@ -12,6 +12,7 @@
 #include "cli/flag_checks.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
+#include "policy/model_config.h"
 #include "policy/network.h"
 #include "policy/scene_inference.h"
 #include "policy/trace.h"
@@ -93,9 +94,7 @@ VerbRunner AddInferFlags(CLI::App* command) {
                    "without --checkpoint: default, clip, vlm, sam, merge, prune or gos (untrained)")
       ->capture_default_str()
       ->excludes(checkpoint);
-  command
-      ->add_option("--config", args->config,
-                   "without --checkpoint: small, small_boxes, small_fine, small_anchor or paper")
+  command->add_option("--config", args->config, "without --checkpoint: " + NamedModelConfigList())
       ->capture_default_str()
       ->excludes(checkpoint);
   command

@@ -375,9 +375,8 @@ VerbRunner AddTableFlags(CLI::App* command) {
       ->required();
   command->add_option("--rows", args->rows, "rows to run, comma-separated")->capture_default_str();
   command
-      ->add_option(
-          "--config", args->config,
-          "small, small_boxes, small_fine, small_anchor, paper, or a JSON file of config fields")
+      ->add_option("--config", args->config,
+                   NamedModelConfigList() + ", or a JSON file of config fields")
       ->capture_default_str();
   command->add_option("--epochs", args->epochs, "training epochs per row")
       ->capture_default_str()

@@ -334,9 +334,8 @@ VerbRunner AddTrainFlags(CLI::App* command) {
   command->add_option("--model", args->model, "default, clip, vlm, sam, merge, prune or gos")
       ->capture_default_str();
   command
-      ->add_option(
-          "--config", args->config,
-          "small, small_boxes, small_fine, small_anchor, paper, or a JSON file of config fields")
+      ->add_option("--config", args->config,
+                   NamedModelConfigList() + ", or a JSON file of config fields")
       ->capture_default_str();
   command->add_option("--out", args->out, "checkpoint to write (every epoch)")->required();
   command->add_flag("--resume", args->resume, "continue the checkpoint at --out");

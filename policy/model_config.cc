@@ -173,6 +173,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"decoder_boxes", &ModelConfig::decoder_boxes, 0, 1},
       {"fine_zoom", &ModelConfig::fine_zoom, 0, 8},
       {"anchor_head", &ModelConfig::anchor_head, 0, 1},
+      {"anchor_gate_mm", &ModelConfig::anchor_gate_mm, 0, 1000},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
@@ -213,6 +214,8 @@ void ValidateModelConfig(const ModelConfig& config, const std::string& source_na
     refuse("text_dim is not a multiple of its head count (text_dim / 16)");
   }
   if (config.grid_patch_px > config.image_size_px) refuse("grid_patch_px > image_size_px");
+  if (config.anchor_gate_mm > 0 && config.anchor_head == 0)
+    refuse("anchor_gate_mm needs anchor_head");
   // Every field in range can still multiply up to a network no machine holds.
   for (const ModelVariant variant : kAllModelVariants) {
     const double gflops =
@@ -258,6 +261,13 @@ ModelConfig SmallAnchorConfig() {
   return config;
 }
 
+ModelConfig SmallAnchorGatedConfig() {
+  ModelConfig config = SmallAnchorConfig();
+  config.name = "small_anchor_gated";
+  config.anchor_gate_mm = 60;
+  return config;
+}
+
 ModelConfig PaperConfig() {
   ModelConfig config;
   config.name = "paper";
@@ -293,6 +303,7 @@ constexpr NamedConfig kNamedConfigs[] = {{"small", SmallConfig},
                                          {"small_boxes", SmallBoxesConfig},
                                          {"small_fine", SmallFineConfig},
                                          {"small_anchor", SmallAnchorConfig},
+                                         {"small_anchor_gated", SmallAnchorGatedConfig},
                                          {"paper", PaperConfig}};
 
 }  // namespace
@@ -304,14 +315,20 @@ bool IsNamedModelConfig(const std::string& name) {
   return false;
 }
 
-ModelConfig ParseModelConfig(const std::string& name) {
+std::string NamedModelConfigList() {
   std::string known;
   for (const NamedConfig& entry : kNamedConfigs) {
-    if (name == entry.name) return entry.make();
     if (!known.empty()) known += ", ";
     known += entry.name;
   }
-  throw InputError("unknown config '" + name + "' (known: " + known + ")");
+  return known;
+}
+
+ModelConfig ParseModelConfig(const std::string& name) {
+  for (const NamedConfig& entry : kNamedConfigs) {
+    if (name == entry.name) return entry.make();
+  }
+  throw InputError("unknown config '" + name + "' (known: " + NamedModelConfigList() + ")");
 }
 
 }  // namespace gos

@@ -53,7 +53,8 @@ std::string DefaultBlockSchedule(ModelVariant variant);
 // Sizes of one network. `small` trains on two CPU cores; `paper` is 192 px, D = 256, with the
 // public GoS code's depths.
 struct ModelConfig {
-  std::string name;        // "small" | "small_boxes" | "small_fine" | "small_anchor" | "paper"
+  std::string name;        // "small" | "small_boxes" | "small_fine" | "small_anchor" |
+                           // "small_anchor_gated" | "paper"
   int image_size_px = 96;  // each view is resized to this (square) before encoding
   int dim = 64;            // token width D
   int heads = 4;
@@ -94,6 +95,10 @@ struct ModelConfig {
   // its 3D centroid plus a predicted offset, with a probability; the action's translation is
   // the mode of that mixture. The heatmaps are still decoded and trained (trace, rotation head).
   int anchor_head = 0;
+  // With the anchor head, decoding only: 0 acts on the mixture's mode always; > 0 acts on the
+  // heatmaps' target instead when the mode lies farther than this (mm) from it (the anchors
+  // then picked another part than the heatmaps, as on the fridge's carry-to-dispenser step).
+  int anchor_gate_mm = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace
@@ -127,8 +132,11 @@ inline constexpr double kMaxConfigGflops = 600;
 // kMaxConfigGflops for every variant. Throws InputError("<source_name>: config: <problem>").
 void ValidateModelConfig(const ModelConfig& config, const std::string& source_name);
 
-// The configs known by name: "small", "small_boxes", "small_fine", "small_anchor", "paper".
+// The configs known by name: "small", "small_boxes", "small_fine", "small_anchor",
+// "small_anchor_gated", "paper".
 bool IsNamedModelConfig(const std::string& name);
+// Those names, comma-separated in their order ("small, small_boxes, ..."), for help and errors.
+std::string NamedModelConfigList();
 ModelConfig SmallConfig();
 // The small config with the box decoder (decoder_boxes = 1, one upsampling stage).
 ModelConfig SmallBoxesConfig();
@@ -137,6 +145,9 @@ ModelConfig SmallBoxesConfig();
 ModelConfig SmallFineConfig();
 // The small config with the anchor head (anchor_head = 1).
 ModelConfig SmallAnchorConfig();
+// small_anchor decoded with the heatmap gate (anchor_gate_mm = 60, about two heatmap cells at
+// the workspace); the same parameters, so export_checkpoint --config converts between them.
+ModelConfig SmallAnchorGatedConfig();
 ModelConfig PaperConfig();
 // Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, small_anchor,
 // paper)").

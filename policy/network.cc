@@ -208,9 +208,10 @@ struct AnchorArrays {
 };
 
 // Sample b's components, its target the mixture's mode (inside the workspace); keeps the
-// heatmaps' target when no segment proposed one.
+// heatmaps' target (sample->heatmap_target_W) when no segment proposed one, or when gate_m > 0
+// and the mode lies farther than gate_m from it.
 void DecodeAnchorTarget(const AnchorArrays& anchors, int b, const PolicyBatch& batch,
-                        const WorkspaceBox& workspace, PolicySampleOutput* sample) {
+                        const WorkspaceBox& workspace, double gate_m, PolicySampleOutput* sample) {
   const int64_t S = anchors.slots, K = anchors.count;
   std::vector<AnchorCandidate> candidates;
   for (int64_t k = 0; k < K; ++k) {
@@ -232,9 +233,14 @@ void DecodeAnchorTarget(const AnchorArrays& anchors, int b, const PolicyBatch& b
                    });
   const AnchorDecision decision = DecodeAnchors(candidates);
   if (decision.best >= 0) {
-    sample->action.target_W = decision.target_W.cwiseMax(workspace.min_W).cwiseMin(workspace.max_W);
-    sample->translation_score = decision.density;
+    const Eigen::Vector3d mode_W =
+        decision.target_W.cwiseMax(workspace.min_W).cwiseMin(workspace.max_W);
     sample->anchor_best = decision.best;
+    sample->anchor_gated = gate_m > 0 && (mode_W - sample->heatmap_target_W).norm() > gate_m;
+    if (!sample->anchor_gated) {
+      sample->action.target_W = mode_W;
+      sample->translation_score = decision.density;
+    }
   }
   sample->anchors = std::move(candidates);
 }
@@ -290,7 +296,9 @@ PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
         BackProjectInParallel(cameras, sample.heatmaps, H, workspace, config_.workspace_grid));
     sample.action.target_W = sample.heatmap_target_W = target.target_W;
     sample.translation_score = target.score;
-    if (tensors.anchor_logits.defined()) DecodeAnchorTarget(anchors, b, batch, workspace, &sample);
+    if (tensors.anchor_logits.defined()) {
+      DecodeAnchorTarget(anchors, b, batch, workspace, 1e-3 * config_.anchor_gate_mm, &sample);
+    }
 
     sample.rotation_logits.assign(rotation.begin() + static_cast<size_t>(b) * 3 * bins,
                                   rotation.begin() + static_cast<size_t>(b + 1) * 3 * bins);

@@ -123,9 +123,11 @@ struct PolicySampleOutput {
   double translation_score = 0;                  // summed heatmap probability at the target
   // config.anchor_head: the mixture's components (policy/anchor_head.h), most probable first,
   // and the one whose mean was the mode (-1: none, the heatmaps' target was used). The action's
-  // target is then the mode; translation_score its density.
+  // target is then the mode and translation_score its density, unless anchor_gated: the mode
+  // lay farther than config.anchor_gate_mm from the heatmaps' target, which the action took.
   std::vector<AnchorCandidate> anchors;
   int anchor_best = -1;
+  bool anchor_gated = false;
   Eigen::Vector3d heatmap_target_W = Eigen::Vector3d::Zero();  // the heatmaps' target, always
   PolicyAction action;
   std::vector<int> final_tokens_per_view;  // alive tokens after the last block

@@ -46,7 +46,7 @@ const PaperTableRow& PaperRowOf(ModelVariant model);
 
 struct TableRecipe {
   std::filesystem::path data;    // absolute
-  std::string config = "small";  // small, small_boxes, small_fine, small_anchor, paper, or a JSON file (absolute)
+  std::string config = "small";  // a NamedModelConfigList() name or a JSON file (absolute)
   // gos train's schedule, the same for every row.
   int epochs = 3;  // docs/TABLE1.md: seven rows in 8 hours of two cores
   int batch = 16;

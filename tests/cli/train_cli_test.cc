@@ -15,6 +15,7 @@
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
 #include "policy/evaluation.h"
+#include "policy/model_config.h"
 #include "policy/training.h"
 #include "tests/cli/run_gos.h"
 #include "tests/support/subprocess.h"
@@ -168,7 +169,7 @@ TEST(TrainCliTest, BadFlagsAndDataGiveOneLineErrors) {
   ExpectOneLineError(RunGos(TrainArgs(out, "--world-size 2 --master nowhere")),
                      "--master: 'nowhere' is not HOST:PORT");
   ExpectOneLineError(RunGos("train --data " + Data() + " --config huge --out " + out.string()),
-                     "neither small, small_boxes, small_fine, small_anchor, paper nor a JSON file");
+                     "is neither a named config (" + NamedModelConfigList() + ") nor a JSON file");
   ExpectOneLineError(RunGos("train --data " + Data() + " --model gpt --out " + out.string()),
                      "unknown model 'gpt'");
   // An --out that cannot be written fails at the start (it failed after the first epoch), even

@@ -118,6 +118,40 @@ TEST(AnchorHeadTest, HeldSegmentsWithCentroidsPropose) {
             1e-9);
 }
 
+// The gate: the same weights decoded with a 1 mm gate act on the heatmaps' target (the mode
+// is never that close), with a 1 m gate on the mode; the components are the same.
+TEST(AnchorHeadTest, GateFallsBackToTheHeatmapsTargetWhenTheModeIsFar) {
+  const PolicySample sample = SampleWithUnknownCentroids(13);
+  ModelConfig tight = SmallAnchorGatedConfig();
+  tight.anchor_gate_mm = 1;
+  ModelConfig wide = SmallAnchorGatedConfig();
+  wide.anchor_gate_mm = 1000;
+  const PolicySampleOutput gated = Policy(ModelVariant::kGos, tight, 5).Infer({sample}).samples[0];
+  const PolicySampleOutput kept = Policy(ModelVariant::kGos, wide, 5).Infer({sample}).samples[0];
+  ASSERT_GE(gated.anchor_best, 0);
+  ASSERT_EQ(gated.anchors.size(), kept.anchors.size());
+  EXPECT_LT((gated.heatmap_target_W - kept.heatmap_target_W).norm(), 1e-9);
+
+  EXPECT_TRUE(gated.anchor_gated);
+  EXPECT_LT((gated.action.target_W - gated.heatmap_target_W).norm(), 1e-12);
+  EXPECT_FALSE(kept.anchor_gated);
+  const WorkspaceBox workspace;
+  const Eigen::Vector3d mode_W = DecodeAnchors(kept.anchors).target_W;
+  EXPECT_LT(
+      (kept.action.target_W - mode_W.cwiseMax(workspace.min_W).cwiseMin(workspace.max_W)).norm(),
+      1e-9);
+  EXPECT_GT((kept.action.target_W - gated.action.target_W).norm(), 1e-3);
+}
+
+TEST(AnchorHeadTest, GateNeedsTheAnchorHead) {
+  ModelConfig config = SmallConfig();
+  config.anchor_gate_mm = 60;
+  EXPECT_THROW(ValidateModelConfig(config, "x.json"), InputError);
+  EXPECT_EQ(ParseModelConfig("small_anchor_gated").anchor_gate_mm, 60);
+  EXPECT_EQ(ParseModelConfig("small_anchor_gated").anchor_head, 1);
+  EXPECT_EQ(SmallAnchorConfig().anchor_gate_mm, 0);
+}
+
 TEST(AnchorHeadTest, GradientReachesTheAnchorHeadAndTheEncoder) {
   at::manual_seed(4);
   const ModelConfig config = SmallAnchorConfig();
