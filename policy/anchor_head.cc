@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/error.h"
+
 namespace gos {
 
 double AnchorPenalty(double distance_m, double sigma_m) {
@@ -18,9 +20,16 @@ double Kernel(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 }  // namespace
 
-AnchorDecision DecodeAnchors(const std::vector<AnchorCandidate>& candidates,
-                             double min_probability) {
+double AnchorHeatmapWeight(double score_at_mean, double score_at_heatmap_target) {
+  if (!(score_at_heatmap_target > 0)) return 1;
+  return std::clamp(score_at_mean / score_at_heatmap_target, kAnchorMinHeatmapWeight, 1.0);
+}
+
+AnchorDecision DecodeAnchors(const std::vector<AnchorCandidate>& candidates, double min_probability,
+                             const std::vector<double>& weights) {
+  GOS_CHECK(weights.empty() || weights.size() == candidates.size());
   AnchorDecision decision;
+  double best_score = 0;
   double max_probability = 0;
   for (const AnchorCandidate& c : candidates)
     max_probability = std::max(max_probability, c.probability);
@@ -32,9 +41,11 @@ AnchorDecision DecodeAnchors(const std::vector<AnchorCandidate>& candidates,
     for (const AnchorCandidate& k : candidates) {
       density += k.probability * Kernel(candidates[j].mean_W, k.mean_W);
     }
-    if (decision.best < 0 || density > decision.density) {
+    const double score = weights.empty() ? density : density * weights[j];
+    if (decision.best < 0 || score > best_score) {
       decision.best = static_cast<int>(j);
       decision.density = density;
+      best_score = score;
     }
   }
   if (decision.best < 0) return decision;

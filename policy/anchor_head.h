@@ -57,7 +57,16 @@ struct AnchorDecision {
 // The mixture's mode: for each component mean with probability >= min_probability, the density
 // sum_k p_k exp(-AnchorPenalty(|mean_j - mean_k|)); the best one, moved by one mean-shift step
 // (the kernel-weighted mean of all component means around it). No candidates: best = -1.
+// `weights` (empty, or one per candidate) multiply the densities when the best is chosen: a
+// product with another expert's belief (ModelConfig::anchor_heatmap_product: the heatmaps').
 AnchorDecision DecodeAnchors(const std::vector<AnchorCandidate>& candidates,
-                             double min_probability = 1e-3);
+                             double min_probability = 1e-3,
+                             const std::vector<double>& weights = {});
+
+// The product decoding's weight of a component: the heatmaps' score at its mean relative to
+// their score at their own target, in [kAnchorMinHeatmapWeight, 1] (so that components the
+// heatmaps give nothing still rank by their density).
+inline constexpr double kAnchorMinHeatmapWeight = 1e-3;
+double AnchorHeatmapWeight(double score_at_mean, double score_at_heatmap_target);
 
 }  // namespace gos

@@ -134,11 +134,10 @@ double SampleHeatmapBicubic(const std::vector<float>& heatmap, int size, double 
   return value;
 }
 
-namespace {
-
-double BicubicScore(const std::vector<Camera>& cameras,
-                    const std::vector<std::vector<float>>& heatmaps, int size,
-                    const Eigen::Vector3d& p_W) {
+double HeatmapScoreAt(const std::vector<Camera>& cameras,
+                      const std::vector<std::vector<float>>& heatmaps, int size,
+                      const Eigen::Vector3d& p_W) {
+  GOS_CHECK(cameras.size() == heatmaps.size());
   double score = 0;
   for (size_t view = 0; view < cameras.size(); ++view) {
     double x = 0, y = 0;
@@ -149,8 +148,6 @@ double BicubicScore(const std::vector<Camera>& cameras,
   return score;
 }
 
-}  // namespace
-
 BackProjection RefineBackProjection(const std::vector<Camera>& cameras,
                                     const std::vector<std::vector<float>>& heatmaps, int size,
                                     const WorkspaceBox& box, int grid,
@@ -158,7 +155,7 @@ BackProjection RefineBackProjection(const std::vector<Camera>& cameras,
   GOS_CHECK(cameras.size() == heatmaps.size() && grid > 0 && size > 0);
   const Eigen::Vector3d cell = (box.max_W - box.min_W) / grid;
   BackProjection best = coarse;
-  best.score = BicubicScore(cameras, heatmaps, size, coarse.target_W);
+  best.score = HeatmapScoreAt(cameras, heatmaps, size, coarse.target_W);
   Eigen::Vector3d spacing = cell / 4;  // 9 points span +-1 cell
   for (int level = 0; level < 2; ++level, spacing /= 4) {
     const Eigen::Vector3d centre = best.target_W;
@@ -168,7 +165,7 @@ BackProjection RefineBackProjection(const std::vector<Camera>& cameras,
           const Eigen::Vector3d p_W = (centre + Eigen::Vector3d(i, j, k).cwiseProduct(spacing))
                                           .cwiseMax(box.min_W)
                                           .cwiseMin(box.max_W);
-          const double score = BicubicScore(cameras, heatmaps, size, p_W);
+          const double score = HeatmapScoreAt(cameras, heatmaps, size, p_W);
           if (score > best.score) {
             best.score = score;
             best.target_W = p_W;

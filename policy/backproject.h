@@ -69,6 +69,12 @@ BackProjection RefineBackProjection(const std::vector<Camera>& cameras,
                                     const WorkspaceBox& box, int grid,
                                     const BackProjection& coarse);
 
+// The views' heatmaps summed at world point p_W, each sampled bicubically (as the refinement
+// scores its lattice; a view the point is behind adds 0).
+double HeatmapScoreAt(const std::vector<Camera>& cameras,
+                      const std::vector<std::vector<float>>& heatmaps, int size,
+                      const Eigen::Vector3d& p_W);
+
 // Catmull-Rom sample of a heatmap at continuous coordinates (x, y) (cell centres at +0.5),
 // clamped at the border; 0 when the point lies outside the cell centres' span.
 double SampleHeatmapBicubic(const std::vector<float>& heatmap, int size, double x, double y);

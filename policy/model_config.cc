@@ -174,6 +174,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"fine_zoom", &ModelConfig::fine_zoom, 0, 8},
       {"anchor_head", &ModelConfig::anchor_head, 0, 1},
       {"anchor_gate_mm", &ModelConfig::anchor_gate_mm, 0, 1000},
+      {"anchor_heatmap_product", &ModelConfig::anchor_heatmap_product, 0, 1},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
@@ -216,6 +217,8 @@ void ValidateModelConfig(const ModelConfig& config, const std::string& source_na
   if (config.grid_patch_px > config.image_size_px) refuse("grid_patch_px > image_size_px");
   if (config.anchor_gate_mm > 0 && config.anchor_head == 0)
     refuse("anchor_gate_mm needs anchor_head");
+  if (config.anchor_heatmap_product > 0 && config.anchor_head == 0)
+    refuse("anchor_heatmap_product needs anchor_head");
   // Every field in range can still multiply up to a network no machine holds.
   for (const ModelVariant variant : kAllModelVariants) {
     const double gflops =
@@ -268,6 +271,13 @@ ModelConfig SmallAnchorGatedConfig() {
   return config;
 }
 
+ModelConfig SmallAnchorProductConfig() {
+  ModelConfig config = SmallAnchorConfig();
+  config.name = "small_anchor_product";
+  config.anchor_heatmap_product = 1;
+  return config;
+}
+
 ModelConfig PaperConfig() {
   ModelConfig config;
   config.name = "paper";
@@ -304,6 +314,7 @@ constexpr NamedConfig kNamedConfigs[] = {{"small", SmallConfig},
                                          {"small_fine", SmallFineConfig},
                                          {"small_anchor", SmallAnchorConfig},
                                          {"small_anchor_gated", SmallAnchorGatedConfig},
+                                         {"small_anchor_product", SmallAnchorProductConfig},
                                          {"paper", PaperConfig}};
 
 }  // namespace

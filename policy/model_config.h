@@ -54,7 +54,7 @@ std::string DefaultBlockSchedule(ModelVariant variant);
 // public GoS code's depths.
 struct ModelConfig {
   std::string name;        // "small" | "small_boxes" | "small_fine" | "small_anchor" |
-                           // "small_anchor_gated" | "paper"
+                           // "small_anchor_gated" | "small_anchor_product" | "paper"
   int image_size_px = 96;  // each view is resized to this (square) before encoding
   int dim = 64;            // token width D
   int heads = 4;
@@ -99,6 +99,10 @@ struct ModelConfig {
   // heatmaps' target instead when the mode lies farther than this (mm) from it (the anchors
   // then picked another part than the heatmaps, as on the fridge's carry-to-dispenser step).
   int anchor_gate_mm = 0;
+  // With the anchor head, decoding only: 1 picks the component whose density times the
+  // heatmaps' relative score at its mean (AnchorHeatmapWeight) is highest -- a product of the
+  // two experts, so a confident anchor on a part the heatmaps give nothing loses.
+  int anchor_heatmap_product = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace
@@ -133,7 +137,7 @@ inline constexpr double kMaxConfigGflops = 600;
 void ValidateModelConfig(const ModelConfig& config, const std::string& source_name);
 
 // The configs known by name: "small", "small_boxes", "small_fine", "small_anchor",
-// "small_anchor_gated", "paper".
+// "small_anchor_gated", "small_anchor_product", "paper".
 bool IsNamedModelConfig(const std::string& name);
 // Those names, comma-separated in their order ("small, small_boxes, ..."), for help and errors.
 std::string NamedModelConfigList();
@@ -148,6 +152,8 @@ ModelConfig SmallAnchorConfig();
 // small_anchor decoded with the heatmap gate (anchor_gate_mm = 60, about two heatmap cells at
 // the workspace); the same parameters, so export_checkpoint --config converts between them.
 ModelConfig SmallAnchorGatedConfig();
+// small_anchor decoded as the product with the heatmaps (anchor_heatmap_product = 1).
+ModelConfig SmallAnchorProductConfig();
 ModelConfig PaperConfig();
 // Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, small_anchor,
 // paper)").

@@ -210,8 +210,10 @@ struct AnchorArrays {
 // Sample b's components, its target the mixture's mode (inside the workspace); keeps the
 // heatmaps' target (sample->heatmap_target_W) when no segment proposed one, or when gate_m > 0
 // and the mode lies farther than gate_m from it.
+// With `cameras` (the translation views'), the mode is the product with the heatmaps.
 void DecodeAnchorTarget(const AnchorArrays& anchors, int b, const PolicyBatch& batch,
-                        const WorkspaceBox& workspace, double gate_m, PolicySampleOutput* sample) {
+                        const WorkspaceBox& workspace, double gate_m,
+                        const std::vector<Camera>* cameras, PolicySampleOutput* sample) {
   const int64_t S = anchors.slots, K = anchors.count;
   std::vector<AnchorCandidate> candidates;
   for (int64_t k = 0; k < K; ++k) {
@@ -231,7 +233,17 @@ void DecodeAnchorTarget(const AnchorArrays& anchors, int b, const PolicyBatch& b
                    [](const AnchorCandidate& a, const AnchorCandidate& c) {
                      return a.probability > c.probability;
                    });
-  const AnchorDecision decision = DecodeAnchors(candidates);
+  std::vector<double> weights;
+  if (cameras != nullptr) {
+    const double at_target =
+        HeatmapScoreAt(*cameras, sample->heatmaps, sample->heatmap_size, sample->heatmap_target_W);
+    for (const AnchorCandidate& candidate : candidates) {
+      weights.push_back(AnchorHeatmapWeight(
+          HeatmapScoreAt(*cameras, sample->heatmaps, sample->heatmap_size, candidate.mean_W),
+          at_target));
+    }
+  }
+  const AnchorDecision decision = DecodeAnchors(candidates, 1e-3, weights);
   if (decision.best >= 0) {
     const Eigen::Vector3d mode_W =
         decision.target_W.cwiseMax(workspace.min_W).cwiseMin(workspace.max_W);
@@ -297,7 +309,8 @@ PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
     sample.action.target_W = sample.heatmap_target_W = target.target_W;
     sample.translation_score = target.score;
     if (tensors.anchor_logits.defined()) {
-      DecodeAnchorTarget(anchors, b, batch, workspace, 1e-3 * config_.anchor_gate_mm, &sample);
+      DecodeAnchorTarget(anchors, b, batch, workspace, 1e-3 * config_.anchor_gate_mm,
+                         config_.anchor_heatmap_product != 0 ? &cameras : nullptr, &sample);
     }
 
     sample.rotation_logits.assign(rotation.begin() + static_cast<size_t>(b) * 3 * bins,

@@ -143,6 +143,51 @@ TEST(AnchorHeadTest, GateFallsBackToTheHeatmapsTargetWhenTheModeIsFar) {
   EXPECT_GT((kept.action.target_W - gated.action.target_W).norm(), 1e-3);
 }
 
+TEST(AnchorHeadTest, WeightsFromAnotherExpertOverruleAConfidentComponent) {
+  // Two views agree near x = 0.2; a third, more probable on its own, sits at x = 0.5.
+  const std::vector<AnchorCandidate> candidates = {Candidate(0, 0.25, Eigen::Vector3d(0.2, 0, 1)),
+                                                   Candidate(1, 0.25, Eigen::Vector3d(0.201, 0, 1)),
+                                                   Candidate(2, 0.5, Eigen::Vector3d(0.5, 0, 1))};
+  EXPECT_GE(DecodeAnchors(candidates).best, 2);
+  // The heatmaps give the lone component almost nothing: the pair wins.
+  const AnchorDecision product = DecodeAnchors(candidates, 1e-3, {1.0, 1.0, 0.01});
+  EXPECT_LT(product.best, 2);
+  EXPECT_LT((product.target_W - Eigen::Vector3d(0.2005, 0, 1)).norm(), 2e-3);
+  EXPECT_DOUBLE_EQ(AnchorHeatmapWeight(0.5, 1.0), 0.5);
+  EXPECT_DOUBLE_EQ(AnchorHeatmapWeight(0, 1.0), kAnchorMinHeatmapWeight);
+  EXPECT_DOUBLE_EQ(AnchorHeatmapWeight(1.2, 1.0), 1.0);  // bicubic overshoot
+  EXPECT_DOUBLE_EQ(AnchorHeatmapWeight(0.3, 0), 1.0);    // no heatmap belief: no weighting
+}
+
+// Infer with the product decoding: the target is DecodeAnchors of the components weighted by
+// the heatmaps' scores at their means, relative to the score at the heatmaps' own target.
+TEST(AnchorHeadTest, ProductDecodingWeightsTheComponentsByTheHeatmaps) {
+  const PolicySample sample = SampleWithUnknownCentroids(17);
+  const ModelConfig config = SmallAnchorProductConfig();
+  const PolicySampleOutput out = Policy(ModelVariant::kGos, config, 6).Infer({sample}).samples[0];
+  ASSERT_GE(out.anchor_best, 0);
+  std::vector<Camera> cameras;
+  for (int v = 0; v < config.translation_views; ++v) cameras.push_back(sample.views[v].camera);
+  const double at_target =
+      HeatmapScoreAt(cameras, out.heatmaps, out.heatmap_size, out.heatmap_target_W);
+  EXPECT_GT(at_target, 0);
+  std::vector<double> weights;
+  for (const AnchorCandidate& candidate : out.anchors) {
+    weights.push_back(AnchorHeatmapWeight(
+        HeatmapScoreAt(cameras, out.heatmaps, out.heatmap_size, candidate.mean_W), at_target));
+  }
+  const AnchorDecision decision = DecodeAnchors(out.anchors, 1e-3, weights);
+  EXPECT_EQ(decision.best, out.anchor_best);
+  const WorkspaceBox workspace;
+  EXPECT_LT(
+      (out.action.target_W - decision.target_W.cwiseMax(workspace.min_W).cwiseMin(workspace.max_W))
+          .norm(),
+      1e-9);
+  ModelConfig plain = SmallConfig();
+  plain.anchor_heatmap_product = 1;
+  EXPECT_THROW(ValidateModelConfig(plain, "x.json"), InputError);
+}
+
 TEST(AnchorHeadTest, GateNeedsTheAnchorHead) {
   ModelConfig config = SmallConfig();
   config.anchor_gate_mm = 60;
