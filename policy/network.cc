@@ -438,6 +438,19 @@ void FillTrace(const Policy& policy, const PolicySample& sample, const PolicySam
     }
     trace->views.push_back(std::move(trace_view));
   }
+  trace->anchor.reset();
+  if (output.anchor_best >= 0 && output.anchor_best < static_cast<int>(output.anchors.size())) {
+    const AnchorCandidate& best = output.anchors[output.anchor_best];
+    TraceAnchor anchor;
+    anchor.camera = trace->views.at(best.view).camera;
+    anchor.segment_id = best.segment_id;
+    anchor.probability = best.probability;
+    anchor.centroid_W = best.centroid_W;
+    anchor.mean_W = best.mean_W;
+    anchor.heatmap_target_W = output.heatmap_target_W;
+    anchor.gated = output.anchor_gated;
+    trace->anchor = anchor;
+  }
   trace->action.target_W = output.action.target_W;
   trace->action.euler_xyz_deg = output.action.euler_xyz_deg;
   trace->action.quaternion_xyzw = output.action.quaternion_xyzw;

@@ -372,6 +372,18 @@ Json StepJson(const Trace& trace) {
   } else {
     json["result"] = nullptr;
   }
+  if (trace.anchor) {
+    const TraceAnchor& a = *trace.anchor;
+    json["anchor"] = {{"camera", a.camera},
+                      {"segment_id", a.segment_id},
+                      {"probability", a.probability},
+                      {"centroid_W", NumberArray(a.centroid_W)},
+                      {"mean_W", NumberArray(a.mean_W)},
+                      {"heatmap_target_W", NumberArray(a.heatmap_target_W)},
+                      {"gated", a.gated}};
+  } else {
+    json["anchor"] = nullptr;
+  }
   return json;
 }
 
@@ -407,14 +419,31 @@ TraceStepResult ParseStepResult(const Node& node) {
   return result;
 }
 
-// Schema 2 steps have no "result".
+TraceAnchor ParseAnchor(const Node& node) {
+  node.ExpectFields(
+      {"camera", "segment_id", "probability", "centroid_W", "mean_W", "heatmap_target_W", "gated"});
+  TraceAnchor anchor;
+  anchor.camera = node.Field("camera").String();
+  anchor.segment_id = node.Field("segment_id").Int();
+  anchor.probability = node.Field("probability").Number();
+  anchor.centroid_W = node.Field("centroid_W").FixedVector<3>();
+  anchor.mean_W = node.Field("mean_W").FixedVector<3>();
+  anchor.heatmap_target_W = node.Field("heatmap_target_W").FixedVector<3>();
+  anchor.gated = node.Field("gated").Bool();
+  return anchor;
+}
+
+// Schema 2 steps have no "result", schema 2 and 3 steps no "anchor".
 Trace ParseStep(const Node& node, int schema = kTraceSchema) {
   if (schema == 2) {
     node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant",
                        "language", "seed", "step", "views", "action"});
-  } else {
+  } else if (schema == 3) {
     node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant",
                        "language", "seed", "step", "views", "action", "result"});
+  } else {
+    node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant",
+                       "language", "seed", "step", "views", "action", "result", "anchor"});
   }
   Trace trace;
   trace.model = node.Field("model").String();
@@ -428,8 +457,11 @@ Trace ParseStep(const Node& node, int schema = kTraceSchema) {
   trace.step = node.Field("step").Int();
   for (const Node& item : node.Field("views").Items()) trace.views.push_back(ParseView(item));
   trace.action = ParseAction(node.Field("action"));
-  if (schema != 2 && !node.Field("result").is_null()) {
+  if (schema >= 3 && !node.Field("result").is_null()) {
     trace.result = ParseStepResult(node.Field("result"));
+  }
+  if (schema >= 4 && !node.Field("anchor").is_null()) {
+    trace.anchor = ParseAnchor(node.Field("anchor"));
   }
   return trace;
 }
@@ -470,7 +502,7 @@ EpisodeTrace ParseEpisodeTraceJson(const std::string& text, const std::string& s
   // The version first: a newer trace fails on its schema, not on a field it added.
   if (!json.contains("schema")) root.Fail("missing field 'schema'");
   const int schema = root.Field("schema").Int();
-  if (schema != kTraceSchema && schema != 2) {
+  if (schema != kTraceSchema && schema != 2 && schema != 3) {
     root.Fail("trace schema " + std::to_string(schema) + " is not supported (expected " +
               std::to_string(kTraceSchema) + ")");
   }

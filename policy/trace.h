@@ -20,8 +20,9 @@ namespace gos {
 // Bumped on any incompatible change; readers refuse other versions. Schema 2: a file holds an
 // episode (steps plus outcome), views carry label maps and their images. Schema 3: a closed-
 // loop step carries its result (the expert's reference, errors, what the executor did);
-// schema 2 files still read (their steps have no result).
-inline constexpr int kTraceSchema = 3;
+// schema 2 files still read (their steps have no result). Schema 4: a step of an anchor-head
+// policy says which segment its translation came from (Trace::anchor); 2 and 3 still read.
+inline constexpr int kTraceSchema = 4;
 
 struct TraceSegment {
   int id = 0;
@@ -109,6 +110,21 @@ struct TraceStepResult {
   bool operator==(const TraceStepResult&) const = default;
 };
 
+// An anchor-head policy's translation (ModelConfig::anchor_head; policy/anchor_head.h): the
+// mixture component whose mean was the mode, and whether the action took it.
+struct TraceAnchor {
+  std::string camera;  // the component's view
+  int segment_id = 0;  // its segment: TraceSegment::id in that view
+  double probability = 0;
+  Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();        // the segment's centroid, world, m
+  Eigen::Vector3d mean_W = Eigen::Vector3d::Zero();            // centroid + offset: the mode's base
+  Eigen::Vector3d heatmap_target_W = Eigen::Vector3d::Zero();  // the heatmaps' own target
+  // The mode lay farther than ModelConfig::anchor_gate_mm from the heatmaps' target, so the
+  // action took the heatmaps' target instead.
+  bool gated = false;
+  bool operator==(const TraceAnchor&) const = default;
+};
+
 // The model name of a scripted expert's steps.
 inline constexpr const char kExpertTraceModel[] = "expert";
 
@@ -125,6 +141,7 @@ struct Trace {
   std::vector<TraceView> views;
   TraceAction action;
   std::optional<TraceStepResult> result;  // closed-loop steps (gos record); none for gos infer
+  std::optional<TraceAnchor> anchor;      // anchor-head policies only
   bool operator==(const Trace&) const = default;
 };
 
@@ -137,7 +154,7 @@ struct TraceOutcome {
 };
 
 // What a trace file holds: the steps of one episode in order (one for `gos infer`) and, for a
-// finished episode, its outcome. JSON {"schema": 3, "steps": [...], "outcome": {...} | null}.
+// finished episode, its outcome. JSON {"schema": 4, "steps": [...], "outcome": {...} | null}.
 struct EpisodeTrace {
   std::vector<Trace> steps;
   std::optional<TraceOutcome> outcome;
@@ -161,7 +178,7 @@ std::vector<int> RunLengthPairs(const std::vector<int>& values);
 // missing, unknown or mistyped field, or content that breaks ValidateTrace's rules.
 Trace ParseTraceJson(const std::string& text, const std::string& source_name);
 
-// The file format. Parsing also refuses a schema other than 2 and kTraceSchema ("<source_name>:
+// The file format. Parsing also refuses a schema other than 2, 3 and kTraceSchema ("<source_name>:
 // trace schema 1 is not supported (expected 3)"); the paths are "steps[3].views[2]...". A
 // step's "result" is null or {"reference": A | null, "reference_phase", "translation_error_mm",
 // "rotation_error_deg", "gripper_agrees", "collision_agrees", "executor", "executor_error_mm",

@@ -359,6 +359,18 @@ void ValidateStep(const Checker& check, const Trace& trace, const std::string& p
       check.Check(value >= 0, prefix + "result." + name, "negative");
     }
   }
+  if (trace.anchor) {
+    const TraceAnchor& a = *trace.anchor;
+    check.Check(!expert, prefix + "anchor", "must be null for model 'expert'");
+    check.Check(cameras.count(a.camera) == 1, prefix + "anchor.camera",
+                "camera '" + a.camera + "' is not one of the step's views");
+    check.UnitInterval(a.probability, prefix + "anchor.probability");
+    for (int i = 0; i < 3; ++i) {
+      check.Finite(a.centroid_W[i], prefix + "anchor.centroid_W");
+      check.Finite(a.mean_W[i], prefix + "anchor.mean_W");
+      check.Finite(a.heatmap_target_W[i], prefix + "anchor.heatmap_target_W");
+    }
+  }
 }
 
 }  // namespace

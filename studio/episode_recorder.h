@@ -1,7 +1,7 @@
 // One closed-loop episode (a policy, or the scripted expert) recorded for people, as
 // `gos record` writes it into a folder OUT:
 //   OUT/frames/step_NNN.png   one debug frame per step (ComposeDebugFrame, studio/overlay.h)
-//   OUT/trace.json            every step's trace (schema 3, with its result) and the outcome
+//   OUT/trace.json            every step's trace (schema 4, with its result) and the outcome
 //   OUT/inputs.json           per step the pass's cameras and proprio (policy/influence.h), so
 //                             that gos influence can re-run it from the trace
 //   OUT/episode.mp4           the frames as H.264 (studio/video.h): per step its debug frame

@@ -167,6 +167,7 @@ Json StepJson(const Trace& step, const std::vector<std::string>& goal_parts,
   json["seed"] = step.seed;
   json["action"] = ActionJson(step.action);
   json["result"] = ResultJson(step);
+  json["anchor_line"] = step.anchor ? Json(AnchorLine(step)) : Json(nullptr);
   json["goal_parts"] = GoalPartsJson(step, goal_parts);
   json["influence"] = influence ? StepInfluenceJson(*influence) : Json(nullptr);
   json["views"] = Json::array();

@@ -95,6 +95,7 @@
       };
       line('predicted', prefix + 'step ' + step.step + (expert ? ', the expert\'s own action ' : ', predicted target ') +
            actionText(step.action)).id = pane.label === 'A' ? 'predicted-line' : '';
+      if (step.anchor_line) line('', prefix + step.anchor_line);
       const result = step.result;
       if (!result) {
         line('', prefix + 'no step result (one forward pass, not a closed-loop step)');

@@ -492,6 +492,7 @@ void StudioApp::Impl::DrawTimeline(const PanelRect& rect) {
         step().step, action.target_W.x(), action.target_W.y(), action.target_W.z(),
         action.euler_xyz_deg.x(), action.euler_xyz_deg.y(), action.euler_xyz_deg.z(),
         action.gripper_open ? "open" : "closed", action.ignore_collisions ? "ignored" : "avoided");
+    if (step().anchor) ImGui::TextWrapped("%s", AnchorLine(step()).c_str());
   }
   ImGui::End();
 }

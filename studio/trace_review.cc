@@ -71,6 +71,29 @@ std::string StepResultLine(const Trace& step) {
   return line;
 }
 
+std::string AnchorLine(const Trace& step) {
+  if (!step.anchor) return "";
+  const TraceAnchor& a = *step.anchor;
+  std::string name = "segment " + std::to_string(a.segment_id);
+  for (const TraceView& view : step.views) {
+    if (view.camera != a.camera) continue;
+    for (const TraceSegment& segment : view.segments) {
+      if (segment.id == a.segment_id) name = "'" + segment.name + "'";
+    }
+  }
+  char text[160];
+  const std::string on = a.camera + "'s " + name;
+  const double apart_mm = 1000 * (a.mean_W - a.heatmap_target_W).norm();
+  if (a.gated) {
+    std::snprintf(text, sizeof(text), " (p %.2f) was %.0f mm from it)", a.probability, apart_mm);
+    return "translation: the heatmaps' target (gated: the anchor on " + on + text;
+  }
+  std::snprintf(text, sizeof(text),
+                " (p %.2f), centroid + %.0f mm; the heatmaps' target %.0f mm away", a.probability,
+                1000 * (a.mean_W - a.centroid_W).norm(), apart_mm);
+  return "translation: anchored on " + on + text;
+}
+
 // ---------------------------------------------------------------------------------------------
 // 3. Goal-part tracking
 

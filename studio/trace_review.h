@@ -41,6 +41,12 @@ bool StepStuck(const Trace& step);
 // reference (done) | executor: ..." when the expert had nothing left, "" without a result.
 std::string StepResultLine(const Trace& step);
 
+// Where an anchor-head policy's translation came from (Trace::anchor), "" for other steps:
+// "translation: anchored on front's 'oven/handle' (p 0.31), centroid + 42 mm; the heatmaps'
+// target 12 mm away", or, when the gate fired, "translation: the heatmaps' target (gated: the
+// anchor on front's 'oven/handle' (p 0.31) was 81 mm from it)".
+std::string AnchorLine(const Trace& step);
+
 // ---- Goal-part tracking
 
 // What became of a goal part in one view after block k.

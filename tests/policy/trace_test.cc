@@ -161,7 +161,7 @@ TEST(TraceTest, SameTraceGivesTheSameBytesInAFixedKeyOrder) {
   WriteTrace(dir.path() / "a.json", EpisodeTrace{{MakeTrace()}, std::nullopt});
   WriteTrace(dir.path() / "b.json", EpisodeTrace{{MakeTrace()}, std::nullopt});
   const std::string file =
-      R"({"schema":3,"steps":[)" + json.substr(0, json.size() - 1) + R"(],"outcome":null})" + "\n";
+      R"({"schema":4,"steps":[)" + json.substr(0, json.size() - 1) + R"(],"outcome":null})" + "\n";
   EXPECT_EQ(testing::ReadFile(dir.path() / "a.json"), file);
   EXPECT_EQ(testing::ReadFile(dir.path() / "b.json"), file);
   // One line; keys in the order of the structs, every key present.
@@ -197,16 +197,16 @@ void ExpectEpisodeRefused(const std::function<void(Json&)>& edit, const std::str
 
 TEST(TraceTest, RefusesOtherSchemaVersions) {
   ExpectEpisodeRefused([](Json& json) { json["schema"] = 1; },
-                       "trace.json: trace schema 1 is not supported (expected 3)");
+                       "trace.json: trace schema 1 is not supported (expected 4)");
   // The version is checked before anything else: a future trace with new fields still
   // fails on its schema.
   ExpectEpisodeRefused(
       [](Json& json) {
-        json["schema"] = 4;
+        json["schema"] = 5;
         json["new_field"] = true;
         json.erase("steps");
       },
-      "trace.json: trace schema 4 is not supported (expected 3)");
+      "trace.json: trace schema 5 is not supported (expected 4)");
   ExpectEpisodeRefused([](Json& json) { json.erase("schema"); },
                        "trace.json: missing field 'schema'");
   ExpectEpisodeRefused([](Json& json) { json["schema"] = "2"; },
@@ -218,7 +218,7 @@ TEST(TraceTest, RefusesOtherSchemaVersions) {
     ParseEpisodeTraceJson(old.dump(), "old.json");
     ADD_FAILURE() << "accepted a schema-1 trace";
   } catch (const InputError& error) {
-    EXPECT_STREQ(error.what(), "old.json: trace schema 1 is not supported (expected 3)");
+    EXPECT_STREQ(error.what(), "old.json: trace schema 1 is not supported (expected 4)");
   }
 }
 
@@ -226,6 +226,7 @@ TEST(TraceTest, Schema2FilesStillReadAndHaveNoStepResults) {
   Json json = Json::parse(EpisodeTraceToJson(EpisodeTrace{{MakeTrace()}, std::nullopt}));
   json["schema"] = 2;
   json["steps"][0].erase("result");
+  json["steps"][0].erase("anchor");
   const EpisodeTrace read = ParseEpisodeTraceJson(json.dump(), "old.json");
   ASSERT_EQ(read.steps.size(), 1u);
   EXPECT_FALSE(read.steps[0].result.has_value());
@@ -239,6 +240,51 @@ TEST(TraceTest, Schema2FilesStillReadAndHaveNoStepResults) {
   } catch (const InputError& error) {
     EXPECT_STREQ(error.what(), "old.json: steps[0]: unknown field 'result'");
   }
+}
+
+TEST(TraceTest, Schema3FilesStillReadAndHaveNoAnchor) {
+  Json json = Json::parse(EpisodeTraceToJson(EpisodeTrace{{MakeTrace()}, std::nullopt}));
+  json["schema"] = 3;
+  json["steps"][0].erase("anchor");
+  const EpisodeTrace read = ParseEpisodeTraceJson(json.dump(), "old.json");
+  ASSERT_EQ(read.steps.size(), 1u);
+  EXPECT_FALSE(read.steps[0].anchor.has_value());
+  // A schema-4 step must say "anchor" (null or an object).
+  ExpectEpisodeRefused([](Json& json) { json["steps"][0].erase("anchor"); },
+                       "trace.json: steps[0]: missing field 'anchor'");
+}
+
+TEST(TraceTest, AnAnchorRoundTripsAndIsValidated) {
+  Trace trace = MakeTrace();
+  TraceAnchor anchor;
+  anchor.camera = "front";
+  anchor.segment_id = 3;
+  anchor.probability = 0.25;
+  anchor.centroid_W = Eigen::Vector3d(0.3, -0.1, 0.95);
+  anchor.mean_W = Eigen::Vector3d(0.33, -0.1, 0.99);
+  anchor.heatmap_target_W = Eigen::Vector3d(0.31, -0.12, 0.98);
+  anchor.gated = true;
+  trace.anchor = anchor;
+  const EpisodeTrace episode{{trace}, std::nullopt};
+  EXPECT_EQ(ParseEpisodeTraceJson(EpisodeTraceToJson(episode), "trace.json"), episode);
+  ExpectEpisodeRefused(
+      [&](Json& json) {
+        json["steps"][0]["anchor"] = Json::parse(EpisodeTraceToJson(episode))["steps"][0]["anchor"];
+        json["steps"][0]["anchor"]["camera"] = "ceiling";
+      },
+      "trace.json: steps[0].anchor.camera: camera 'ceiling' is not one of the step's views");
+  ExpectEpisodeRefused(
+      [&](Json& json) {
+        json["steps"][0]["anchor"] = Json::parse(EpisodeTraceToJson(episode))["steps"][0]["anchor"];
+        json["steps"][0]["anchor"]["probability"] = 1.5;
+      },
+      "trace.json: steps[0].anchor.probability: must be in [0, 1], got 1.5");
+  ExpectEpisodeRefused(
+      [&](Json& json) {
+        json["steps"][0]["anchor"] = Json::parse(EpisodeTraceToJson(episode))["steps"][0]["anchor"];
+        json["steps"][0]["anchor"].erase("gated");
+      },
+      "trace.json: steps[0].anchor: missing field 'gated'");
 }
 
 TEST(TraceTest, AStepResultRoundTripsAndIsValidated) {
@@ -555,7 +601,7 @@ TEST(TraceTest, ReadNamesTheFile) {
     ReadTrace(path);
     ADD_FAILURE() << "read schema 1";
   } catch (const InputError& error) {
-    EXPECT_EQ(error.what(), path.string() + ": trace schema 1 is not supported (expected 3)");
+    EXPECT_EQ(error.what(), path.string() + ": trace schema 1 is not supported (expected 4)");
   }
 }
 

@@ -67,6 +67,34 @@ TEST(TraceReviewTest, StepResultLineSaysTheErrorsTheExecutorAndStuck) {
   EXPECT_EQ(StepResultLine(step), "expert's own action | executor: reached");
 }
 
+TEST(TraceReviewTest, AnchorLineNamesTheSegmentAndSaysWhetherTheGateFired) {
+  Trace step;
+  step.model = "gos";
+  EXPECT_EQ(AnchorLine(step), "");
+  TraceView front;
+  front.camera = "front";
+  front.segments = {{4, "oven/door", 400, {0, 0, 10, 10}}, {7, "oven/handle", 30, {2, 2, 4, 3}}};
+  step.views = {front};
+  TraceAnchor anchor;
+  anchor.camera = "front";
+  anchor.segment_id = 7;
+  anchor.probability = 0.314;
+  anchor.centroid_W = Eigen::Vector3d(0.3, 0, 1.0);
+  anchor.mean_W = Eigen::Vector3d(0.3, 0.042, 1.0);              // centroid + 42 mm
+  anchor.heatmap_target_W = Eigen::Vector3d(0.3, 0.042, 1.012);  // 12 mm away
+  step.anchor = anchor;
+  EXPECT_EQ(AnchorLine(step),
+            "translation: anchored on front's 'oven/handle' (p 0.31), centroid + 42 mm; the "
+            "heatmaps' target 12 mm away");
+  step.anchor->gated = true;
+  step.anchor->heatmap_target_W = Eigen::Vector3d(0.3, 0.042, 1.081);
+  EXPECT_EQ(AnchorLine(step),
+            "translation: the heatmaps' target (gated: the anchor on front's 'oven/handle' (p "
+            "0.31) was 81 mm from it)");
+  step.anchor->segment_id = 9;  // not among the traced segments
+  EXPECT_NE(AnchorLine(step).find("front's segment 9"), std::string::npos);
+}
+
 // Four segments; block 1 merges the handle with the floor (the floor dominates), block 2 prunes
 // the door, block 3 is plain. Goal parts: the door and the handle; the table is never merged.
 Trace MakeGoalPartStep() {
