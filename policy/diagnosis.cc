@@ -14,6 +14,7 @@
 #include "base/error.h"
 #include "base/file_io.h"
 #include "base/html_escape.h"
+#include "scenes/camera_rig.h"
 
 namespace gos {
 
@@ -34,7 +35,27 @@ bool DiagnosedStep::operator==(const DiagnosedStep& other) const {
          a.has_reference == b.has_reference &&
          (!a.has_reference || same_action(a.reference, b.reference)) &&
          a.reference_phase == b.reference_phase && a.executor == b.executor && a.stuck == b.stuck &&
-         check_reason == other.check_reason;
+         check_reason == other.check_reason && anchor == other.anchor;
+}
+
+std::optional<DiagnosedAnchor> AnchorOfStep(const ProposedAction& proposed) {
+  if (proposed.output == nullptr || proposed.sample == nullptr) return std::nullopt;
+  const PolicySampleOutput& output = *proposed.output;
+  if (output.anchor_best < 0 || output.anchor_best >= static_cast<int>(output.anchors.size())) {
+    return std::nullopt;
+  }
+  const AnchorCandidate& best = output.anchors[output.anchor_best];
+  DiagnosedAnchor anchor;
+  anchor.camera = best.view < static_cast<int>(kCameraNames.size()) ? kCameraNames[best.view] : "?";
+  anchor.segment = "segment " + std::to_string(best.segment_id);
+  if (best.view < static_cast<int>(proposed.sample->views.size())) {
+    for (const Segment& segment : proposed.sample->views[best.view].segments) {
+      if (segment.id == best.segment_id && !segment.name.empty()) anchor.segment = segment.name;
+    }
+  }
+  anchor.probability = best.probability;
+  anchor.gated = output.anchor_gated;
+  return anchor;
 }
 
 // ---- 1. Classification --------------------------------------------------------------------------
@@ -164,7 +185,12 @@ std::string DiagnosisJson(const DiagnosisResults& results) {
                        {"executor", d.executor},
                        {"executor_error_mm", d.executor_error_m * 1000},
                        {"stuck", d.stuck},
-                       {"check", step.check_reason}});
+                       {"check", step.check_reason},
+                       {"anchor", step.anchor ? Json{{"camera", step.anchor->camera},
+                                                     {"segment", step.anchor->segment},
+                                                     {"probability", step.anchor->probability},
+                                                     {"gated", step.anchor->gated}}
+                                              : Json()}});
     }
     const EvalEpisodeResult& r = episode.result;
     episodes.push_back({{"task", r.task},
@@ -253,6 +279,14 @@ DiagnosisResults ParseDiagnosisJson(const std::string& text, const std::string& 
       d.executor_error_m = Field<double>(j, "executor_error_mm", at) / 1000;
       d.stuck = Field<bool>(j, "stuck", at);
       step.check_reason = Field<std::string>(j, "check", at);
+      // Files written before 2026-12-22 have no "anchor".
+      if (j.contains("anchor") && !j.at("anchor").is_null()) {
+        const std::string a = at + ".anchor";
+        const Json& anchor = j.at("anchor");
+        step.anchor = DiagnosedAnchor{
+            Field<std::string>(anchor, "camera", a), Field<std::string>(anchor, "segment", a),
+            Field<double>(anchor, "probability", a), Field<bool>(anchor, "gated", a)};
+      }
       episode.steps.push_back(step);
     }
     results.episodes.push_back(std::move(episode));
@@ -366,7 +400,8 @@ DiagnosisResults RunDiagnosis(const std::vector<EvalEpisodeSpec>& plan, ActionSo
     DiagnosedEpisode episode;
     const auto user_on_step = options.eval.on_step;
     eval.on_step = [&](const TaskScene& task_scene, const EvalStep& step) {
-      episode.steps.push_back({step.step, step.proposed.action, step.diagnosis, step.check.reason});
+      episode.steps.push_back({step.step, step.proposed.action, step.diagnosis, step.check.reason,
+                               AnchorOfStep(step.proposed)});
       if (user_on_step) user_on_step(task_scene, step);
     };
     episode.result = RunEvalEpisode(spec, source, eval);

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,13 +29,27 @@ inline constexpr const char* kDiagnosisFormat = "gos-diagnosis-1";
 inline constexpr double kFailingTranslationM = kPolicyStepTolerance.position_m;
 inline constexpr double kFailingRotationRad = kPolicyStepTolerance.rotation_rad;  // 20 deg
 
+// An anchor-head policy's step: the segment its target's mixture mode came from (the trace's
+// TraceAnchor in short) and whether the gate gave the action the heatmaps' target instead.
+struct DiagnosedAnchor {
+  std::string camera;
+  std::string segment;  // Segment::name, or "segment N" when it has none
+  double probability = 0;
+  bool gated = false;
+  bool operator==(const DiagnosedAnchor&) const = default;
+};
+
 struct DiagnosedStep {
   int step = 0;
   KeyframeAction proposed;
   StepDiagnosis diagnosis;
-  std::string check_reason;  // the task's check after the step
+  std::string check_reason;               // the task's check after the step
+  std::optional<DiagnosedAnchor> anchor;  // anchor-head policies only
   bool operator==(const DiagnosedStep& other) const;
 };
+
+// The anchor record of a policy's step (nullopt without an anchor head or without a mode).
+std::optional<DiagnosedAnchor> AnchorOfStep(const ProposedAction& proposed);
 
 struct DiagnosedEpisode {
   EvalEpisodeResult result;

@@ -78,7 +78,7 @@ std::string CauseBarsSvg(const std::map<std::string, int>& causes, int total) {
 std::string StepTable(const DiagnosedEpisode& episode) {
   std::string html =
       "<table class=\"steps\"><tr><th>step</th><th>reference</th><th>error mm</th>"
-      "<th>rot deg</th><th>gripper</th><th>executor</th><th>stuck</th></tr>";
+      "<th>rot deg</th><th>gripper</th><th>executor</th><th>stuck</th><th>anchored on</th></tr>";
   for (const DiagnosedStep& step : episode.steps) {
     const StepDiagnosis& d = step.diagnosis;
     const bool failing = step.step == episode.first_failing_step;
@@ -89,7 +89,12 @@ std::string StepTable(const DiagnosedEpisode& episode) {
             "</td><td>" +
             (d.has_reference ? Format("%.0f", d.rotation_error_rad * 57.29577951308232) : "-") +
             "</td><td>" + (d.gripper_agrees ? "agrees" : "<b>differs</b>") + "</td><td>" +
-            EscapeHtml(d.executor) + "</td><td>" + (d.stuck ? "stuck" : "") + "</td></tr>";
+            EscapeHtml(d.executor) + "</td><td>" + (d.stuck ? "stuck" : "") + "</td><td>" +
+            (step.anchor ? EscapeHtml(step.anchor->camera + ": " + step.anchor->segment) +
+                               Format(" (p %.2f)", step.anchor->probability) +
+                               (step.anchor->gated ? " gated" : "")
+                         : std::string()) +
+            "</td></tr>";
   }
   return html + "</table>";
 }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "base/error.h"
 
 namespace gos {
@@ -85,6 +87,53 @@ TEST(DiagnosisTest, JsonRoundTripsAndSummarisesPerTask) {
   EXPECT_NE(json.find("\"median_step0_translation_error_mm\": 10"), std::string::npos) << json;
   EXPECT_THROW(ParseDiagnosisJson("{\"format\": \"other\"}", "d.json"), InputError);
   EXPECT_THROW(ParseDiagnosisJson("not json", "d.json"), InputError);
+}
+
+TEST(DiagnosisTest, AnAnchoredStepRoundTripsAndOldFilesReadWithout) {
+  DiagnosedStep anchored = Step(1, 0.04);
+  anchored.anchor = DiagnosedAnchor{"front", "grill/handle <i>", 0.25, true};
+  const DiagnosisResults results =
+      Results({Episode({Step(0, 0.01), anchored}, false, "no success after 2 steps")});
+  const std::string json = DiagnosisJson(results);
+  const DiagnosisResults read = ParseDiagnosisJson(json, "d.json");
+  ASSERT_EQ(read.episodes.size(), 1u);
+  EXPECT_EQ(read.episodes[0].steps, results.episodes[0].steps);
+  EXPECT_FALSE(read.episodes[0].steps[0].anchor.has_value());
+  ASSERT_TRUE(read.episodes[0].steps[1].anchor.has_value());
+  EXPECT_EQ(read.episodes[0].steps[1].anchor->segment, "grill/handle <i>");
+  // A file written before the field existed: its steps have no "anchor" key.
+  nlohmann::ordered_json old = nlohmann::ordered_json::parse(json);
+  for (auto& step : old["episodes"][0]["trace"]) step.erase("anchor");
+  EXPECT_FALSE(ParseDiagnosisJson(old.dump(), "old.json").episodes[0].steps[1].anchor);
+  // The report names the segment, escaped.
+  const std::string html = DiagnosisReportHtml(results);
+  EXPECT_NE(html.find("front: grill/handle &lt;i&gt; (p 0.25) gated"), std::string::npos);
+}
+
+TEST(DiagnosisTest, AnchorOfStepNamesTheModesSegment) {
+  PolicySample sample;
+  sample.views.resize(2);
+  Segment handle;
+  handle.id = 7;
+  handle.name = "oven/handle";
+  sample.views[1].segments = {handle};
+  PolicySampleOutput output;
+  ProposedAction proposed;
+  proposed.sample = &sample;
+  proposed.output = &output;
+  EXPECT_FALSE(AnchorOfStep(proposed).has_value());  // no mode: not an anchor-head policy
+  AnchorCandidate candidate;
+  candidate.view = 1;
+  candidate.segment_id = 7;
+  candidate.probability = 0.5;
+  output.anchors = {candidate};
+  output.anchor_best = 0;
+  const std::optional<DiagnosedAnchor> anchor = AnchorOfStep(proposed);
+  ASSERT_TRUE(anchor.has_value());
+  EXPECT_EQ(*anchor, (DiagnosedAnchor{"back", "oven/handle", 0.5, false}));
+  output.anchors[0].segment_id = 3;  // a segment the sample does not name
+  EXPECT_EQ(AnchorOfStep(proposed)->segment, "segment 3");
+  EXPECT_FALSE(AnchorOfStep(ProposedAction{}).has_value());  // a scripted source
 }
 
 TEST(DiagnosisTest, MergeRefusesAnotherRunAndATwiceSeenEpisode) {
