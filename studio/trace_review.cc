@@ -78,7 +78,7 @@ std::string AnchorLine(const Trace& step) {
   for (const TraceView& view : step.views) {
     if (view.camera != a.camera) continue;
     for (const TraceSegment& segment : view.segments) {
-      if (segment.id == a.segment_id) name = "'" + segment.name + "'";
+      if (segment.id == a.segment_id && !segment.name.empty()) name = "'" + segment.name + "'";
     }
   }
   char text[160];

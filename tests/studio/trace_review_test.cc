@@ -93,6 +93,9 @@ TEST(TraceReviewTest, AnchorLineNamesTheSegmentAndSaysWhetherTheGateFired) {
             "0.31) was 81 mm from it)");
   step.anchor->segment_id = 9;  // not among the traced segments
   EXPECT_NE(AnchorLine(step).find("front's segment 9"), std::string::npos);
+  step.views[0].segments[1].name = "";  // an `auto` segment has no name
+  step.anchor->segment_id = 7;
+  EXPECT_NE(AnchorLine(step).find("front's segment 7"), std::string::npos);
 }
 
 // Four segments; block 1 merges the handle with the floor (the floor dominates), block 2 prunes
