@@ -57,7 +57,9 @@ struct TrainArgs {
   double label_sigma = kHeatmapSigmaCells;  // the heatmap label's Gaussian, cells
   uint64_t seed = 0;
   int threads = 2;
-  std::string tasks;  // "a,b": only these; empty: all
+  std::string tasks;                   // "a,b": only these; empty: all
+  std::string train_only;              // "anchor,head": only parameters named so; empty: all
+  std::string anchor_assign = "part";  // anchor_head: "part" (AnchorPartTable) or "nearest"
   bool no_augment = false;
   bool no_balance = false;   // visit samples uniformly instead of the same share per task
   bool no_prefetch = false;  // load batches on the training thread
@@ -79,6 +81,20 @@ std::vector<std::string> SplitTasks(const std::string& csv) {
     tasks.push_back(name);
   }
   return tasks;
+}
+
+// "--train-only anchor,head" -> {"anchor", "head"} (checked against the network's names later).
+std::vector<std::string> SplitPrefixes(const std::string& csv) {
+  std::vector<std::string> prefixes;
+  if (csv.empty() || csv.back() == ',')
+    throw InputError("--train-only: empty name in '" + csv + "'");
+  std::stringstream stream(csv);
+  std::string prefix;
+  while (std::getline(stream, prefix, ',')) {
+    if (prefix.empty()) throw InputError("--train-only: empty name in '" + csv + "'");
+    prefixes.push_back(prefix);
+  }
+  return prefixes;
 }
 
 // 1. The flags of data parallelism: refused before any rank waits for the others.
@@ -139,6 +155,7 @@ TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
   options.augment = !args.no_augment;
   options.balance_tasks = !args.no_balance;
   options.label_sigma_cells = args.label_sigma;
+  if (!args.train_only.empty()) options.trainable_prefixes = SplitPrefixes(args.train_only);
   options.threads = args.threads;
   options.prefetch = !args.no_prefetch;
   options.checkpoint = args.out;
@@ -180,6 +197,8 @@ ExplicitTrainerOptions GivenOptions(const std::set<std::string>& flags) {
   options.augment = given("--no-augment");
   options.balance_tasks = given("--no-balance");
   options.label_sigma_cells = given("--label-sigma");
+  options.trainable_prefixes = given("--train-only");
+  options.anchor_parts = given("--anchor-assign");
   return options;
 }
 
@@ -207,6 +226,24 @@ void PrintRunStart(const TrainArgs& args, ModelVariant variant, const ModelConfi
       static_cast<long long>(trainer.steps_per_epoch()), options.batch_size, options.learning_rate,
       static_cast<long long>(options.warmup_steps), options.label_sigma_cells, options.threads,
       args.world_size > 1 ? (", rank 0 of " + std::to_string(args.world_size)).c_str() : "");
+  if (!options.trainable_prefixes.empty()) {
+    std::string names;
+    for (const std::string& prefix : options.trainable_prefixes)
+      names += (names.empty() ? "" : ", ") + prefix;
+    std::fprintf(stderr, "gos train: training only %s; every other parameter is frozen\n",
+                 names.c_str());
+  }
+}
+
+// One line per task: the part each keyframe's label is assigned to.
+void PrintAnchorParts(const AnchorPartTable& table) {
+  for (const auto& [task, parts] : table.parts) {
+    std::string line;
+    for (size_t k = 0; k < parts.size(); ++k) {
+      line += (k ? ", " : "") + std::to_string(k) + " " + (parts[k].empty() ? "-" : parts[k]);
+    }
+    std::fprintf(stderr, "gos train: anchor parts of %s: %s\n", task.c_str(), line.c_str());
+  }
 }
 
 // 4. The group, the trainer, the epochs.
@@ -295,6 +332,15 @@ int RunTrain(const TrainArgs& args) {
   TrainingSet set(args.data, set_options);
   const std::map<std::string, int> episodes_per_task = CheckTrainingSet(args, set, tasks, talk);
   TrainerOptions options = RequestedOptions(args, set, episodes_per_task);
+  if (args.given.count("--anchor-assign") && config.anchor_head == 0) {
+    throw InputError("--anchor-assign: config '" + config.name +
+                     "' has no anchor head (anchor_head = 0)");
+  }
+  if (config.anchor_head != 0 && args.anchor_assign == "part" &&
+      (!args.resume || args.given.count("--anchor-assign"))) {
+    options.anchor_parts = ChooseAnchorParts(&set, config.translation_views);
+    if (talk) PrintAnchorParts(options.anchor_parts);
+  }
 
   // The checkpoint at --out: continued with --resume, never overwritten without it.
   const std::string out_name = args.out.string();
@@ -373,6 +419,16 @@ VerbRunner AddTrainFlags(CLI::App* command) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   command->add_option("--tasks", args->tasks, "only these tasks, comma-separated");
+  command->add_option("--train-only", args->train_only,
+                      "train only the parameters whose names start so, comma-separated (e.g. "
+                      "'anchor': the anchor head on a frozen network; usually with --init)");
+  command
+      ->add_option("--anchor-assign", args->anchor_assign,
+                   "anchor-head configs: assign each label to the part whose offset is the most "
+                   "constant for its keyframe, chosen from the data ('part'), or to the nearest "
+                   "centroids ('nearest', the rule before)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"part", "nearest"}));
   command->add_flag("--no-augment", args->no_augment, "train without augmentation");
   command->add_flag("--no-balance", args->no_balance,
                     "visit samples uniformly (default: every task gets the same share of an "

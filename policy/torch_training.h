@@ -6,6 +6,7 @@
 
 #include <ATen/ATen.h>
 
+#include "policy/anchor_parts.h"
 #include "policy/model_config.h"
 #include "policy/torch_network.h"
 #include "policy/training.h"
@@ -22,14 +23,20 @@ struct TrainingTargets {
   at::Tensor gripper;          // [B] long: 0 closed, 1 open
   at::Tensor collision;        // [B] long: 0 avoid, 1 ignore
   at::Tensor target_W;         // [B, 3] float: the TCP target, world m (the anchor head's label)
+  // anchor_head with an AnchorPartTable: [B, Vt, max_segments] float, the slots the label is
+  // assigned to (AnchorAssignment; a sample of zeros: the nearest centroids, kAnchorAssignM).
+  // Else undefined.
+  at::Tensor anchor_assign;
 };
 
 // Labels from each sample's PolicyTarget, projected through the sample's own (possibly
 // augmented) cameras. Rotation bins are recomputed when the sample was binned for another
 // rotation_bins than the config's. The heatmap labels are Gaussians of label_sigma_cells.
+// With `anchor_parts` (non-empty, anchor_head configs) the anchor assignment comes from it.
 TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
                                      const ModelConfig& config,
-                                     double label_sigma_cells = kHeatmapSigmaCells);
+                                     double label_sigma_cells = kHeatmapSigmaCells,
+                                     const AnchorPartTable* anchor_parts = nullptr);
 
 // Per-head losses summed over the batch's samples (scalars; `total` carries the gradient).
 struct LossSums {

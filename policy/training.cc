@@ -104,7 +104,8 @@ std::vector<float> GaussianHeatmap(int size, double x, double y, double sigma) {
 // ----------------------------------------------------------------------
 
 TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
-                                     const ModelConfig& config, double label_sigma_cells) {
+                                     const ModelConfig& config, double label_sigma_cells,
+                                     const AnchorPartTable* anchor_parts) {
   const int64_t B = static_cast<int64_t>(samples.size());
   const int Vt = config.translation_views, H = config.heatmap_size_px;
   const int bins = config.rotation_bins;
@@ -152,20 +153,45 @@ TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
     for (int axis = 0; axis < 3; ++axis)
       target_W[b * 3 + axis] = static_cast<float>(target.target_W[axis]);
   }
+  if (config.anchor_head != 0 && anchor_parts != nullptr && !anchor_parts->empty()) {
+    const int S = config.max_segments;
+    targets.anchor_assign = at::zeros({B, Vt, S}, at::kFloat);
+    float* assign = targets.anchor_assign.data_ptr<float>();
+    for (int64_t b = 0; b < B; ++b) {
+      const std::vector<float> weights = AnchorAssignment(
+          samples[b].input, Vt, S, anchor_parts->PartOf(samples[b].task, samples[b].keyframe));
+      std::copy(weights.begin(), weights.end(), assign + b * Vt * S);
+    }
+  }
   return targets;
 }
 
 namespace {
 
 // The anchor head's loss per sample, [B] (policy/anchor_head.h): the KL divergence from the
-// assignment q (softly the components whose centroids are nearest target_W) to the predicted
-// probabilities, plus the q-weighted pseudo-Huber penalty of the components' means.
-at::Tensor AnchorLoss(const PolicyTensors& tensors, const at::Tensor& target_W) {
+// assignment q to the predicted probabilities, plus the q-weighted pseudo-Huber penalty of the
+// components' means. q is `assign` normalised over the valid slots (policy/anchor_parts.h)
+// where that row has a valid assigned slot, else softly the components whose centroids are
+// nearest target_W.
+at::Tensor AnchorLoss(const PolicyTensors& tensors, const at::Tensor& target_W,
+                      const at::Tensor& assign_weights) {
   const at::Tensor invalid = tensors.anchor_valid.logical_not();
   const at::Tensor y = target_W.unsqueeze(1);                                // [B, 1, 3]
   const at::Tensor centroid_m = (tensors.anchor_centroids - y).norm(2, -1);  // [B, K]
-  const at::Tensor log_q =
-      at::log_softmax((-centroid_m / kAnchorAssignM).masked_fill(invalid, -1e9), -1);
+  at::Tensor log_q = at::log_softmax((-centroid_m / kAnchorAssignM).masked_fill(invalid, -1e9), -1);
+  if (assign_weights.defined()) {
+    // [B, Vt, max_segments] -> the batch's slots per view (BuildPolicyBatch pads every view to
+    // the batch's largest segment count, at most max_segments): [B, K = Vt S].
+    const int64_t B = assign_weights.size(0), Vt = assign_weights.size(1);
+    const int64_t S = tensors.anchor_valid.size(1) / Vt;
+    GOS_CHECK(S * Vt == tensors.anchor_valid.size(1) && S <= assign_weights.size(2));
+    const at::Tensor weights =
+        assign_weights.slice(2, 0, S).reshape({B, Vt * S}).masked_fill(invalid, 0);  // [B, K]
+    const at::Tensor total = weights.sum(1, /*keepdim=*/true);                       // [B, 1]
+    const at::Tensor log_assigned =
+        (weights / total.clamp_min(1e-12)).clamp_min(1e-30).log().masked_fill(weights <= 0, -1e9);
+    log_q = at::where(total > 0, log_assigned, log_q);
+  }
   const at::Tensor q = log_q.exp().masked_fill(invalid, 0);
   const at::Tensor log_p = at::log_softmax(tensors.anchor_logits, -1);
   const at::Tensor assign = (q * (log_q - log_p)).masked_fill(invalid, 0).sum(1);
@@ -202,8 +228,9 @@ LossSums SumPolicyLoss(const PolicyTensors& tensors, const TrainingTargets& targ
   sums.rotation = rotation.sum();
   sums.gripper = gripper.sum();
   sums.collision = collision.sum();
-  sums.anchor = tensors.anchor_logits.defined() ? AnchorLoss(tensors, targets.target_W).sum()
-                                                : at::zeros({}, at::kFloat);
+  sums.anchor = tensors.anchor_logits.defined()
+                    ? AnchorLoss(tensors, targets.target_W, targets.anchor_assign).sum()
+                    : at::zeros({}, at::kFloat);
   sums.total = sums.heatmap + sums.rotation + sums.gripper + sums.collision + sums.anchor;
   return sums;
 }
@@ -267,6 +294,8 @@ std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgr
   json["augment"] = options.augment;
   json["balance_tasks"] = options.balance_tasks;
   json["label_sigma_cells"] = options.label_sigma_cells;
+  json["trainable_prefixes"] = options.trainable_prefixes;
+  json["anchor_parts"] = nlohmann::ordered_json::parse(options.anchor_parts.Json());
   const nlohmann::ordered_json extra = nlohmann::ordered_json::parse(extra_json, nullptr, false);
   GOS_CHECK(extra.is_object());
   for (const auto& [key, value] : extra.items()) json[key] = value;
@@ -327,6 +356,40 @@ TrainingProgress ParseTrainingState(const std::string& training_json,
       throw InputError(source_name + ": checkpoint training.label_sigma_cells is not a width");
     }
     options->label_sigma_cells = sigma;
+  }
+  // Checkpoints from before the part assignment used the nearest centroids.
+  options->anchor_parts = {};
+  if (json.contains("anchor_parts")) {
+    const nlohmann::json& table = json.at("anchor_parts");
+    const auto bad = [&] {
+      return InputError(source_name +
+                        ": checkpoint training.anchor_parts is not an object of lists of part "
+                        "names");
+    };
+    if (!table.is_object()) throw bad();
+    for (const auto& [task, names] : table.items()) {
+      if (!names.is_array()) throw bad();
+      std::vector<std::string>& parts = options->anchor_parts.parts[task];
+      for (const nlohmann::json& name : names) {
+        if (!name.is_string()) throw bad();
+        parts.push_back(name.get<std::string>());
+      }
+    }
+  }
+  // Checkpoints from before --train-only trained every parameter.
+  options->trainable_prefixes.clear();
+  if (json.contains("trainable_prefixes")) {
+    const nlohmann::json& prefixes = json.at("trainable_prefixes");
+    if (!prefixes.is_array()) {
+      throw InputError(source_name + ": checkpoint training.trainable_prefixes is not a list");
+    }
+    for (const nlohmann::json& prefix : prefixes) {
+      if (!prefix.is_string()) {
+        throw InputError(source_name +
+                         ": checkpoint training.trainable_prefixes holds a non-string");
+      }
+      options->trainable_prefixes.push_back(prefix.get<std::string>());
+    }
   }
   return progress;
 }
@@ -390,6 +453,38 @@ struct Trainer::Impl {
   }
   bool printing() const { return options.progress && rank() == 0; }
 
+  // The parameters to train, in GosNetImpl::parameters() order; the others frozen.
+  std::vector<at::Tensor> TrainableParameters(GosNetImpl& net) const {
+    if (options.trainable_prefixes.empty()) return net.parameters();
+    const auto trained = [&](const std::string& name) {
+      for (const std::string& prefix : options.trainable_prefixes)
+        if (name.rfind(prefix, 0) == 0) return true;
+      return false;
+    };
+    for (const std::string& prefix : options.trainable_prefixes) {
+      bool found = false;
+      for (const auto& item : net.named_parameters())
+        found = found || item.key().rfind(prefix, 0) == 0;
+      if (!found) {
+        std::string modules;
+        for (const auto& item : net.named_children())
+          modules += (modules.empty() ? "" : ", ") + item.key();
+        throw InputError("no parameter of the " + policy.config().name + " network is named '" +
+                         prefix + "...' (its modules: " + modules + ")");
+      }
+    }
+    std::vector<at::Tensor> kept;
+    for (auto& item : net.named_parameters()) {
+      at::Tensor parameter = item.value();
+      if (trained(item.key())) {
+        kept.push_back(parameter);
+      } else {
+        parameter.set_requires_grad(false);
+      }
+    }
+    return kept;
+  }
+
   void Initialise() {
     if (options.batch_size < 1) throw InputError("batch size must be at least 1");
     if (options.epochs < 0) throw InputError("epochs must not be negative");
@@ -398,7 +493,7 @@ struct Trainer::Impl {
     if (options.threads > 0) at::set_num_threads(options.threads);
     GosNetImpl& net = policy.net();
     net.train();
-    parameters = net.parameters();
+    parameters = TrainableParameters(net);
     std::vector<at::Tensor> decay, no_decay;
     for (const at::Tensor& parameter : parameters) {
       num_values += parameter.numel();
@@ -464,7 +559,8 @@ struct Trainer::Impl {
     PreparedBatch prepared;
     prepared.count = static_cast<int64_t>(samples.size());
     if (samples.empty()) return prepared;
-    prepared.targets = BuildTrainingTargets(samples, policy.config(), options.label_sigma_cells);
+    prepared.targets = BuildTrainingTargets(samples, policy.config(), options.label_sigma_cells,
+                                            &options.anchor_parts);
     prepared.batch =
         BuildPolicyBatch(Inputs(&samples), policy.variant(), policy.config(), policy.tokenizer());
     return prepared;
@@ -690,6 +786,23 @@ void Trainer::Resume(const CheckpointMeta& meta, const std::string& source_name)
   differ("augmentation", stored.augment ? "on" : "off", mine.augment ? "on" : "off");
   differ("task balancing", stored.balance_tasks ? "on" : "off", mine.balance_tasks ? "on" : "off");
   differ("label sigma", text(stored.label_sigma_cells), text(mine.label_sigma_cells));
+  const auto joined = [](const std::vector<std::string>& prefixes) {
+    std::string text;
+    for (const std::string& prefix : prefixes) text += (text.empty() ? "" : ",") + prefix;
+    return text.empty() ? std::string("all parameters") : "--train-only " + text;
+  };
+  if (stored.anchor_parts.Json() != mine.anchor_parts.Json()) {
+    throw InputError(source_name + ": the checkpoint was trained with another anchor assignment (" +
+                     (stored.anchor_parts.empty() ? "nearest" : "part") + "), not this one (" +
+                     (mine.anchor_parts.empty() ? "nearest" : "part") +
+                     "; leave --anchor-assign out to resume, or start afresh)");
+  }
+  if (joined(stored.trainable_prefixes) != joined(mine.trainable_prefixes)) {
+    throw InputError(source_name + ": the checkpoint was trained with " +
+                     joined(stored.trainable_prefixes) + ", not " +
+                     joined(mine.trainable_prefixes) +
+                     " (leave the flag out to resume, or start afresh)");
+  }
   if (meta.optimizer_state.empty()) {
     throw InputError(source_name +
                      ": checkpoint holds no optimizer state (not written by gos "
@@ -761,6 +874,8 @@ TrainingResumePlan PlanTrainingResume(const LoadedCheckpoint& checkpoint, const 
   if (!given.augment) options.augment = stored.augment;
   if (!given.balance_tasks) options.balance_tasks = stored.balance_tasks;
   if (!given.label_sigma_cells) options.label_sigma_cells = stored.label_sigma_cells;
+  if (!given.trainable_prefixes) options.trainable_prefixes = stored.trainable_prefixes;
+  if (!given.anchor_parts) options.anchor_parts = stored.anchor_parts;
   options.final_lr_fraction = stored.final_lr_fraction;
   options.gradient_clip_norm = stored.gradient_clip_norm;
   return plan;

@@ -44,6 +44,7 @@
 #include <Eigen/Core>
 
 #include "engine/render_model.h"
+#include "policy/anchor_parts.h"
 #include "policy/checkpoint.h"
 #include "policy/network.h"
 #include "policy/training_data.h"
@@ -121,6 +122,15 @@ struct TrainerOptions {
   // small config's 48-cell view, where RVT's is 0.7% of its 224 px: a peak 1 cell off then
   // costs only d^2 / (2 sigma^2) = 0.22 nats per view.
   double label_sigma_cells = kHeatmapSigmaCells;
+  // Only parameters whose name (GosNetImpl::named_parameters, e.g. "anchor.fc1.weight") starts
+  // with one of these are trained; the others are frozen (no gradient, so autograd stops at the
+  // trained modules' inputs: a head trained on a fixed backbone costs about its forward pass).
+  // Empty: all. A prefix that names no parameter is an InputError.
+  std::vector<std::string> trainable_prefixes;
+  // anchor_head: the part each task's keyframe label is assigned to (policy/anchor_parts.h;
+  // gos train chooses it from the training data). Empty: the nearest centroids (the rule
+  // before 2026-12-22, kept for older runs and to measure against).
+  AnchorPartTable anchor_parts;
   int threads = 2;       // at::set_num_threads for the whole process
   bool prefetch = true;  // load the next batch on a second thread while this one trains
 
@@ -144,7 +154,8 @@ struct TrainingProgress {
 
 // The checkpoint's "training" metadata: the schedule options (epochs, batch_size,
 // learning_rate, weight_decay, warmup_steps, final_lr_fraction, gradient_clip_norm, seed,
-// augment, balance_tasks, label_sigma_cells -- 1.5 when a checkpoint predates it), the progress
+// augment, balance_tasks, label_sigma_cells -- 1.5 when a checkpoint predates it,
+// trainable_prefixes -- empty when it predates them, anchor_parts -- likewise), the progress
 // (epoch, step), and `extra` (a JSON object: loss, data, ...) merged in.
 std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgress& progress,
                               const std::string& extra_json = "{}");
@@ -223,6 +234,8 @@ struct ExplicitTrainerOptions {
   bool augment = false;
   bool balance_tasks = false;
   bool label_sigma_cells = false;
+  bool trainable_prefixes = false;
+  bool anchor_parts = false;
 };
 
 struct TrainingResumePlan {

@@ -391,6 +391,7 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
   sample.variant = episode.variant;
   sample.seed = episode.seed;
   sample.observation = pair.observation;
+  sample.keyframe = pair.keyframe;
   sample.target = pair.labelled ? TargetFromLabel(*episode.observations[pair.observation].label,
                                                   pair.keyframe, options.rotation_bins)
                                 : TargetFromKeyframe(episode.keyframes[pair.keyframe],

@@ -91,6 +91,9 @@ struct TrainingSample {
   Variant variant = Variant::kCanonical;
   uint64_t seed = 0;    // the episode's
   int observation = 0;  // index into DemoEpisode::observations
+  // The keyframe the sample is paired with (ObservationPair::keyframe; for a labelled sample
+  // the next one, -1 after the last): AnchorPartTable's key.
+  int keyframe = -1;
   ProprioSource proprio_source = ProprioSource::kKeyframe;
 };
 

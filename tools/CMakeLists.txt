@@ -41,3 +41,8 @@ target_link_libraries(segment_coverage PRIVATE gos_policy gos_warnings)
 #   training_fit CKPT EPISODE_DIR...
 add_executable(training_fit training_fit.cc)
 target_link_libraries(training_fit PRIVATE gos_policy gos_warnings)
+
+# How well a constant offset from a segment's centroid (no network) would place each keyframe:
+#   anchor_oracle CKPT EPISODE_DIR...
+add_executable(anchor_oracle anchor_oracle.cc)
+target_link_libraries(anchor_oracle PRIVATE gos_policy gos_warnings)

@@ -252,6 +252,58 @@ TEST(AnchorHeadTest, LearnsAnOffsetFromASegment) {
   EXPECT_LT((out.samples[0].action.target_W - sample.target.target_W).norm(), 0.02);
 }
 
+// With a part table the label is assigned to the named part's slot, not to the segment whose
+// centroid is nearest: the head learns the longer offset from the assigned part and the decoded
+// target comes from that component.
+TEST(AnchorHeadTest, LearnsTheAssignedPartsOffsetNotTheNearestSegments) {
+  at::manual_seed(9);
+  const ModelConfig config = SmallAnchorConfig();
+  const Policy policy(ModelVariant::kGos, config, 1);
+  GosNetImpl& net = policy.net();
+  TrainingSample sample;
+  sample.input = MakeSyntheticSample(config, 12, kImagePx, 8);
+  sample.task = "synthetic";
+  sample.keyframe = 0;
+  std::vector<Segment>& front = sample.input.views[0].segments;
+  front[0].name = "goal/handle";
+  // 1 cm from segment 1's centroid: the nearest rule would assign segment 1.
+  sample.target.target_W = front[1].centroid_W + Eigen::Vector3d(0.01, 0, 0);
+  ASSERT_GT((front[0].centroid_W - sample.target.target_W).norm(), 0.03);
+  AnchorPartTable table;
+  table.parts["synthetic"] = {"goal/handle"};
+  const TrainingTargets targets =
+      BuildTrainingTargets({sample}, config, kHeatmapSigmaCells, &table);
+  ASSERT_TRUE(targets.anchor_assign.defined());
+  EXPECT_EQ(targets.anchor_assign.sum().item<float>(), 1.0f);
+  EXPECT_EQ(targets.anchor_assign[0][0][0].item<float>(), 1.0f);  // view 0, slot 0
+  EXPECT_FALSE(BuildTrainingTargets({sample}, config).anchor_assign.defined());
+
+  const PolicyBatch batch =
+      BuildPolicyBatch({sample.input}, ModelVariant::kGos, config, policy.tokenizer());
+  // The head alone (as `gos train --train-only anchor`): the prune decisions stay as they are,
+  // so the assigned segment stays held (a pruned one would fall back to the nearest rule).
+  std::vector<at::Tensor> head;
+  for (const auto& item : net.named_parameters())
+    if (item.key().rfind("anchor.", 0) == 0) head.push_back(item.value());
+  torch::optim::AdamW optimizer(head, torch::optim::AdamWOptions(3e-3));
+  net.train();
+  for (int step = 0; step < 200; ++step) {
+    optimizer.zero_grad();
+    const PolicyTensors tensors = net.forward(batch);
+    ASSERT_TRUE(tensors.anchor_valid[0][0].item<bool>());
+    SumPolicyLoss(tensors, targets).anchor.backward();
+    optimizer.step();
+  }
+  net.eval();
+  const PolicySampleOutput out = policy.Infer({sample.input}).samples[0];
+  ASSERT_GE(out.anchor_best, 0);
+  const AnchorCandidate& chosen = out.anchors[out.anchor_best];
+  EXPECT_EQ(chosen.view, 0);
+  EXPECT_EQ(chosen.segment_id, front[0].id);
+  EXPECT_GT(chosen.probability, 0.5);
+  EXPECT_LT((out.action.target_W - sample.target.target_W).norm(), 0.02);
+}
+
 TEST(AnchorHeadTest, GridVariantsAreRefused) {
   EXPECT_THROW(Policy(ModelVariant::kDefault, SmallAnchorConfig(), 1), InputError);
   EXPECT_NO_THROW(Policy(ModelVariant::kSam, SmallAnchorConfig(), 1));

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <numeric>
 #include <string>
 #include <thread>
@@ -325,6 +326,52 @@ TEST(TrainerTest, ResumeRefusesOtherOptionsAndCheckpointsWithoutTrainingState) {
   Trainer from_plain(std::move(untrained.policy), samples, options);
   ExpectInputError([&] { from_plain.Resume(untrained.meta, "plain.ckpt"); },
                    "plain.ckpt: checkpoint holds no training state");
+}
+
+TEST(TrainerTest, TrainOnlyChangesTheNamedParametersAndResumeKeepsTheChoice) {
+  const ModelConfig config = TinyConfig();
+  const std::vector<TrainingSample> samples = MakeSamples(config, 4);
+  gos::testing::TempDir dir;
+  TrainerOptions options = QuietOptions();
+  options.epochs = 1;
+  options.batch_size = 2;
+  options.warmup_steps = 0;
+  options.trainable_prefixes = {"head."};
+  options.checkpoint = dir.path() / "head.ckpt";
+  const Policy start(ModelVariant::kGos, config, 4);
+  std::map<std::string, at::Tensor> before;
+  for (const auto& item : start.net().named_parameters())
+    before[item.key()] = item.value().detach().clone();
+  Trainer trainer(Policy(ModelVariant::kGos, config, 4), samples, options);
+  trainer.Run();
+  int changed = 0, frozen = 0;
+  for (const auto& item : trainer.policy().net().named_parameters()) {
+    const bool moved = !at::equal(item.value().detach(), before.at(item.key()));
+    if (item.key().rfind("head.", 0) == 0) {
+      changed += moved;
+    } else {
+      EXPECT_FALSE(moved) << item.key() << " is not under head. but was trained";
+      ++frozen;
+    }
+  }
+  EXPECT_GT(changed, 0);
+  EXPECT_GT(frozen, changed);
+
+  LoadedCheckpoint loaded = LoadCheckpoint(options.checkpoint);
+  TrainerOptions stored;
+  ParseTrainingState(loaded.meta.training_json, "head.ckpt", &stored);
+  EXPECT_EQ(stored.trainable_prefixes, std::vector<std::string>{"head."});
+  TrainerOptions everything = options;
+  everything.trainable_prefixes.clear();
+  Trainer all(std::move(loaded.policy), samples, everything);
+  ExpectInputError([&] { all.Resume(loaded.meta, "head.ckpt"); },
+                   "head.ckpt: the checkpoint was trained with --train-only head., not all "
+                   "parameters");
+
+  TrainerOptions unknown = options;
+  unknown.trainable_prefixes = {"nonesuch"};
+  ExpectInputError([&] { Trainer(Policy(ModelVariant::kGos, config, 4), samples, unknown); },
+                   "no parameter of the tiny network is named 'nonesuch...' (its modules: ");
 }
 
 // ---- Data parallel ------------------------------------------------------------------------------

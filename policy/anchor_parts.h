@@ -1,0 +1,97 @@
+// Which segment the anchor head's training assigns a label to (ModelConfig::anchor_head;
+// issue 12), torch-free.
+//
+// Why: the first rule, "softly the segments whose centroids are nearest the label"
+// (kAnchorAssignM), asks the head to learn offsets that vary from demonstration to
+// demonstration. tools/anchor_oracle measured, over 30 demonstrations per task, how far a
+// constant offset from one part's centroid misses each keyframe (leave-one-out): the grasps are
+// 3-8 mm from a constant offset off the right part (close_grill's grill/handle 6.5 mm, the
+// fridge's cup/handle 2.8 mm, turn_oven_on's knob 3.0 mm), while the nearest centroid is often
+// another part 10 cm away (the fridge's first keyframe: 107 mm, median). So the assignment
+// goes to the part whose offset is the most constant for that task's keyframe k, chosen from
+// the training data itself (AnchorPartChooser): the label of a sample paired with keyframe k
+// is assigned, uniformly, to that part's largest region in each translation view. Part names
+// are training-time knowledge only (like the labels); the network never reads them.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "policy/network.h"
+#include "policy/training_data.h"
+
+namespace gos {
+
+// task -> the anchoring part name of keyframe k (index k); "" where none was chosen.
+struct AnchorPartTable {
+  std::map<std::string, std::vector<std::string>> parts;
+
+  bool empty() const { return parts.empty(); }
+  // "" when the task or keyframe (negative: after the last) has no entry.
+  std::string PartOf(const std::string& task, int keyframe) const;
+  // {"task": ["part of keyframe 0", ...], ...}
+  std::string Json() const;
+};
+
+// Median over the seeds of |offset_s - mean of the other seeds' offsets|, mm; NaN below 3
+// seeds. The error of predicting each demonstration's offset by a constant learnt from the rest.
+double LeaveOneOutMm(const std::map<uint64_t, Eigen::Vector3d>& offset_by_seed);
+
+// Collects label - centroid offsets of on-path samples and picks each keyframe's part.
+class AnchorPartChooser {
+ public:
+  // One sample paired with `keyframe` of a task's episode (`episode`: any id unique within the
+  // task): its label and the segments of its first `translation_views` views (each part's
+  // largest region, the first in rank order).
+  void Add(const std::string& task, uint64_t episode, int keyframe, const Eigen::Vector3d& label_W,
+           const std::vector<PolicyView>& views, int translation_views);
+
+  struct Candidate {
+    std::string view, part;
+    double leave_one_out_mm = 0;
+    size_t episodes = 0;  // demonstrations in which the view shows the part
+  };
+  struct KeyframeReport {
+    std::string task;
+    int keyframe = 0;
+    size_t episodes = 0;
+    double constant_label_mm = 0;    // the label's own LeaveOneOutMm (the objects ignored)
+    double nearest_centroid_mm = 0;  // median distance of the nearest centroid to the label
+    std::vector<Candidate> ranked;   // best first; only (view, part) seen in >= min_share
+  };
+  // Per (task, keyframe) in order; candidates seen in fewer than min_share of the keyframe's
+  // demonstrations are left out (a part that is usually hidden is not a reliable anchor).
+  std::vector<KeyframeReport> Report(double min_share = 0.8) const;
+  // Each keyframe's best candidate's part ("" when none qualifies).
+  AnchorPartTable Choose(double min_share = 0.8) const;
+
+ private:
+  struct Keyframe {
+    std::map<uint64_t, Eigen::Vector3d> labels;    // episode -> label
+    std::vector<double> nearest_mm;                // per sample
+    std::map<std::pair<std::string, std::string>,  // (view, part) ->
+             std::map<uint64_t, Eigen::Vector3d>>
+        offsets;  //   episode -> offset
+  };
+  std::map<std::pair<std::string, int>, Keyframe> keyframes_;  // (task, keyframe)
+};
+
+// The table from a training set: the on-path samples (not labelled, paired with a keyframe)
+// of the first `episodes_per_task` episodes of each task (the set's order), loaded through
+// set->Get (so they are cached for training). Samples that fail to load are skipped (they are
+// in set->errors()).
+AnchorPartTable ChooseAnchorParts(TrainingSet* set, int translation_views,
+                                  int episodes_per_task = 30, double min_share = 0.8);
+
+// The assignment weights of one sample, [translation_views * max_segments] (the anchor head's
+// slot order: view-major, segment s of view v at v * max_segments + s): 1 for the largest
+// region named `part` in each translation view (among its first max_segments segments, with a
+// centroid), 0 elsewhere. All zero when `part` is "" or not seen.
+std::vector<float> AnchorAssignment(const PolicySample& input, int translation_views,
+                                    int max_segments, const std::string& part);
+
+}  // namespace gos
