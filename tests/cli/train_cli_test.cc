@@ -165,6 +165,9 @@ TEST(TrainCliTest, BadFlagsAndDataGiveOneLineErrors) {
   ExpectOneLineError(RunGos(TrainArgs(out, "--init-partial")), "--init-partial needs --init");
   ExpectOneLineError(RunGos(TrainArgs(out, "--tasks open_oven,fly")), "unknown task 'fly'");
   ExpectOneLineError(RunGos(TrainArgs(out, "--tasks close_grill")), "no episodes of 'close_grill'");
+  ExpectOneLineError(RunGos(TrainArgs(out, "--anchor-assign part")),
+                     "--anchor-assign: config 'tiny' has no anchor head");
+  ExpectOneLineError(RunGos(TrainArgs(out, "--anchor-assign closest")), "--anchor-assign");
   ExpectOneLineError(RunGos(TrainArgs(out, "--train-only head,")), "--train-only: empty name");
   ExpectOneLineError(RunGos(TrainArgs(out, "--train-only anchor")),
                      "no parameter of the tiny network is named 'anchor...'");
