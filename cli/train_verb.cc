@@ -73,6 +73,10 @@ struct TrainArgs {
 
 std::vector<std::string> SplitTasks(const std::string& csv) {
   std::vector<std::string> tasks;
+  // std::getline yields no empty last field: "open_oven," would pass as "open_oven".
+  if (!csv.empty() && csv.back() == ',') {
+    throw InputError("--tasks: empty task name in '" + csv + "'");
+  }
   std::stringstream stream(csv);
   std::string name;
   while (std::getline(stream, name, ',')) {

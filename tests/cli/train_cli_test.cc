@@ -164,6 +164,7 @@ TEST(TrainCliTest, BadFlagsAndDataGiveOneLineErrors) {
   ExpectOneLineError(RunGos(TrainArgs(out, "--label-sigma 0.1")), "--label-sigma");
   ExpectOneLineError(RunGos(TrainArgs(out, "--init-partial")), "--init-partial needs --init");
   ExpectOneLineError(RunGos(TrainArgs(out, "--tasks open_oven,fly")), "unknown task 'fly'");
+  ExpectOneLineError(RunGos(TrainArgs(out, "--tasks open_oven,")), "--tasks: empty task name");
   ExpectOneLineError(RunGos(TrainArgs(out, "--tasks close_grill")), "no episodes of 'close_grill'");
   ExpectOneLineError(RunGos(TrainArgs(out, "--anchor-assign part")),
                      "--anchor-assign: config 'tiny' has no anchor head");
