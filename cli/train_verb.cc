@@ -71,34 +71,28 @@ struct TrainArgs {
   std::set<std::string> given;
 };
 
-std::vector<std::string> SplitTasks(const std::string& csv) {
-  std::vector<std::string> tasks;
-  // std::getline yields no empty last field: "open_oven," would pass as "open_oven".
-  if (!csv.empty() && csv.back() == ',') {
-    throw InputError("--tasks: empty task name in '" + csv + "'");
-  }
+// "a,b" -> {"a", "b"}; "" -> {}. An empty field, a trailing one included (std::getline yields
+// none for it), is InputError("<flag>: empty <what> in '<csv>'").
+std::vector<std::string> SplitCommaList(const std::string& csv, const std::string& flag,
+                                        const std::string& what) {
+  const auto empty_field = [&] {
+    return InputError(flag + ": empty " + what + " in '" + csv + "'");
+  };
+  if (!csv.empty() && csv.back() == ',') throw empty_field();
+  std::vector<std::string> fields;
   std::stringstream stream(csv);
-  std::string name;
-  while (std::getline(stream, name, ',')) {
-    if (name.empty()) throw InputError("--tasks: empty task name in '" + csv + "'");
-    FindTask(name);  // InputError("unknown task ...")
-    tasks.push_back(name);
+  std::string field;
+  while (std::getline(stream, field, ',')) {
+    if (field.empty()) throw empty_field();
+    fields.push_back(field);
   }
-  return tasks;
+  return fields;
 }
 
-// "--train-only anchor,head" -> {"anchor", "head"} (checked against the network's names later).
-std::vector<std::string> SplitPrefixes(const std::string& csv) {
-  std::vector<std::string> prefixes;
-  if (csv.empty() || csv.back() == ',')
-    throw InputError("--train-only: empty name in '" + csv + "'");
-  std::stringstream stream(csv);
-  std::string prefix;
-  while (std::getline(stream, prefix, ',')) {
-    if (prefix.empty()) throw InputError("--train-only: empty name in '" + csv + "'");
-    prefixes.push_back(prefix);
-  }
-  return prefixes;
+std::vector<std::string> SplitTasks(const std::string& csv) {
+  const std::vector<std::string> tasks = SplitCommaList(csv, "--tasks", "task name");
+  for (const std::string& name : tasks) FindTask(name);  // InputError("unknown task ...")
+  return tasks;
 }
 
 // 1. The flags of data parallelism: refused before any rank waits for the others.
@@ -159,7 +153,8 @@ TrainerOptions RequestedOptions(const TrainArgs& args, const TrainingSet& set,
   options.augment = !args.no_augment;
   options.balance_tasks = !args.no_balance;
   options.label_sigma_cells = args.label_sigma;
-  if (!args.train_only.empty()) options.trainable_prefixes = SplitPrefixes(args.train_only);
+  // Checked against the network's parameter names when the trainer starts.
+  options.trainable_prefixes = SplitCommaList(args.train_only, "--train-only", "name");
   options.threads = args.threads;
   options.prefetch = !args.no_prefetch;
   options.checkpoint = args.out;
