@@ -337,7 +337,9 @@ int RunTrain(const TrainArgs& args) {
   }
   if (config.anchor_head != 0 && args.anchor_assign == "part" &&
       (!args.resume || args.given.count("--anchor-assign"))) {
-    options.anchor_parts = ChooseAnchorParts(&set, config.translation_views);
+    options.anchor_parts = ChooseAnchorParts(
+        &set, config.translation_views,
+        config.anchor_frame != 0 ? AnchorOffsetFrame::kSegmentYaw : AnchorOffsetFrame::kWorld);
     if (talk) PrintAnchorParts(options.anchor_parts);
   }
 

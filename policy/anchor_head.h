@@ -9,7 +9,9 @@
 //   input  = [its holder's final token, its own pre-block token, the view's goal token after
 //             the blocks, (centroid - workspace centre) / 0.5 m]            (3 D + 3 values)
 //   output = MLP (head_hidden) -> a logit and an offset (kAnchorOffsetScaleM x 3 outputs, m)
-//   mean_k = centroid_k + offset_k (world, m);  p = softmax of the logits over all components
+//   mean_k = centroid_k + R_k offset_k (world, m);  p = softmax of the logits over all components
+// (R_k the identity, or with ModelConfig::anchor_frame the segment's yaw frame, SegmentYawFrame
+// in policy/anchor_parts.h, so that an offset turning with a yawed object is one constant)
 // of the sample's translation views. Training supervises both parts directly (a mixture
 // likelihood, EM-style, was tried first and learnt too slowly: after 2 epochs from v5 no
 // component came within 27 mm of the label on training samples). The assignment

@@ -5,10 +5,12 @@
 #include <limits>
 #include <set>
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "base/bench_support.h"
 #include "base/error.h"
+#include "engine/render_model.h"
 
 namespace gos {
 
@@ -37,6 +39,50 @@ double LeaveOneOutMm(const std::map<uint64_t, Eigen::Vector3d>& offset_by_seed) 
   return Median(errors);
 }
 
+std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Segment& segment,
+                                               double max_round) {
+  const RgbdFrame& frame = view.frame;
+  const size_t pixels = static_cast<size_t>(frame.width) * frame.height;
+  if (segment.mask.size() != pixels || frame.depth_m.size() != pixels) return std::nullopt;
+  // Horizontal (x, y) mean and covariance of the mask's points with depth, one pass.
+  const int u0 = std::max(0, segment.bbox_px[0]), v0 = std::max(0, segment.bbox_px[1]);
+  const int u1 = std::min(frame.width, segment.bbox_px[2]);
+  const int v1 = std::min(frame.height, segment.bbox_px[3]);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d sum_outer = Eigen::Matrix2d::Zero();
+  int count = 0;
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const size_t pixel = static_cast<size_t>(v) * frame.width + u;
+      if (!segment.mask[pixel] || !(frame.depth_m[pixel] > 0)) continue;
+      // Relative to the centroid, so the sums stay well conditioned.
+      const Eigen::Vector2d p =
+          (BackProjectPixel(view.camera, u + 0.5, v + 0.5, frame.depth_m[pixel]) -
+           segment.centroid_W)
+              .head<2>();
+      sum += p;
+      sum_outer += p * p.transpose();
+      ++count;
+    }
+  }
+  if (count < 3 || !segment.centroid_W.allFinite()) return std::nullopt;
+  const Eigen::Vector2d mean = sum / count;
+  const Eigen::Matrix2d covariance = sum_outer / count - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(covariance);
+  const Eigen::Vector2d eigenvalues = solver.eigenvalues();  // ascending
+  if (!(eigenvalues(1) > 0) || eigenvalues(0) > max_round * eigenvalues(1)) return std::nullopt;
+  const Eigen::Vector2d axis_xy = solver.eigenvectors().col(1).normalized();
+  Eigen::Vector3d u_W(axis_xy.x(), axis_xy.y(), 0);
+  const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d away_W = segment.centroid_W - view.camera.X_WorldCamera.translation();
+  if (z_W.cross(u_W).dot(away_W) < 0) u_W = -u_W;
+  Eigen::Matrix3d frame_W;
+  frame_W.col(0) = u_W;
+  frame_W.col(1) = z_W.cross(u_W);
+  frame_W.col(2) = z_W;
+  return frame_W;
+}
+
 void AnchorPartChooser::Add(const std::string& task, uint64_t episode, int keyframe,
                             const Eigen::Vector3d& label_W, const std::vector<PolicyView>& views,
                             int translation_views) {
@@ -49,7 +95,13 @@ void AnchorPartChooser::Add(const std::string& task, uint64_t episode, int keyfr
       if (!segment.centroid_W.allFinite() || segment.name.empty()) continue;
       nearest = std::min(nearest, (segment.centroid_W - label_W).norm() * 1000);
       if (!seen.insert(segment.name).second) continue;  // the part's largest region only
-      entry.offsets[{views[v].camera.name, segment.name}][episode] = label_W - segment.centroid_W;
+      Eigen::Vector3d offset = label_W - segment.centroid_W;
+      if (frame_ == AnchorOffsetFrame::kSegmentYaw) {
+        const std::optional<Eigen::Matrix3d> frame_W = SegmentYawFrame(views[v], segment);
+        if (!frame_W) continue;
+        offset = frame_W->transpose() * offset;
+      }
+      entry.offsets[{views[v].camera.name, segment.name}][episode] = offset;
     }
   }
   if (std::isfinite(nearest)) entry.nearest_mm.push_back(nearest);
@@ -93,14 +145,14 @@ AnchorPartTable AnchorPartChooser::Choose(double min_share) const {
   return table;
 }
 
-AnchorPartTable ChooseAnchorParts(TrainingSet* set, int translation_views, int episodes_per_task,
-                                  double min_share) {
+AnchorPartTable ChooseAnchorParts(TrainingSet* set, int translation_views, AnchorOffsetFrame frame,
+                                  int episodes_per_task, double min_share) {
   std::map<std::string, std::set<int>> chosen_episodes;  // task -> episode indices
   for (size_t e = 0; e < set->episodes().size(); ++e) {
     std::set<int>& episodes = chosen_episodes[set->episodes()[e].task];
     if (static_cast<int>(episodes.size()) < episodes_per_task) episodes.insert(static_cast<int>(e));
   }
-  AnchorPartChooser chooser;
+  AnchorPartChooser chooser(frame);
   for (size_t i = 0; i < set->size(); ++i) {
     const TrainingSet::Entry& entry = set->entry(i);
     const DemoEpisode& episode = set->episodes()[entry.episode];

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,12 +42,31 @@ struct AnchorPartTable {
 // seeds. The error of predicting each demonstration's offset by a constant learnt from the rest.
 double LeaveOneOutMm(const std::map<uint64_t, Eigen::Vector3d>& offset_by_seed);
 
+// The frame an offset label - centroid is expressed in. kWorld: the world's axes. kSegmentYaw:
+// the segment's own horizontal frame (SegmentYawFrame), in which an offset that turns with a
+// yawed object (a grill's pre-grasp 10 cm in front of its handle, the grill yawed +-90 deg) is
+// constant: tools/anchor_oracle --frame yaw measured close_grill's first keyframe 2.8 mm off
+// grill/handle there against 31 mm off the best part in world axes. ModelConfig::anchor_frame
+// makes the anchor head predict its offsets in it.
+enum class AnchorOffsetFrame { kWorld, kSegmentYaw };
+
+// A segment's horizontal frame, columns (u, n, z) in world: u the principal axis of the
+// horizontal spread of its back-projected pixels (those of its box with depth), z world up,
+// n = z x u; u's sign is chosen so that n points away from the camera (horizontally), so the
+// frame is fixed by what the view sees. nullopt when fewer than 3 pixels have depth or the
+// spread is too round for an axis (second eigenvalue above `max_round` times the first).
+std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Segment& segment,
+                                               double max_round = 0.8);
+
 // Collects label - centroid offsets of on-path samples and picks each keyframe's part.
 class AnchorPartChooser {
  public:
+  explicit AnchorPartChooser(AnchorOffsetFrame frame = AnchorOffsetFrame::kWorld) : frame_(frame) {}
+
   // One sample paired with `keyframe` of a task's episode (`episode`: any id unique within the
   // task): its label and the segments of its first `translation_views` views (each part's
-  // largest region, the first in rank order).
+  // largest region, the first in rank order), each offset in the chooser's frame (a segment
+  // with no yaw frame is skipped under kSegmentYaw).
   void Add(const std::string& task, uint64_t episode, int keyframe, const Eigen::Vector3d& label_W,
            const std::vector<PolicyView>& views, int translation_views);
 
@@ -77,14 +97,16 @@ class AnchorPartChooser {
              std::map<uint64_t, Eigen::Vector3d>>
         offsets;  //   episode -> offset
   };
+  AnchorOffsetFrame frame_;
   std::map<std::pair<std::string, int>, Keyframe> keyframes_;  // (task, keyframe)
 };
 
-// The table from a training set: the on-path samples (not labelled, paired with a keyframe)
-// of the first `episodes_per_task` episodes of each task (the set's order), loaded through
-// set->Get (so they are cached for training). Samples that fail to load are skipped (they are
-// in set->errors()).
+// The table from a training set (offsets in `frame`): the on-path samples (not labelled, paired
+// with a keyframe) of the first `episodes_per_task` episodes of each task (the set's order), loaded
+// through set->Get (so they are cached for training). Samples that fail to load are skipped (they
+// are in set->errors()).
 AnchorPartTable ChooseAnchorParts(TrainingSet* set, int translation_views,
+                                  AnchorOffsetFrame frame = AnchorOffsetFrame::kWorld,
                                   int episodes_per_task = 30, double min_share = 0.8);
 
 // The assignment weights of one sample, [translation_views * max_segments] (the anchor head's

@@ -175,6 +175,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"anchor_head", &ModelConfig::anchor_head, 0, 1},
       {"anchor_gate_mm", &ModelConfig::anchor_gate_mm, 0, 1000},
       {"anchor_heatmap_product", &ModelConfig::anchor_heatmap_product, 0, 1},
+      {"anchor_frame", &ModelConfig::anchor_frame, 0, 1},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
@@ -219,6 +220,7 @@ void ValidateModelConfig(const ModelConfig& config, const std::string& source_na
     refuse("anchor_gate_mm needs anchor_head");
   if (config.anchor_heatmap_product > 0 && config.anchor_head == 0)
     refuse("anchor_heatmap_product needs anchor_head");
+  if (config.anchor_frame > 0 && config.anchor_head == 0) refuse("anchor_frame needs anchor_head");
   // Every field in range can still multiply up to a network no machine holds.
   for (const ModelVariant variant : kAllModelVariants) {
     const double gflops =
@@ -278,6 +280,13 @@ ModelConfig SmallAnchorProductConfig() {
   return config;
 }
 
+ModelConfig SmallAnchorYawConfig() {
+  ModelConfig config = SmallAnchorConfig();
+  config.name = "small_anchor_yaw";
+  config.anchor_frame = 1;
+  return config;
+}
+
 ModelConfig PaperConfig() {
   ModelConfig config;
   config.name = "paper";
@@ -315,6 +324,7 @@ constexpr NamedConfig kNamedConfigs[] = {{"small", SmallConfig},
                                          {"small_anchor", SmallAnchorConfig},
                                          {"small_anchor_gated", SmallAnchorGatedConfig},
                                          {"small_anchor_product", SmallAnchorProductConfig},
+                                         {"small_anchor_yaw", SmallAnchorYawConfig},
                                          {"paper", PaperConfig}};
 
 }  // namespace

@@ -54,7 +54,8 @@ std::string DefaultBlockSchedule(ModelVariant variant);
 // public GoS code's depths.
 struct ModelConfig {
   std::string name;        // "small" | "small_boxes" | "small_fine" | "small_anchor" |
-                           // "small_anchor_gated" | "small_anchor_product" | "paper"
+                           // "small_anchor_gated" | "small_anchor_product" |
+                           // "small_anchor_yaw" | "paper"
   int image_size_px = 96;  // each view is resized to this (square) before encoding
   int dim = 64;            // token width D
   int heads = 4;
@@ -103,6 +104,11 @@ struct ModelConfig {
   // heatmaps' relative score at its mean (AnchorHeatmapWeight) is highest -- a product of the
   // two experts, so a confident anchor on a part the heatmaps give nothing loses.
   int anchor_heatmap_product = 0;
+  // With the anchor head: 0 predicts each offset in world axes; 1 in its segment's own
+  // horizontal frame (policy/anchor_parts.h SegmentYawFrame; world axes where the segment is
+  // too round to have one), so an offset that turns with a yawed object is one constant to
+  // learn. Geometry only: no parameter changes.
+  int anchor_frame = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace
@@ -137,7 +143,7 @@ inline constexpr double kMaxConfigGflops = 600;
 void ValidateModelConfig(const ModelConfig& config, const std::string& source_name);
 
 // The configs known by name: "small", "small_boxes", "small_fine", "small_anchor",
-// "small_anchor_gated", "small_anchor_product", "paper".
+// "small_anchor_gated", "small_anchor_product", "small_anchor_yaw", "paper".
 bool IsNamedModelConfig(const std::string& name);
 // Those names, comma-separated in their order ("small, small_boxes, ..."), for help and errors.
 std::string NamedModelConfigList();
@@ -154,6 +160,7 @@ ModelConfig SmallAnchorConfig();
 ModelConfig SmallAnchorGatedConfig();
 // small_anchor decoded as the product with the heatmaps (anchor_heatmap_product = 1).
 ModelConfig SmallAnchorProductConfig();
+ModelConfig SmallAnchorYawConfig();
 ModelConfig PaperConfig();
 // Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, small_anchor,
 // paper)").

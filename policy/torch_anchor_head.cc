@@ -13,7 +13,8 @@ AnchorHeadImpl::AnchorHeadImpl(int dim, int hidden) {
 AnchorTensors AnchorHeadImpl::forward(const at::Tensor& final_tokens, const at::Tensor& source,
                                       const at::Tensor& segment_tokens, const at::Tensor& goal,
                                       const at::Tensor& centroids_W,
-                                      const at::Tensor& centroid_valid) {
+                                      const at::Tensor& centroid_valid,
+                                      const at::Tensor& segment_yaw) {
   const int64_t R = segment_tokens.size(0), S = segment_tokens.size(1);
   const int64_t D = segment_tokens.size(2);
   // Which final token holds each segment: [R, S]; held where its source column is not empty.
@@ -37,7 +38,14 @@ AnchorTensors AnchorHeadImpl::forward(const at::Tensor& final_tokens, const at::
               -1);                                                          // [R, S, 3 D + 3]
   const at::Tensor raw = fc2_->forward(at::gelu(fc1_->forward(features)));  // [R, S, 4]
   out.logits = raw.select(-1, 0).masked_fill(out.valid.logical_not(), -1e9);
-  out.means = centroids + kAnchorOffsetScaleM * raw.slice(-1, 1, 4);
+  at::Tensor offsets = kAnchorOffsetScaleM * raw.slice(-1, 1, 4);  // [R, S, 3] m
+  if (segment_yaw.defined()) {  // (u, n, z) frame -> world: x = c u - s n, y = s u + c n
+    const at::Tensor c = segment_yaw.select(-1, 0), s = segment_yaw.select(-1, 1);
+    const at::Tensor along = offsets.select(-1, 0), across = offsets.select(-1, 1);
+    offsets =
+        at::stack({c * along - s * across, s * along + c * across, offsets.select(-1, 2)}, -1);
+  }
+  out.means = centroids + offsets;
   return out;
 }
 

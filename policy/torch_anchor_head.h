@@ -21,10 +21,13 @@ class AnchorHeadImpl : public torch::nn::Module {
 
   // final_tokens [R, N, D] and their source map [R, N, S] (a pruned segment's column is 0),
   // segment_tokens [R, S, D] (before the blocks), goal [R, D] (after them), centroids_W
-  // [R, S, 3] and centroid_valid [R, S] (slot holds a segment whose centroid is known).
+  // [R, S, 3] and centroid_valid [R, S] (slot holds a segment whose centroid is known);
+  // segment_yaw [R, S, 2] (cos, sin) turns each offset from its segment's yaw frame into world
+  // axes (ModelConfig::anchor_frame), undefined: offsets in world axes.
   AnchorTensors forward(const at::Tensor& final_tokens, const at::Tensor& source,
                         const at::Tensor& segment_tokens, const at::Tensor& goal,
-                        const at::Tensor& centroids_W, const at::Tensor& centroid_valid);
+                        const at::Tensor& centroids_W, const at::Tensor& centroid_valid,
+                        const at::Tensor& segment_yaw = at::Tensor());
 
  private:
   torch::nn::Linear fc1_{nullptr}, fc2_{nullptr};

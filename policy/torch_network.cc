@@ -6,11 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
 
 #include "base/error.h"
+#include "policy/anchor_parts.h"
 #include "policy/flops.h"
 
 namespace gos {
@@ -249,6 +251,24 @@ PolicyBatch BuildPolicyBatch(const std::vector<PolicySample>& samples, ModelVari
           for (int axis = 0; axis < 3; ++axis)
             centroid[flat * 3 + axis] = static_cast<float>(c_W[axis]);
           centroid_valid[flat] = true;
+        }
+      }
+    }
+  }
+  if (!grid && config.anchor_frame != 0) {
+    batch.segment_yaw = at::zeros({B, V, S, 2}, at::kFloat);
+    float* yaw = batch.segment_yaw.data_ptr<float>();
+    for (int b = 0; b < B; ++b) {
+      for (int v = 0; v < V; ++v) {
+        const PolicyView& view = samples[b].views[v];
+        for (size_t s = 0; s < boxes[b][v].size(); ++s) {
+          const int64_t flat = (static_cast<int64_t>(b) * V + v) * S + s;
+          yaw[flat * 2] = 1.0f;  // world axes unless the segment has a frame
+          if (v >= config.translation_views) continue;
+          const std::optional<Eigen::Matrix3d> frame_W = SegmentYawFrame(view, view.segments[s]);
+          if (!frame_W) continue;
+          yaw[flat * 2] = static_cast<float>((*frame_W)(0, 0));
+          yaw[flat * 2 + 1] = static_cast<float>((*frame_W)(1, 0));
         }
       }
     }
@@ -693,9 +713,12 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
 
   if (anchor_) {  // every held segment of a translation view proposes the target
     const at::Tensor centroids = translation(batch.centroids.view({R, S, 3}));  // [B Vt, S, 3]
+    const at::Tensor yaw = batch.segment_yaw.defined()
+                               ? translation(batch.segment_yaw.view({R, S, 2}))  // [B Vt, S, 2]
+                               : at::Tensor();
     const AnchorTensors anchors = anchor_->forward(
         decoded_tokens, translation(source), translation(x), translation(sequence.select(1, 0)),
-        centroids, translation(batch.centroid_valid.view({R, S})));
+        centroids, translation(batch.centroid_valid.view({R, S})), yaw);
     out.anchor_logits = anchors.logits.reshape({B, Vt * S});
     out.anchor_means = anchors.means.reshape({B, Vt * S, 3});
     out.anchor_valid = anchors.valid.reshape({B, Vt * S});

@@ -48,6 +48,9 @@ struct PolicyBatch {
   // has one (a valid slot whose segment had depth). Grid variants: all invalid.
   at::Tensor centroids;       // [B, V, S, 3] float
   at::Tensor centroid_valid;  // [B, V, S] bool
+  // ModelConfig::anchor_frame: (cos, sin) of each translation-view slot's SegmentYawFrame axis
+  // u, (1, 0) (world axes) where it has none; undefined otherwise.
+  at::Tensor segment_yaw;  // [B, V, S, 2] float
   int num_samples = 0, num_views = 0, slots = 0;
   std::vector<std::vector<std::vector<int>>> segment_ids;  // [b][v][s]: Segment::id (grid: cell)
   bool relevance_missing = false;  // clip: some view had no relevance map (zeros were used)

@@ -10,7 +10,9 @@
 // On-path samples only (an observation paired with the next scripted keyframe). gos train's
 // part assignment (policy/anchor_parts.h) picks each keyframe's first-ranked part.
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <string>
 
 #include "base/error.h"
 #include "policy/anchor_parts.h"
@@ -19,16 +21,30 @@
 #include "scenes/dataset.h"
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: anchor_oracle CKPT EPISODE_DIR...\n");
+  gos::AnchorOffsetFrame frame = gos::AnchorOffsetFrame::kWorld;
+  int first = 1;
+  if (argc > 1 && std::strcmp(argv[1], "--frame") == 0) {
+    const std::string name = argc > 2 ? argv[2] : "";
+    if (name == "world") {
+      frame = gos::AnchorOffsetFrame::kWorld;
+    } else if (name == "yaw") {
+      frame = gos::AnchorOffsetFrame::kSegmentYaw;
+    } else {
+      std::fprintf(stderr, "anchor_oracle: --frame must be world or yaw, not '%s'\n", name.c_str());
+      return 2;
+    }
+    first = 3;
+  }
+  if (argc < first + 2) {
+    std::fprintf(stderr, "usage: anchor_oracle [--frame world|yaw] CKPT EPISODE_DIR...\n");
     return 2;
   }
   try {
-    const gos::LoadedCheckpoint loaded = gos::LoadCheckpoint(argv[1]);
+    const gos::LoadedCheckpoint loaded = gos::LoadCheckpoint(argv[first]);
     const gos::SampleOptions options =
         gos::SampleOptionsFor(loaded.policy.variant(), loaded.policy.config());
-    gos::AnchorPartChooser chooser;
-    for (int a = 2; a < argc; ++a) {
+    gos::AnchorPartChooser chooser(frame);
+    for (int a = first + 1; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
       for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(episode)) {
         if (pair.labelled) continue;

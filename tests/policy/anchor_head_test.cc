@@ -4,12 +4,14 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <ATen/ATen.h>
 #include <torch/optim/adamw.h>
 
 #include "base/error.h"
+#include "policy/anchor_parts.h"
 #include "policy/backproject.h"
 #include "policy/network.h"
 #include "policy/torch_network.h"
@@ -302,6 +304,69 @@ TEST(AnchorHeadTest, LearnsTheAssignedPartsOffsetNotTheNearestSegments) {
   EXPECT_EQ(chosen.segment_id, front[0].id);
   EXPECT_GT(chosen.probability, 0.5);
   EXPECT_LT((out.action.target_W - sample.target.target_W).norm(), 0.02);
+}
+
+// ModelConfig::anchor_frame: the batch carries each translation-view slot's yaw axis (unit,
+// SegmentYawFrame's where the segment has one, (1, 0) elsewhere and in the wrist view), and the
+// head turns its offsets by it: the same weights give, with every axis at 90 deg, the world
+// offsets turned by 90 deg about z.
+TEST(AnchorHeadTest, YawFrameTurnsTheOffsetsIntoWorldAxes) {
+  at::manual_seed(4);
+  const ModelConfig config = SmallAnchorYawConfig();
+  EXPECT_EQ(config.anchor_frame, 1);
+  EXPECT_EQ(ParseModelConfig("small_anchor_yaw").anchor_frame, 1);
+  ModelConfig without_head = SmallConfig();
+  without_head.anchor_frame = 1;
+  EXPECT_THROW(ValidateModelConfig(without_head, "x.json"), InputError);
+
+  const Policy policy(ModelVariant::kGos, config, 1);
+  policy.net().eval();
+  const PolicySample sample = SampleWithUnknownCentroids(6);
+  PolicyBatch batch = BuildPolicyBatch({sample}, ModelVariant::kGos, config, policy.tokenizer());
+  EXPECT_FALSE(
+      BuildPolicyBatch({sample}, ModelVariant::kGos, SmallAnchorConfig(), policy.tokenizer())
+          .segment_yaw.defined());
+  ASSERT_TRUE(batch.segment_yaw.defined());
+  const int V = config.num_views, S = batch.slots;
+  ASSERT_EQ(batch.segment_yaw.sizes(), (std::vector<int64_t>{1, V, S, 2}));
+  int framed = 0;
+  for (int v = 0; v < V; ++v) {
+    for (int s = 0; s < static_cast<int>(sample.views[v].segments.size()) && s < S; ++s) {
+      const at::Tensor axis = batch.segment_yaw[0][v][s];
+      const std::optional<Eigen::Matrix3d> frame =
+          SegmentYawFrame(sample.views[v], sample.views[v].segments[s]);
+      if (v < config.translation_views && frame) {
+        ++framed;
+        EXPECT_NEAR(axis[0].item<double>(), (*frame)(0, 0), 1e-6);
+        EXPECT_NEAR(axis[1].item<double>(), (*frame)(1, 0), 1e-6);
+      } else {
+        EXPECT_EQ(axis[0].item<double>(), 1.0);
+        EXPECT_EQ(axis[1].item<double>(), 0.0);
+      }
+    }
+  }
+  EXPECT_GT(framed, 0);
+
+  at::NoGradGuard no_grad;
+  batch.segment_yaw.select(-1, 0).fill_(1);
+  batch.segment_yaw.select(-1, 1).fill_(0);
+  const PolicyTensors world = policy.net().forward(batch);
+  batch.segment_yaw.select(-1, 0).fill_(0);
+  batch.segment_yaw.select(-1, 1).fill_(1);
+  const PolicyTensors turned = policy.net().forward(batch);
+  ASSERT_TRUE(at::equal(world.anchor_logits, turned.anchor_logits));
+  const int64_t K = config.translation_views * S;
+  const at::Tensor centroids = world.anchor_centroids.view({K, 3});
+  const at::Tensor offset = world.anchor_means.view({K, 3}) - centroids;
+  const at::Tensor expected = at::stack(
+      {-offset.select(1, 1), offset.select(1, 0), offset.select(1, 2)}, 1);  // 90 deg about z
+  const at::Tensor valid = world.anchor_valid.view({K});
+  EXPECT_LT((turned.anchor_means.view({K, 3}) - centroids - expected)
+                .masked_select(valid.unsqueeze(1).expand({K, 3}))
+                .abs()
+                .max()
+                .item<double>(),
+            1e-6);
 }
 
 TEST(AnchorHeadTest, GridVariantsAreRefused) {

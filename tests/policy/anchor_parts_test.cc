@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "base/error.h"
+#include "engine/render_model.h"
 #include "policy/training.h"
 
 namespace gos {
@@ -23,6 +25,49 @@ PolicyView View(const std::string& camera, std::vector<Segment> segments) {
   PolicyView view;
   view.camera.name = camera;
   view.segments = std::move(segments);
+  return view;
+}
+
+// A camera above and in front of the table plane z = 0 (at -x, looking at the origin), and a
+// flat part on that plane: the pixels whose ray meets the plane inside a rectangle of
+// `length` x `width` m centred at `centre`, its length along (-sin yaw, cos yaw) (at yaw 0
+// across the camera's view, as a handle facing it). Depth by ray-plane intersection, so the
+// back-projected points lie on the rectangle.
+PolicyView FlatPartView(const Eigen::Vector3d& centre, double yaw, double length, double width) {
+  constexpr int kSize = 192;  // the render resolution segments are found at
+  PolicyView view;
+  view.camera = MakeLookAtCamera("front", {-0.8, 0.0, 0.9}, {0, 0, 0}, Eigen::Vector3d::UnitZ(), 60,
+                                 kSize, kSize);
+  view.frame.width = view.frame.height = kSize;
+  view.frame.depth_m.assign(kSize * kSize, 0.0f);
+  Segment part;
+  part.name = "grill/handle";
+  part.mask.assign(kSize * kSize, 0);
+  const Eigen::Vector3d eye = view.camera.X_WorldCamera.translation();
+  const Eigen::Vector2d along(-std::sin(yaw), std::cos(yaw)), across(std::cos(yaw), std::sin(yaw));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  part.bbox_px = {kSize, kSize, 0, 0};
+  for (int v = 0; v < kSize; ++v) {
+    for (int u = 0; u < kSize; ++u) {
+      const Eigen::Vector3d at_depth_1 = BackProjectPixel(view.camera, u + 0.5, v + 0.5, 1.0);
+      const double depth = -eye.z() / (at_depth_1.z() - eye.z());
+      if (!(depth > 0)) continue;
+      const Eigen::Vector3d point = eye + depth * (at_depth_1 - eye);
+      const Eigen::Vector2d local = (point - centre).head<2>();
+      if (std::abs(local.dot(along)) > length / 2 || std::abs(local.dot(across)) > width / 2)
+        continue;
+      view.frame.depth_m[v * kSize + u] = static_cast<float>(depth);
+      part.mask[v * kSize + u] = 1;
+      part.bbox_px = {std::min(part.bbox_px[0], u), std::min(part.bbox_px[1], v),
+                      std::max(part.bbox_px[2], u + 1), std::max(part.bbox_px[3], v + 1)};
+      sum += point;
+      ++count;
+    }
+  }
+  part.area_px = count;
+  part.centroid_W = sum / std::max(count, 1);
+  view.segments = {part};
   return view;
 }
 
@@ -125,6 +170,56 @@ TEST(AnchorPartsTest, AssignmentMarksThePartsLargestRegionPerTranslationView) {
   EXPECT_EQ(weights, expected);
   EXPECT_EQ(AnchorAssignment(sample, 3, kSlots, ""), std::vector<float>(9, 0.0f));
   EXPECT_EQ(AnchorAssignment(sample, 3, kSlots, "cup/handle"), std::vector<float>(9, 0.0f));
+}
+
+// The yaw frame's first axis lies along a bar's length, its second points away from the
+// camera, the third up; a square gives no axis.
+TEST(AnchorPartsTest, SegmentYawFrameFollowsABarsLength) {
+  const Eigen::Vector3d centre(0.05, 0.02, 0);
+  for (const double yaw : {0.0, 0.4, 1.2, -0.9, 1.5}) {
+    SCOPED_TRACE(yaw);
+    const PolicyView view = FlatPartView(centre, yaw, 0.30, 0.04);
+    ASSERT_GT(view.segments[0].area_px, 50);
+    const std::optional<Eigen::Matrix3d> frame = SegmentYawFrame(view, view.segments[0]);
+    ASSERT_TRUE(frame.has_value());
+    EXPECT_GT(std::abs(frame->col(0).dot(Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0))),
+              0.995);
+    const Eigen::Vector3d away =
+        view.segments[0].centroid_W - view.camera.X_WorldCamera.translation();
+    EXPECT_GT(frame->col(1).dot(away), 0);
+    EXPECT_TRUE(frame->col(2).isApprox(Eigen::Vector3d::UnitZ()));
+    EXPECT_NEAR(frame->determinant(), 1.0, 1e-9);
+  }
+  const PolicyView square = FlatPartView(centre, 0.3, 0.1, 0.1);
+  EXPECT_FALSE(SegmentYawFrame(square, square.segments[0]).has_value());
+  PolicyView no_depth = FlatPartView(centre, 0.3, 0.3, 0.04);
+  no_depth.frame.depth_m.assign(no_depth.frame.depth_m.size(), 0.0f);
+  EXPECT_FALSE(SegmentYawFrame(no_depth, no_depth.segments[0]).has_value());
+}
+
+// A label 10 cm in front of a bar that is yawed from demonstration to demonstration (a grill's
+// pre-grasp): in the world the offset turns with the bar, in the bar's yaw frame it is constant.
+TEST(AnchorPartsTest, YawFrameMakesATurningOffsetConstant) {
+  AnchorPartChooser world, yaw_frame(AnchorOffsetFrame::kSegmentYaw);
+  for (int e = 0; e < 8; ++e) {
+    const double yaw = -1.0 + 0.25 * e;
+    const Eigen::Vector3d centre(0.05 * (e % 3), 0.03 * (e % 2), 0);
+    const std::vector<PolicyView> views = {FlatPartView(centre, yaw, 0.30, 0.04)};
+    // In front of the bar, on the camera's side (-n), and 5 cm up.
+    const Eigen::Vector3d toward_camera(-std::cos(yaw), -std::sin(yaw), 0);
+    const Eigen::Vector3d label =
+        views[0].segments[0].centroid_W + 0.10 * toward_camera + Eigen::Vector3d(0, 0, 0.05);
+    world.Add("close_grill", static_cast<uint64_t>(e), 0, label, views, 1);
+    yaw_frame.Add("close_grill", static_cast<uint64_t>(e), 0, label, views, 1);
+  }
+  const std::vector<AnchorPartChooser::KeyframeReport> in_world = world.Report();
+  const std::vector<AnchorPartChooser::KeyframeReport> in_yaw = yaw_frame.Report();
+  ASSERT_EQ(in_world.size(), 1u);
+  ASSERT_EQ(in_yaw.size(), 1u);
+  ASSERT_EQ(in_world[0].ranked.size(), 1u);
+  ASSERT_EQ(in_yaw[0].ranked.size(), 1u);
+  EXPECT_GT(in_world[0].ranked[0].leave_one_out_mm, 30);
+  EXPECT_LT(in_yaw[0].ranked[0].leave_one_out_mm, 2);
 }
 
 }  // namespace
