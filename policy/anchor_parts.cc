@@ -74,8 +74,14 @@ std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Seg
   const Eigen::Vector2d axis_xy = solver.eigenvectors().col(1).normalized();
   Eigen::Vector3d u_W(axis_xy.x(), axis_xy.y(), 0);
   const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d away_W = segment.centroid_W - view.camera.X_WorldCamera.translation();
-  if (z_W.cross(u_W).dot(away_W) < 0) u_W = -u_W;
+  // The sign: n points away from a fixed point beyond the table (not from the view's camera:
+  // the overhead camera sits almost above the parts, so its "away" flipped from episode to
+  // episode), the same for every view; too close to parallel to tell -> no frame.
+  Eigen::Vector3d away_W = segment.centroid_W - kYawFrameReference_W;
+  away_W.z() = 0;
+  const double side = z_W.cross(u_W).dot(away_W.normalized());
+  if (!(std::abs(side) >= kYawFrameMinSide)) return std::nullopt;
+  if (side < 0) u_W = -u_W;
   Eigen::Matrix3d frame_W;
   frame_W.col(0) = u_W;
   frame_W.col(1) = z_W.cross(u_W);

@@ -50,11 +50,20 @@ double LeaveOneOutMm(const std::map<uint64_t, Eigen::Vector3d>& offset_by_seed);
 // makes the anchor head predict its offsets in it.
 enum class AnchorOffsetFrame { kWorld, kSegmentYaw };
 
+// Where SegmentYawFrame's second axis points away from: beyond the table, opposite the robot
+// (world, m; the robot's base is at the origin facing +x, the objects between the two), so a
+// handle facing the robot and one turned +-90 deg both get n pointing out of their object.
+inline const Eigen::Vector3d kYawFrameReference_W{1.5, 0.0, 0.0};
+// |n . horizontal direction from the reference| below this: the sign is not told (no frame).
+inline constexpr double kYawFrameMinSide = 0.05;
+
 // A segment's horizontal frame, columns (u, n, z) in world: u the principal axis of the
 // horizontal spread of its back-projected pixels (those of its box with depth), z world up,
-// n = z x u; u's sign is chosen so that n points away from the camera (horizontally), so the
-// frame is fixed by what the view sees. nullopt when fewer than 3 pixels have depth or the
-// spread is too round for an axis (second eigenvalue above `max_round` times the first).
+// n = z x u; u's sign is chosen so that n points away from kYawFrameReference_W
+// (horizontally), so every view of a part gives it the same frame. nullopt when fewer than 3
+// pixels have depth, the spread is too round for an axis (second eigenvalue above `max_round`
+// times the first) or n is within kYawFrameMinSide of perpendicular to the reference's
+// direction.
 std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Segment& segment,
                                                double max_round = 0.8);
 

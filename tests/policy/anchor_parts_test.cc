@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -33,11 +34,14 @@ PolicyView View(const std::string& camera, std::vector<Segment> segments) {
 // `length` x `width` m centred at `centre`, its length along (-sin yaw, cos yaw) (at yaw 0
 // across the camera's view, as a handle facing it). Depth by ray-plane intersection, so the
 // back-projected points lie on the rectangle.
-PolicyView FlatPartView(const Eigen::Vector3d& centre, double yaw, double length, double width) {
+PolicyView FlatPartView(const Eigen::Vector3d& centre, double yaw, double length, double width,
+                        const Eigen::Vector3d& eye_W = {-0.8, 0.0, 0.9}) {
   constexpr int kSize = 192;  // the render resolution segments are found at
   PolicyView view;
-  view.camera = MakeLookAtCamera("front", {-0.8, 0.0, 0.9}, {0, 0, 0}, Eigen::Vector3d::UnitZ(), 60,
-                                 kSize, kSize);
+  // Looking at the origin; up is world z, or world x for a camera straight above.
+  const Eigen::Vector3d up =
+      eye_W.head<2>().norm() < 1e-9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+  view.camera = MakeLookAtCamera("front", eye_W, {0, 0, 0}, up, 60, kSize, kSize);
   view.frame.width = view.frame.height = kSize;
   view.frame.depth_m.assign(kSize * kSize, 0.0f);
   Segment part;
@@ -173,19 +177,25 @@ TEST(AnchorPartsTest, AssignmentMarksThePartsLargestRegionPerTranslationView) {
 }
 
 // The yaw frame's first axis lies along a bar's length, its second points away from the
-// camera, the third up; a square gives no axis.
+// reference point beyond the table, the third up, whichever camera sees the bar (the one
+// behind the robot or one straight above, whose own "away" would not tell the sign); a square,
+// a bar seen without depth, or one pointing at the reference give no frame.
 TEST(AnchorPartsTest, SegmentYawFrameFollowsABarsLength) {
   const Eigen::Vector3d centre(0.05, 0.02, 0);
-  for (const double yaw : {0.0, 0.4, 1.2, -0.9, 1.5}) {
+  for (const double yaw : {0.0, 0.4, 1.2, -0.9, 2.0}) {
     SCOPED_TRACE(yaw);
     const PolicyView view = FlatPartView(centre, yaw, 0.30, 0.04);
+    const PolicyView above = FlatPartView(centre, yaw, 0.30, 0.04, {0.0, 0.0, 1.2});
     ASSERT_GT(view.segments[0].area_px, 50);
+    ASSERT_GT(above.segments[0].area_px, 50);
     const std::optional<Eigen::Matrix3d> frame = SegmentYawFrame(view, view.segments[0]);
+    const std::optional<Eigen::Matrix3d> frame_above = SegmentYawFrame(above, above.segments[0]);
     ASSERT_TRUE(frame.has_value());
+    ASSERT_TRUE(frame_above.has_value());
     EXPECT_GT(std::abs(frame->col(0).dot(Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0))),
               0.995);
-    const Eigen::Vector3d away =
-        view.segments[0].centroid_W - view.camera.X_WorldCamera.translation();
+    EXPECT_GT(frame->col(0).dot(frame_above->col(0)), 0.99);  // the same sign from both views
+    const Eigen::Vector3d away = view.segments[0].centroid_W - kYawFrameReference_W;
     EXPECT_GT(frame->col(1).dot(away), 0);
     EXPECT_TRUE(frame->col(2).isApprox(Eigen::Vector3d::UnitZ()));
     EXPECT_NEAR(frame->determinant(), 1.0, 1e-9);
@@ -195,6 +205,9 @@ TEST(AnchorPartsTest, SegmentYawFrameFollowsABarsLength) {
   PolicyView no_depth = FlatPartView(centre, 0.3, 0.3, 0.04);
   no_depth.frame.depth_m.assign(no_depth.frame.depth_m.size(), 0.0f);
   EXPECT_FALSE(SegmentYawFrame(no_depth, no_depth.segments[0]).has_value());
+  // Along x through y = 0: the bar points at the reference, n is perpendicular to it.
+  const PolicyView pointing = FlatPartView({0.05, 0.0, 0}, std::numbers::pi / 2, 0.30, 0.04);
+  EXPECT_FALSE(SegmentYawFrame(pointing, pointing.segments[0]).has_value());
 }
 
 // A label 10 cm in front of a bar that is yawed from demonstration to demonstration (a grill's
@@ -205,10 +218,10 @@ TEST(AnchorPartsTest, YawFrameMakesATurningOffsetConstant) {
     const double yaw = -1.0 + 0.25 * e;
     const Eigen::Vector3d centre(0.05 * (e % 3), 0.03 * (e % 2), 0);
     const std::vector<PolicyView> views = {FlatPartView(centre, yaw, 0.30, 0.04)};
-    // In front of the bar, on the camera's side (-n), and 5 cm up.
-    const Eigen::Vector3d toward_camera(-std::cos(yaw), -std::sin(yaw), 0);
+    // In front of the bar, on the side away from the reference (n), and 5 cm up.
+    const Eigen::Vector3d in_front(-std::cos(yaw), -std::sin(yaw), 0);
     const Eigen::Vector3d label =
-        views[0].segments[0].centroid_W + 0.10 * toward_camera + Eigen::Vector3d(0, 0, 0.05);
+        views[0].segments[0].centroid_W + 0.10 * in_front + Eigen::Vector3d(0, 0, 0.05);
     world.Add("close_grill", static_cast<uint64_t>(e), 0, label, views, 1);
     yaw_frame.Add("close_grill", static_cast<uint64_t>(e), 0, label, views, 1);
   }
