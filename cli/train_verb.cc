@@ -337,9 +337,8 @@ int RunTrain(const TrainArgs& args) {
   }
   if (config.anchor_head != 0 && args.anchor_assign == "part" &&
       (!args.resume || args.given.count("--anchor-assign"))) {
-    options.anchor_parts = ChooseAnchorParts(
-        &set, config.translation_views,
-        config.anchor_frame != 0 ? AnchorOffsetFrame::kSegmentYaw : AnchorOffsetFrame::kWorld);
+    options.anchor_parts = ChooseAnchorParts(&set, config.translation_views,
+                                             static_cast<AnchorOffsetFrame>(config.anchor_frame));
     if (talk) PrintAnchorParts(options.anchor_parts);
   }
 

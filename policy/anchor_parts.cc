@@ -40,7 +40,8 @@ double LeaveOneOutMm(const std::map<uint64_t, Eigen::Vector3d>& offset_by_seed) 
 }
 
 std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Segment& segment,
-                                               double max_round) {
+                                               AnchorOffsetFrame sign, double max_round) {
+  GOS_CHECK(sign != AnchorOffsetFrame::kWorld);
   const RgbdFrame& frame = view.frame;
   const size_t pixels = static_cast<size_t>(frame.width) * frame.height;
   if (segment.mask.size() != pixels || frame.depth_m.size() != pixels) return std::nullopt;
@@ -74,14 +75,18 @@ std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Seg
   const Eigen::Vector2d axis_xy = solver.eigenvectors().col(1).normalized();
   Eigen::Vector3d u_W(axis_xy.x(), axis_xy.y(), 0);
   const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
-  // The sign: n points away from a fixed point beyond the table (not from the view's camera:
-  // the overhead camera sits almost above the parts, so its "away" flipped from episode to
-  // episode), the same for every view; too close to parallel to tell -> no frame.
-  Eigen::Vector3d away_W = segment.centroid_W - kYawFrameReference_W;
-  away_W.z() = 0;
-  const double side = z_W.cross(u_W).dot(away_W.normalized());
-  if (!(std::abs(side) >= kYawFrameMinSide)) return std::nullopt;
-  if (side < 0) u_W = -u_W;
+  if (sign == AnchorOffsetFrame::kYawCameraSign) {
+    const Eigen::Vector3d away_W = segment.centroid_W - view.camera.X_WorldCamera.translation();
+    if (z_W.cross(u_W).dot(away_W) < 0) u_W = -u_W;
+  } else {
+    // A camera almost above a part (the overhead one over the grills' handles) cannot tell the
+    // sign stably from episode to episode; a fixed point is the same for every view.
+    Eigen::Vector3d away_W = segment.centroid_W - kYawFrameReference_W;
+    away_W.z() = 0;
+    const double side = z_W.cross(u_W).dot(away_W.normalized());
+    if (!(std::abs(side) >= kYawFrameMinSide)) return std::nullopt;
+    if (side < 0) u_W = -u_W;
+  }
   Eigen::Matrix3d frame_W;
   frame_W.col(0) = u_W;
   frame_W.col(1) = z_W.cross(u_W);
@@ -102,8 +107,8 @@ void AnchorPartChooser::Add(const std::string& task, uint64_t episode, int keyfr
       nearest = std::min(nearest, (segment.centroid_W - label_W).norm() * 1000);
       if (!seen.insert(segment.name).second) continue;  // the part's largest region only
       Eigen::Vector3d offset = label_W - segment.centroid_W;
-      if (frame_ == AnchorOffsetFrame::kSegmentYaw) {
-        const std::optional<Eigen::Matrix3d> frame_W = SegmentYawFrame(views[v], segment);
+      if (frame_ != AnchorOffsetFrame::kWorld) {
+        const std::optional<Eigen::Matrix3d> frame_W = SegmentYawFrame(views[v], segment, frame_);
         if (!frame_W) continue;
         offset = frame_W->transpose() * offset;
       }

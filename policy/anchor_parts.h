@@ -42,30 +42,35 @@ struct AnchorPartTable {
 // seeds. The error of predicting each demonstration's offset by a constant learnt from the rest.
 double LeaveOneOutMm(const std::map<uint64_t, Eigen::Vector3d>& offset_by_seed);
 
-// The frame an offset label - centroid is expressed in. kWorld: the world's axes. kSegmentYaw:
-// the segment's own horizontal frame (SegmentYawFrame), in which an offset that turns with a
-// yawed object (a grill's pre-grasp 10 cm in front of its handle, the grill yawed +-90 deg) is
-// constant: tools/anchor_oracle --frame yaw measured close_grill's first keyframe 2.8 mm off
-// grill/handle there against 31 mm off the best part in world axes. ModelConfig::anchor_frame
-// makes the anchor head predict its offsets in it.
-enum class AnchorOffsetFrame { kWorld, kSegmentYaw };
+// The frame an offset label - centroid is expressed in (the values are
+// ModelConfig::anchor_frame's). kWorld: the world's axes. The yaw frames: the segment's own
+// horizontal frame (SegmentYawFrame), in which an offset that turns with a yawed object (a
+// grill's pre-grasp 10 cm in front of its handle, the grill yawed +-90 deg) is constant:
+// tools/anchor_oracle measured close_grill's first keyframe 3-6 mm off grill/handle there
+// against 31 mm off the best part in world axes. They differ in how the axis's sign is told:
+// kYawCameraSign from the view's camera (n points away from it), kYawFixedSign from a fixed
+// point beyond the table (the same frame in every view; runs/gos_small_anchor_yaw_v1 compares
+// the two).
+enum class AnchorOffsetFrame { kWorld = 0, kYawCameraSign = 1, kYawFixedSign = 2 };
 
-// Where SegmentYawFrame's second axis points away from: beyond the table, opposite the robot
+// Where kYawFixedSign's second axis points away from: beyond the table, opposite the robot
 // (world, m; the robot's base is at the origin facing +x, the objects between the two), so a
 // handle facing the robot and one turned +-90 deg both get n pointing out of their object.
 inline const Eigen::Vector3d kYawFrameReference_W{1.5, 0.0, 0.0};
-// |n . horizontal direction from the reference| below this: the sign is not told (no frame).
+// kYawFixedSign: |n . horizontal direction from the reference| below this: no frame.
 inline constexpr double kYawFrameMinSide = 0.05;
 
 // A segment's horizontal frame, columns (u, n, z) in world: u the principal axis of the
 // horizontal spread of its back-projected pixels (those of its box with depth), z world up,
-// n = z x u; u's sign is chosen so that n points away from kYawFrameReference_W
-// (horizontally), so every view of a part gives it the same frame. nullopt when fewer than 3
-// pixels have depth, the spread is too round for an axis (second eigenvalue above `max_round`
-// times the first) or n is within kYawFrameMinSide of perpendicular to the reference's
-// direction.
-std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Segment& segment,
-                                               double max_round = 0.8);
+// n = z x u; u's sign is chosen so that n points (horizontally) away from the view's camera
+// (kYawCameraSign) or from kYawFrameReference_W (kYawFixedSign, so every view of a part gives
+// it the same frame). nullopt when fewer than 3 pixels have depth, the spread is too round for
+// an axis (second eigenvalue above `max_round` times the first), or, with kYawFixedSign, n is
+// within kYawFrameMinSide of perpendicular to the reference's direction. `sign` kWorld is
+// refused (InternalError).
+std::optional<Eigen::Matrix3d> SegmentYawFrame(
+    const PolicyView& view, const Segment& segment,
+    AnchorOffsetFrame sign = AnchorOffsetFrame::kYawFixedSign, double max_round = 0.8);
 
 // Collects label - centroid offsets of on-path samples and picks each keyframe's part.
 class AnchorPartChooser {
@@ -75,7 +80,7 @@ class AnchorPartChooser {
   // One sample paired with `keyframe` of a task's episode (`episode`: any id unique within the
   // task): its label and the segments of its first `translation_views` views (each part's
   // largest region, the first in rank order), each offset in the chooser's frame (a segment
-  // with no yaw frame is skipped under kSegmentYaw).
+  // with no yaw frame is skipped under the yaw frames).
   void Add(const std::string& task, uint64_t episode, int keyframe, const Eigen::Vector3d& label_W,
            const std::vector<PolicyView>& views, int translation_views);
 

@@ -175,7 +175,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"anchor_head", &ModelConfig::anchor_head, 0, 1},
       {"anchor_gate_mm", &ModelConfig::anchor_gate_mm, 0, 1000},
       {"anchor_heatmap_product", &ModelConfig::anchor_heatmap_product, 0, 1},
-      {"anchor_frame", &ModelConfig::anchor_frame, 0, 1},
+      {"anchor_frame", &ModelConfig::anchor_frame, 0, 2},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
@@ -287,6 +287,13 @@ ModelConfig SmallAnchorYawConfig() {
   return config;
 }
 
+ModelConfig SmallAnchorYawFixedConfig() {
+  ModelConfig config = SmallAnchorConfig();
+  config.name = "small_anchor_yaw_fixed";
+  config.anchor_frame = 2;
+  return config;
+}
+
 ModelConfig PaperConfig() {
   ModelConfig config;
   config.name = "paper";
@@ -325,6 +332,7 @@ constexpr NamedConfig kNamedConfigs[] = {{"small", SmallConfig},
                                          {"small_anchor_gated", SmallAnchorGatedConfig},
                                          {"small_anchor_product", SmallAnchorProductConfig},
                                          {"small_anchor_yaw", SmallAnchorYawConfig},
+                                         {"small_anchor_yaw_fixed", SmallAnchorYawFixedConfig},
                                          {"paper", PaperConfig}};
 
 }  // namespace

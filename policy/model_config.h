@@ -55,7 +55,7 @@ std::string DefaultBlockSchedule(ModelVariant variant);
 struct ModelConfig {
   std::string name;        // "small" | "small_boxes" | "small_fine" | "small_anchor" |
                            // "small_anchor_gated" | "small_anchor_product" |
-                           // "small_anchor_yaw" | "paper"
+                           // "small_anchor_yaw" | "small_anchor_yaw_fixed" | "paper"
   int image_size_px = 96;  // each view is resized to this (square) before encoding
   int dim = 64;            // token width D
   int heads = 4;
@@ -104,10 +104,11 @@ struct ModelConfig {
   // heatmaps' relative score at its mean (AnchorHeatmapWeight) is highest -- a product of the
   // two experts, so a confident anchor on a part the heatmaps give nothing loses.
   int anchor_heatmap_product = 0;
-  // With the anchor head: 0 predicts each offset in world axes; 1 in its segment's own
-  // horizontal frame (policy/anchor_parts.h SegmentYawFrame; world axes where the segment is
-  // too round to have one), so an offset that turns with a yawed object is one constant to
-  // learn. Geometry only: no parameter changes.
+  // With the anchor head: 0 predicts each offset in world axes; 1 and 2 in its segment's own
+  // horizontal frame (policy/anchor_parts.h SegmentYawFrame, AnchorOffsetFrame: the axis's
+  // sign told by the view's camera (1) or by a fixed point (2); world axes where the segment
+  // has no frame), so an offset that turns with a yawed object is one constant to learn.
+  // Geometry only: no parameter changes.
   int anchor_frame = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
@@ -143,7 +144,8 @@ inline constexpr double kMaxConfigGflops = 600;
 void ValidateModelConfig(const ModelConfig& config, const std::string& source_name);
 
 // The configs known by name: "small", "small_boxes", "small_fine", "small_anchor",
-// "small_anchor_gated", "small_anchor_product", "small_anchor_yaw", "paper".
+// "small_anchor_gated", "small_anchor_product", "small_anchor_yaw", "small_anchor_yaw_fixed",
+// "paper".
 bool IsNamedModelConfig(const std::string& name);
 // Those names, comma-separated in their order ("small, small_boxes, ..."), for help and errors.
 std::string NamedModelConfigList();
@@ -160,7 +162,10 @@ ModelConfig SmallAnchorConfig();
 ModelConfig SmallAnchorGatedConfig();
 // small_anchor decoded as the product with the heatmaps (anchor_heatmap_product = 1).
 ModelConfig SmallAnchorProductConfig();
+// small_anchor with the offsets in each segment's yaw frame, signed from the view's camera
+// (anchor_frame = 1) or from a fixed point beyond the table (2; policy/anchor_parts.h).
 ModelConfig SmallAnchorYawConfig();
+ModelConfig SmallAnchorYawFixedConfig();
 ModelConfig PaperConfig();
 // Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, small_anchor,
 // paper)").

@@ -265,7 +265,8 @@ PolicyBatch BuildPolicyBatch(const std::vector<PolicySample>& samples, ModelVari
           const int64_t flat = (static_cast<int64_t>(b) * V + v) * S + s;
           yaw[flat * 2] = 1.0f;  // world axes unless the segment has a frame
           if (v >= config.translation_views) continue;
-          const std::optional<Eigen::Matrix3d> frame_W = SegmentYawFrame(view, view.segments[s]);
+          const std::optional<Eigen::Matrix3d> frame_W = SegmentYawFrame(
+              view, view.segments[s], static_cast<AnchorOffsetFrame>(config.anchor_frame));
           if (!frame_W) continue;
           yaw[flat * 2] = static_cast<float>((*frame_W)(0, 0));
           yaw[flat * 2 + 1] = static_cast<float>((*frame_W)(1, 0));

@@ -27,16 +27,21 @@ int main(int argc, char** argv) {
     const std::string name = argc > 2 ? argv[2] : "";
     if (name == "world") {
       frame = gos::AnchorOffsetFrame::kWorld;
-    } else if (name == "yaw") {
-      frame = gos::AnchorOffsetFrame::kSegmentYaw;
+    } else if (name == "camera-yaw") {
+      frame = gos::AnchorOffsetFrame::kYawCameraSign;
+    } else if (name == "fixed-yaw") {
+      frame = gos::AnchorOffsetFrame::kYawFixedSign;
     } else {
-      std::fprintf(stderr, "anchor_oracle: --frame must be world or yaw, not '%s'\n", name.c_str());
+      std::fprintf(stderr,
+                   "anchor_oracle: --frame must be world, camera-yaw or fixed-yaw, not '%s'\n",
+                   name.c_str());
       return 2;
     }
     first = 3;
   }
   if (argc < first + 2) {
-    std::fprintf(stderr, "usage: anchor_oracle [--frame world|yaw] CKPT EPISODE_DIR...\n");
+    std::fprintf(stderr,
+                 "usage: anchor_oracle [--frame world|camera-yaw|fixed-yaw] CKPT EPISODE_DIR...\n");
     return 2;
   }
   try {

@@ -315,6 +315,7 @@ TEST(AnchorHeadTest, YawFrameTurnsTheOffsetsIntoWorldAxes) {
   const ModelConfig config = SmallAnchorYawConfig();
   EXPECT_EQ(config.anchor_frame, 1);
   EXPECT_EQ(ParseModelConfig("small_anchor_yaw").anchor_frame, 1);
+  EXPECT_EQ(ParseModelConfig("small_anchor_yaw_fixed").anchor_frame, 2);
   ModelConfig without_head = SmallConfig();
   without_head.anchor_frame = 1;
   EXPECT_THROW(ValidateModelConfig(without_head, "x.json"), InputError);
@@ -333,8 +334,8 @@ TEST(AnchorHeadTest, YawFrameTurnsTheOffsetsIntoWorldAxes) {
   for (int v = 0; v < V; ++v) {
     for (int s = 0; s < static_cast<int>(sample.views[v].segments.size()) && s < S; ++s) {
       const at::Tensor axis = batch.segment_yaw[0][v][s];
-      const std::optional<Eigen::Matrix3d> frame =
-          SegmentYawFrame(sample.views[v], sample.views[v].segments[s]);
+      const std::optional<Eigen::Matrix3d> frame = SegmentYawFrame(
+          sample.views[v], sample.views[v].segments[s], AnchorOffsetFrame::kYawCameraSign);
       if (v < config.translation_views && frame) {
         ++framed;
         EXPECT_NEAR(axis[0].item<double>(), (*frame)(0, 0), 1e-6);

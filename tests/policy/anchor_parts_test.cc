@@ -208,12 +208,23 @@ TEST(AnchorPartsTest, SegmentYawFrameFollowsABarsLength) {
   // Along x through y = 0: the bar points at the reference, n is perpendicular to it.
   const PolicyView pointing = FlatPartView({0.05, 0.0, 0}, std::numbers::pi / 2, 0.30, 0.04);
   EXPECT_FALSE(SegmentYawFrame(pointing, pointing.segments[0]).has_value());
+  // Signed by the camera instead: n points away from the view's camera, whichever it is, so
+  // the camera above and the one behind may disagree.
+  for (const Eigen::Vector3d& eye :
+       {Eigen::Vector3d(-0.8, 0.0, 0.9), Eigen::Vector3d(0.2, 0.1, 1.2),
+        Eigen::Vector3d(-0.2, -0.1, 1.2)}) {
+    const PolicyView view = FlatPartView(centre, 0.2, 0.30, 0.04, eye);
+    const std::optional<Eigen::Matrix3d> frame =
+        SegmentYawFrame(view, view.segments[0], AnchorOffsetFrame::kYawCameraSign);
+    ASSERT_TRUE(frame.has_value());
+    EXPECT_GT(frame->col(1).dot(view.segments[0].centroid_W - eye), 0);
+  }
 }
 
 // A label 10 cm in front of a bar that is yawed from demonstration to demonstration (a grill's
 // pre-grasp): in the world the offset turns with the bar, in the bar's yaw frame it is constant.
 TEST(AnchorPartsTest, YawFrameMakesATurningOffsetConstant) {
-  AnchorPartChooser world, yaw_frame(AnchorOffsetFrame::kSegmentYaw);
+  AnchorPartChooser world, yaw_frame(AnchorOffsetFrame::kYawFixedSign);
   for (int e = 0; e < 8; ++e) {
     const double yaw = -1.0 + 0.25 * e;
     const Eigen::Vector3d centre(0.05 * (e % 3), 0.03 * (e % 2), 0);
