@@ -44,7 +44,9 @@ std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Seg
   GOS_CHECK(sign != AnchorOffsetFrame::kWorld);
   const RgbdFrame& frame = view.frame;
   const size_t pixels = static_cast<size_t>(frame.width) * frame.height;
-  if (segment.mask.size() != pixels || frame.depth_m.size() != pixels) return std::nullopt;
+  if (segment.mask.size() != pixels || frame.depth_m.size() != pixels ||
+      !segment.centroid_W.allFinite())
+    return std::nullopt;
   // Horizontal (x, y) mean and covariance of the mask's points with depth, one pass.
   const int u0 = std::max(0, segment.bbox_px[0]), v0 = std::max(0, segment.bbox_px[1]);
   const int u1 = std::min(frame.width, segment.bbox_px[2]);
@@ -66,7 +68,7 @@ std::optional<Eigen::Matrix3d> SegmentYawFrame(const PolicyView& view, const Seg
       ++count;
     }
   }
-  if (count < 3 || !segment.centroid_W.allFinite()) return std::nullopt;
+  if (count < 3) return std::nullopt;
   const Eigen::Vector2d mean = sum / count;
   const Eigen::Matrix2d covariance = sum_outer / count - mean * mean.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(covariance);

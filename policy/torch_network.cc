@@ -238,33 +238,24 @@ PolicyBatch BuildPolicyBatch(const std::vector<PolicySample>& samples, ModelVari
   batch.fine_pass = at::zeros({B}, at::kFloat);
   batch.centroids = at::zeros({B, V, S, 3}, at::kFloat);
   batch.centroid_valid = at::zeros({B, V, S}, at::kBool);
+  const bool yaw_frames = !grid && config.anchor_frame != 0;
+  if (yaw_frames) batch.segment_yaw = at::zeros({B, V, S, 2}, at::kFloat);
   if (!grid) {
     float* centroid = batch.centroids.data_ptr<float>();
     bool* centroid_valid = batch.centroid_valid.data_ptr<bool>();
+    float* yaw = yaw_frames ? batch.segment_yaw.data_ptr<float>() : nullptr;
     for (int b = 0; b < B; ++b) {
       for (int v = 0; v < V; ++v) {
         const PolicyView& view = samples[b].views[v];
         for (size_t s = 0; s < boxes[b][v].size(); ++s) {
+          const int64_t flat = (static_cast<int64_t>(b) * V + v) * S + s;
+          if (yaw) yaw[flat * 2] = 1.0f;  // world axes unless the segment has a frame
           const Eigen::Vector3d& c_W = view.segments[s].centroid_W;
           if (!c_W.allFinite()) continue;
-          const int64_t flat = (static_cast<int64_t>(b) * V + v) * S + s;
           for (int axis = 0; axis < 3; ++axis)
             centroid[flat * 3 + axis] = static_cast<float>(c_W[axis]);
           centroid_valid[flat] = true;
-        }
-      }
-    }
-  }
-  if (!grid && config.anchor_frame != 0) {
-    batch.segment_yaw = at::zeros({B, V, S, 2}, at::kFloat);
-    float* yaw = batch.segment_yaw.data_ptr<float>();
-    for (int b = 0; b < B; ++b) {
-      for (int v = 0; v < V; ++v) {
-        const PolicyView& view = samples[b].views[v];
-        for (size_t s = 0; s < boxes[b][v].size(); ++s) {
-          const int64_t flat = (static_cast<int64_t>(b) * V + v) * S + s;
-          yaw[flat * 2] = 1.0f;  // world axes unless the segment has a frame
-          if (v >= config.translation_views) continue;
+          if (!yaw || v >= config.translation_views) continue;
           const std::optional<Eigen::Matrix3d> frame_W = SegmentYawFrame(
               view, view.segments[s], static_cast<AnchorOffsetFrame>(config.anchor_frame));
           if (!frame_W) continue;
