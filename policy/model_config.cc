@@ -176,6 +176,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"anchor_gate_mm", &ModelConfig::anchor_gate_mm, 0, 1000},
       {"anchor_heatmap_product", &ModelConfig::anchor_heatmap_product, 0, 1},
       {"anchor_frame", &ModelConfig::anchor_frame, 0, 2},
+      {"anchor_frame_input", &ModelConfig::anchor_frame_input, 0, 1},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},
@@ -221,6 +222,8 @@ void ValidateModelConfig(const ModelConfig& config, const std::string& source_na
   if (config.anchor_heatmap_product > 0 && config.anchor_head == 0)
     refuse("anchor_heatmap_product needs anchor_head");
   if (config.anchor_frame > 0 && config.anchor_head == 0) refuse("anchor_frame needs anchor_head");
+  if (config.anchor_frame_input > 0 && config.anchor_frame == 0)
+    refuse("anchor_frame_input needs anchor_frame");
   // Every field in range can still multiply up to a network no machine holds.
   for (const ModelVariant variant : kAllModelVariants) {
     const double gflops =
@@ -294,6 +297,13 @@ ModelConfig SmallAnchorYawFixedConfig() {
   return config;
 }
 
+ModelConfig SmallAnchorFramedConfig() {
+  ModelConfig config = SmallAnchorYawFixedConfig();
+  config.name = "small_anchor_framed";
+  config.anchor_frame_input = 1;
+  return config;
+}
+
 ModelConfig PaperConfig() {
   ModelConfig config;
   config.name = "paper";
@@ -333,6 +343,7 @@ constexpr NamedConfig kNamedConfigs[] = {{"small", SmallConfig},
                                          {"small_anchor_product", SmallAnchorProductConfig},
                                          {"small_anchor_yaw", SmallAnchorYawConfig},
                                          {"small_anchor_yaw_fixed", SmallAnchorYawFixedConfig},
+                                         {"small_anchor_framed", SmallAnchorFramedConfig},
                                          {"paper", PaperConfig}};
 
 }  // namespace

@@ -55,7 +55,8 @@ std::string DefaultBlockSchedule(ModelVariant variant);
 struct ModelConfig {
   std::string name;        // "small" | "small_boxes" | "small_fine" | "small_anchor" |
                            // "small_anchor_gated" | "small_anchor_product" |
-                           // "small_anchor_yaw" | "small_anchor_yaw_fixed" | "paper"
+                           // "small_anchor_yaw" | "small_anchor_yaw_fixed" |
+                           // "small_anchor_framed" | "paper"
   int image_size_px = 96;  // each view is resized to this (square) before encoding
   int dim = 64;            // token width D
   int heads = 4;
@@ -110,6 +111,10 @@ struct ModelConfig {
   // has no frame), so an offset that turns with a yawed object is one constant to learn.
   // Geometry only: no parameter changes.
   int anchor_frame = 0;
+  // With anchor_frame: 1 also feeds the head each segment's frame, (cos, sin, has_frame), so
+  // it can tell an offset in the segment's yaw frame from one in the world axes of a segment
+  // that has none (an occluded handle); 3 more inputs to the head's first layer.
+  int anchor_frame_input = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace
@@ -145,7 +150,7 @@ void ValidateModelConfig(const ModelConfig& config, const std::string& source_na
 
 // The configs known by name: "small", "small_boxes", "small_fine", "small_anchor",
 // "small_anchor_gated", "small_anchor_product", "small_anchor_yaw", "small_anchor_yaw_fixed",
-// "paper".
+// "small_anchor_framed", "paper".
 bool IsNamedModelConfig(const std::string& name);
 // Those names, comma-separated in their order ("small, small_boxes, ..."), for help and errors.
 std::string NamedModelConfigList();
@@ -166,6 +171,8 @@ ModelConfig SmallAnchorProductConfig();
 // (anchor_frame = 1) or from a fixed point beyond the table (2; policy/anchor_parts.h).
 ModelConfig SmallAnchorYawConfig();
 ModelConfig SmallAnchorYawFixedConfig();
+// small_anchor_yaw_fixed whose head also reads each segment's frame (anchor_frame_input = 1).
+ModelConfig SmallAnchorFramedConfig();
 ModelConfig PaperConfig();
 // Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, small_anchor,
 // paper)").

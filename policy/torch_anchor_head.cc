@@ -1,12 +1,16 @@
 #include "policy/torch_anchor_head.h"
 
+#include <vector>
+
+#include "base/error.h"
+
 #include "policy/anchor_head.h"
 #include "policy/backproject.h"
 
 namespace gos {
 
-AnchorHeadImpl::AnchorHeadImpl(int dim, int hidden) {
-  fc1_ = register_module("fc1", torch::nn::Linear(3 * dim + 3, hidden));
+AnchorHeadImpl::AnchorHeadImpl(int dim, int hidden, bool frame_input) : frame_input_(frame_input) {
+  fc1_ = register_module("fc1", torch::nn::Linear(3 * dim + 3 + (frame_input ? 3 : 0), hidden));
   fc2_ = register_module("fc2", torch::nn::Linear(hidden, 4));
 }
 
@@ -14,7 +18,8 @@ AnchorTensors AnchorHeadImpl::forward(const at::Tensor& final_tokens, const at::
                                       const at::Tensor& segment_tokens, const at::Tensor& goal,
                                       const at::Tensor& centroids_W,
                                       const at::Tensor& centroid_valid,
-                                      const at::Tensor& segment_yaw) {
+                                      const at::Tensor& segment_yaw,
+                                      const at::Tensor& segment_has_frame) {
   const int64_t R = segment_tokens.size(0), S = segment_tokens.size(1);
   const int64_t D = segment_tokens.size(2);
   // Which final token holds each segment: [R, S]; held where its source column is not empty.
@@ -32,10 +37,15 @@ AnchorTensors AnchorHeadImpl::forward(const at::Tensor& final_tokens, const at::
   out.valid = held.logical_and(centroid_valid);
   const at::Tensor where = out.valid.unsqueeze(-1);
   const at::Tensor centroids = at::where(where, centroids_W, centre_W.expand({R, S, 3}));
-  const at::Tensor features =
-      at::cat({holder_tokens, segment_tokens, goal.unsqueeze(1).expand({R, S, D}),
-               (centroids - centre_W) / kAnchorCentroidScaleM},
-              -1);                                                          // [R, S, 3 D + 3]
+  std::vector<at::Tensor> parts = {holder_tokens, segment_tokens,
+                                   goal.unsqueeze(1).expand({R, S, D}),
+                                   (centroids - centre_W) / kAnchorCentroidScaleM};
+  if (frame_input_) {
+    GOS_CHECK(segment_yaw.defined() && segment_has_frame.defined());
+    parts.push_back(segment_yaw);
+    parts.push_back(segment_has_frame.unsqueeze(-1));
+  }
+  const at::Tensor features = at::cat(parts, -1);                           // [R, S, 3 D + 3 (+ 3)]
   const at::Tensor raw = fc2_->forward(at::gelu(fc1_->forward(features)));  // [R, S, 4]
   out.logits = raw.select(-1, 0).masked_fill(out.valid.logical_not(), -1e9);
   at::Tensor offsets = kAnchorOffsetScaleM * raw.slice(-1, 1, 4);  // [R, S, 3] m

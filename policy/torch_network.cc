@@ -239,11 +239,15 @@ PolicyBatch BuildPolicyBatch(const std::vector<PolicySample>& samples, ModelVari
   batch.centroids = at::zeros({B, V, S, 3}, at::kFloat);
   batch.centroid_valid = at::zeros({B, V, S}, at::kBool);
   const bool yaw_frames = !grid && config.anchor_frame != 0;
-  if (yaw_frames) batch.segment_yaw = at::zeros({B, V, S, 2}, at::kFloat);
+  if (yaw_frames) {
+    batch.segment_yaw = at::zeros({B, V, S, 2}, at::kFloat);
+    batch.segment_has_frame = at::zeros({B, V, S}, at::kFloat);
+  }
   if (!grid) {
     float* centroid = batch.centroids.data_ptr<float>();
     bool* centroid_valid = batch.centroid_valid.data_ptr<bool>();
     float* yaw = yaw_frames ? batch.segment_yaw.data_ptr<float>() : nullptr;
+    float* has_frame = yaw_frames ? batch.segment_has_frame.data_ptr<float>() : nullptr;
     for (int b = 0; b < B; ++b) {
       for (int v = 0; v < V; ++v) {
         const PolicyView& view = samples[b].views[v];
@@ -261,6 +265,7 @@ PolicyBatch BuildPolicyBatch(const std::vector<PolicySample>& samples, ModelVari
           if (!frame_W) continue;
           yaw[flat * 2] = static_cast<float>((*frame_W)(0, 0));
           yaw[flat * 2 + 1] = static_cast<float>((*frame_W)(1, 0));
+          has_frame[flat] = 1.0f;
         }
       }
     }
@@ -436,7 +441,8 @@ GosNetImpl::GosNetImpl(ModelVariant variant, const ModelConfig& config, int voca
       throw InputError(std::string("config ") + config.name + ": the anchor head needs segments (" +
                        ModelVariantName(variant) + " reads a grid of image cells)");
     }
-    anchor_ = register_module("anchor", AnchorHead(D, config.head_hidden));
+    anchor_ = register_module("anchor",
+                              AnchorHead(D, config.head_hidden, config.anchor_frame_input != 0));
   }
 
   // Embedding tables start small (the default is N(0, 1)).
@@ -708,9 +714,12 @@ PolicyTensors GosNetImpl::forward(const PolicyBatch& batch, bool record_blocks) 
     const at::Tensor yaw = batch.segment_yaw.defined()
                                ? translation(batch.segment_yaw.view({R, S, 2}))  // [B Vt, S, 2]
                                : at::Tensor();
+    const at::Tensor has_frame = batch.segment_has_frame.defined()
+                                     ? translation(batch.segment_has_frame.view({R, S}))
+                                     : at::Tensor();  // [B Vt, S]
     const AnchorTensors anchors = anchor_->forward(
         decoded_tokens, translation(source), translation(x), translation(sequence.select(1, 0)),
-        centroids, translation(batch.centroid_valid.view({R, S})), yaw);
+        centroids, translation(batch.centroid_valid.view({R, S})), yaw, has_frame);
     out.anchor_logits = anchors.logits.reshape({B, Vt * S});
     out.anchor_means = anchors.means.reshape({B, Vt * S, 3});
     out.anchor_valid = anchors.valid.reshape({B, Vt * S});

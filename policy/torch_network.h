@@ -51,6 +51,9 @@ struct PolicyBatch {
   // ModelConfig::anchor_frame: (cos, sin) of each translation-view slot's SegmentYawFrame axis
   // u, (1, 0) (world axes) where it has none; undefined otherwise.
   at::Tensor segment_yaw;  // [B, V, S, 2] float
+  // With segment_yaw: 1 where the slot's segment has a SegmentYawFrame (segment_yaw is not the
+  // world fallback).
+  at::Tensor segment_has_frame;  // [B, V, S] float
   int num_samples = 0, num_views = 0, slots = 0;
   std::vector<std::vector<std::vector<int>>> segment_ids;  // [b][v][s]: Segment::id (grid: cell)
   bool relevance_missing = false;  // clip: some view had no relevance map (zeros were used)

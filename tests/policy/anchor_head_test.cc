@@ -370,6 +370,62 @@ TEST(AnchorHeadTest, YawFrameTurnsTheOffsetsIntoWorldAxes) {
             1e-6);
 }
 
+// ModelConfig::anchor_frame_input (small_anchor_framed): the batch marks the slots whose segment
+// has its own frame, and the head reads (cos, sin, has_frame), so the same segment with its
+// frame and with the world fallback at the same angle gets different offsets and logits.
+TEST(AnchorHeadTest, FramedHeadReadsWhetherAnOffsetIsInItsSegmentsFrame) {
+  at::manual_seed(5);
+  const ModelConfig config = SmallAnchorFramedConfig();
+  EXPECT_EQ(config.anchor_frame, 2);
+  EXPECT_EQ(config.anchor_frame_input, 1);
+  EXPECT_EQ(ParseModelConfig("small_anchor_framed").anchor_frame_input, 1);
+  ModelConfig unframed = SmallAnchorConfig();
+  unframed.anchor_frame_input = 1;
+  EXPECT_THROW(ValidateModelConfig(unframed, "x.json"), InputError);
+
+  const Policy policy(ModelVariant::kGos, config, 1);
+  const Policy plain(ModelVariant::kGos, SmallAnchorYawFixedConfig(), 1);
+  const int64_t D = config.dim;
+  EXPECT_EQ(policy.net().named_parameters()["anchor.fc1.weight"].size(1), 3 * D + 6);
+  EXPECT_EQ(plain.net().named_parameters()["anchor.fc1.weight"].size(1), 3 * D + 3);
+  policy.net().eval();
+  const PolicySample sample = SampleWithUnknownCentroids(6);
+  PolicyBatch batch = BuildPolicyBatch({sample}, ModelVariant::kGos, config, policy.tokenizer());
+  ASSERT_TRUE(batch.segment_has_frame.defined());
+  const int V = config.num_views, S = batch.slots;
+  ASSERT_EQ(batch.segment_has_frame.sizes(), (std::vector<int64_t>{1, V, S}));
+  int framed = 0;
+  for (int v = 0; v < V; ++v) {
+    for (int s = 0; s < static_cast<int>(sample.views[v].segments.size()) && s < S; ++s) {
+      const bool has = SegmentYawFrame(sample.views[v], sample.views[v].segments[s],
+                                       AnchorOffsetFrame::kYawFixedSign)
+                           .has_value() &&
+                       v < config.translation_views;
+      EXPECT_EQ(batch.segment_has_frame[0][v][s].item<float>(), has ? 1.0f : 0.0f);
+      framed += has;
+    }
+  }
+  EXPECT_GT(framed, 0);
+
+  at::NoGradGuard no_grad;
+  batch.segment_yaw.select(-1, 0).fill_(1);
+  batch.segment_yaw.select(-1, 1).fill_(0);
+  batch.segment_has_frame.fill_(1);
+  const PolicyTensors own = policy.net().forward(batch);
+  batch.segment_has_frame.fill_(0);
+  const PolicyTensors fallback = policy.net().forward(batch);
+  const at::Tensor valid = own.anchor_valid.view({-1});
+  ASSERT_GT(valid.sum().item<int64_t>(), 0);
+  const at::Tensor logit_change =
+      (own.anchor_logits.view({-1}) - fallback.anchor_logits.view({-1})).masked_select(valid);
+  EXPECT_GT(logit_change.abs().max().item<double>(), 1e-4);
+  const int64_t K = valid.size(0);
+  const at::Tensor mean_change =
+      (own.anchor_means.view({K, 3}) - fallback.anchor_means.view({K, 3}))
+          .masked_select(valid.unsqueeze(1).expand({K, 3}));
+  EXPECT_GT(mean_change.abs().max().item<double>(), 1e-5);
+}
+
 TEST(AnchorHeadTest, GridVariantsAreRefused) {
   EXPECT_THROW(Policy(ModelVariant::kDefault, SmallAnchorConfig(), 1), InputError);
   EXPECT_NO_THROW(Policy(ModelVariant::kSam, SmallAnchorConfig(), 1));
