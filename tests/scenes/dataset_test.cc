@@ -152,7 +152,9 @@ DemoEpisode SyntheticEpisode() {
   episode.camera_size_px = 64;
   episode.every = 100;
   episode.expert_actions = 6;
-  episode.observations = {{"obs_0000", 0, -1}, {"obs_0001", 100, -1}, {"obs_0002", 150, 0}};
+  episode.observations = {{"obs_0000", 0, -1, std::nullopt},
+                          {"obs_0001", 100, -1, std::nullopt},
+                          {"obs_0002", 150, 0, std::nullopt}};
   DemoKeyframe keyframe;
   keyframe.step = 150;
   keyframe.tcp_position = Eigen::Vector3d(0.1, -0.2, 1.0 / 3.0);
