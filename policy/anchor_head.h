@@ -7,7 +7,8 @@
 // makes the target relative to them. Every segment of a translation view that a final token
 // still holds (the source map; pruned segments propose nothing) becomes a mixture component:
 //   input  = [its holder's final token, its own pre-block token, the view's goal token after
-//             the blocks, (centroid - workspace centre) / 0.5 m]            (3 D + 3 values)
+//             the blocks, (centroid - workspace centre) / 0.5 m]            (3 D + 3 values;
+//            ModelConfig::anchor_frame_input adds its frame's cos, sin and has_frame: 3 D + 6)
 //   output = MLP (head_hidden) -> a logit and an offset (kAnchorOffsetScaleM x 3 outputs, m)
 //   mean_k = centroid_k + R_k offset_k (world, m);  p = softmax of the logits over all components
 // (R_k the identity, or with ModelConfig::anchor_frame the segment's yaw frame, SegmentYawFrame

@@ -255,53 +255,47 @@ ModelConfig SmallBoxesConfig() {
   return config;
 }
 
+namespace {
+
+// `base` under another name with one int field set: most named configs differ from their base
+// by a single field.
+ModelConfig WithField(ModelConfig base, const char* name, int ModelConfig::*field, int value) {
+  base.name = name;
+  base.*field = value;
+  return base;
+}
+
+}  // namespace
+
 ModelConfig SmallFineConfig() {
-  ModelConfig config;
-  config.name = "small_fine";
-  config.fine_zoom = 2;  // the 192 px renders' 96 px windows: heatmap cells of 16-18 mm
-  return config;
+  // The 192 px renders' 96 px windows: heatmap cells of 16-18 mm.
+  return WithField(SmallConfig(), "small_fine", &ModelConfig::fine_zoom, 2);
 }
 
 ModelConfig SmallAnchorConfig() {
-  ModelConfig config;
-  config.name = "small_anchor";
-  config.anchor_head = 1;
-  return config;
+  return WithField(SmallConfig(), "small_anchor", &ModelConfig::anchor_head, 1);
 }
 
 ModelConfig SmallAnchorGatedConfig() {
-  ModelConfig config = SmallAnchorConfig();
-  config.name = "small_anchor_gated";
-  config.anchor_gate_mm = 60;
-  return config;
+  return WithField(SmallAnchorConfig(), "small_anchor_gated", &ModelConfig::anchor_gate_mm, 60);
 }
 
 ModelConfig SmallAnchorProductConfig() {
-  ModelConfig config = SmallAnchorConfig();
-  config.name = "small_anchor_product";
-  config.anchor_heatmap_product = 1;
-  return config;
+  return WithField(SmallAnchorConfig(), "small_anchor_product",
+                   &ModelConfig::anchor_heatmap_product, 1);
 }
 
 ModelConfig SmallAnchorYawConfig() {
-  ModelConfig config = SmallAnchorConfig();
-  config.name = "small_anchor_yaw";
-  config.anchor_frame = 1;
-  return config;
+  return WithField(SmallAnchorConfig(), "small_anchor_yaw", &ModelConfig::anchor_frame, 1);
 }
 
 ModelConfig SmallAnchorYawFixedConfig() {
-  ModelConfig config = SmallAnchorConfig();
-  config.name = "small_anchor_yaw_fixed";
-  config.anchor_frame = 2;
-  return config;
+  return WithField(SmallAnchorConfig(), "small_anchor_yaw_fixed", &ModelConfig::anchor_frame, 2);
 }
 
 ModelConfig SmallAnchorFramedConfig() {
-  ModelConfig config = SmallAnchorYawFixedConfig();
-  config.name = "small_anchor_framed";
-  config.anchor_frame_input = 1;
-  return config;
+  return WithField(SmallAnchorYawFixedConfig(), "small_anchor_framed",
+                   &ModelConfig::anchor_frame_input, 1);
 }
 
 ModelConfig PaperConfig() {
