@@ -61,7 +61,10 @@ struct TrainArgs {
   std::string train_only;              // "anchor,head": only parameters named so; empty: all
   std::string anchor_assign = "part";  // anchor_head: "part" (AnchorPartTable) or "nearest"
   bool no_augment = false;
-  bool no_balance = false;   // visit samples uniformly instead of the same share per task
+  bool no_balance = false;  // visit samples uniformly instead of the same share per task
+  // Pair --every frames whose hand already achieved their keyframe with that keyframe (the rule
+  // before 2026-12-23) instead of the next one (TrainingSetOptions::advance_achieved).
+  bool no_advance_achieved = false;
   bool no_prefetch = false;  // load batches on the training thread
   int cache_mb = 1024;       // decoded samples kept in memory
   int world_size = 1;
@@ -196,6 +199,7 @@ ExplicitTrainerOptions GivenOptions(const std::set<std::string>& flags) {
   options.augment = given("--no-augment");
   options.balance_tasks = given("--no-balance");
   options.label_sigma_cells = given("--label-sigma");
+  options.advance_achieved = given("--no-advance-achieved");
   options.trainable_prefixes = given("--train-only");
   options.anchor_parts = given("--anchor-assign");
   return options;
@@ -211,6 +215,16 @@ void PrintRunStart(const TrainArgs& args, ModelVariant variant, const ModelConfi
   }
   std::fprintf(stderr, "gos train: %s: %zu episodes (%s), %zu samples\n",
                args.data.string().c_str(), set.episodes().size(), per_task.c_str(), set.size());
+  if (set.options().advance_achieved) {
+    std::fprintf(stderr,
+                 "gos train: %d --every frames whose hand had reached their keyframe are paired "
+                 "with the one after it\n",
+                 set.advanced_pairs());
+  } else {
+    std::fprintf(stderr,
+                 "gos train: --every frames are paired with the keyframe they move to, reached or "
+                 "not (--no-advance-achieved)\n");
+  }
   if (resumed) {
     std::fprintf(stderr, "gos train: resuming %s at epoch %d, step %lld\n",
                  args.out.string().c_str(), trainer.progress().epoch,
@@ -324,10 +338,28 @@ int RunTrain(const TrainArgs& args) {
   if (!fs::is_directory(args.data)) {
     throw InputError("--data " + args.data.string() + ": no such dataset folder");
   }
+  // The checkpoint at --out: continued with --resume, never overwritten without it. Loaded
+  // before the data, whose pairing rule a resume takes from it.
+  const std::string out_name = args.out.string();
+  std::optional<LoadedCheckpoint> resumed;
+  if (args.resume) {
+    if (!fs::exists(args.out)) {
+      throw InputError(out_name + ": no checkpoint to resume (--resume continues --out)");
+    }
+    resumed.emplace(LoadCheckpoint(args.out, variant));
+  } else if (fs::exists(args.out)) {
+    throw InputError(out_name + ": exists (pass --resume to continue it, or choose another --out)");
+  }
   TrainingSetOptions set_options;
   set_options.sample = SampleOptionsFor(variant, config);
   set_options.tasks = tasks;
   set_options.cache_bytes = static_cast<size_t>(args.cache_mb) << 20;
+  set_options.advance_achieved = !args.no_advance_achieved;
+  if (resumed && !args.given.count("--no-advance-achieved")) {
+    TrainerOptions stored;
+    ParseTrainingState(resumed->meta.training_json, out_name, &stored);
+    set_options.advance_achieved = stored.advance_achieved;
+  }
   TrainingSet set(args.data, set_options);
   const std::map<std::string, int> episodes_per_task = CheckTrainingSet(args, set, tasks, talk);
   TrainerOptions options = RequestedOptions(args, set, episodes_per_task);
@@ -342,14 +374,7 @@ int RunTrain(const TrainArgs& args) {
     if (talk) PrintAnchorParts(options.anchor_parts);
   }
 
-  // The checkpoint at --out: continued with --resume, never overwritten without it.
-  const std::string out_name = args.out.string();
-  std::optional<LoadedCheckpoint> resumed;
-  if (args.resume) {
-    if (!fs::exists(args.out)) {
-      throw InputError(out_name + ": no checkpoint to resume (--resume continues --out)");
-    }
-    resumed.emplace(LoadCheckpoint(args.out, variant));
+  if (resumed) {
     const TrainingResumePlan plan =
         PlanTrainingResume(*resumed, config, options, GivenOptions(args.given), out_name);
     options = plan.options;
@@ -360,8 +385,6 @@ int RunTrain(const TrainArgs& args) {
       }
       return 0;
     }
-  } else if (fs::exists(args.out)) {
-    throw InputError(out_name + ": exists (pass --resume to continue it, or choose another --out)");
   }
   std::optional<Policy> initial;
   if (!args.init.empty() && !resumed) {
@@ -430,6 +453,9 @@ VerbRunner AddTrainFlags(CLI::App* command) {
       ->capture_default_str()
       ->check(CLI::IsMember({"part", "nearest"}));
   command->add_flag("--no-augment", args->no_augment, "train without augmentation");
+  command->add_flag("--no-advance-achieved", args->no_advance_achieved,
+                    "pair an --every frame whose hand already reached its next keyframe with that "
+                    "keyframe (the rule before 2026-12-23), not with the one after it");
   command->add_flag("--no-balance", args->no_balance,
                     "visit samples uniformly (default: every task gets the same share of an "
                     "epoch)");

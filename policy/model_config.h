@@ -174,8 +174,8 @@ ModelConfig SmallAnchorYawFixedConfig();
 // small_anchor_yaw_fixed whose head also reads each segment's frame (anchor_frame_input = 1).
 ModelConfig SmallAnchorFramedConfig();
 ModelConfig PaperConfig();
-// Throws InputError("unknown config '...' (known: small, small_boxes, small_fine, small_anchor,
-// paper)").
+// Throws InputError("unknown config '...' (known: <NamedModelConfigList()>)") for a name that
+// is none of them.
 ModelConfig ParseModelConfig(const std::string& name);
 
 }  // namespace gos

@@ -294,6 +294,7 @@ std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgr
   json["augment"] = options.augment;
   json["balance_tasks"] = options.balance_tasks;
   json["label_sigma_cells"] = options.label_sigma_cells;
+  json["advance_achieved"] = options.advance_achieved;
   json["trainable_prefixes"] = options.trainable_prefixes;
   json["anchor_parts"] = nlohmann::ordered_json::parse(options.anchor_parts.Json());
   const nlohmann::ordered_json extra = nlohmann::ordered_json::parse(extra_json, nullptr, false);
@@ -348,6 +349,11 @@ TrainingProgress ParseTrainingState(const std::string& training_json,
   options->balance_tasks = json.contains("balance_tasks") && json.at("balance_tasks").is_boolean()
                                ? json.at("balance_tasks").get<bool>()
                                : false;
+  // Checkpoints from before 2026-12-23 paired every --every frame with the keyframe it is at.
+  options->advance_achieved =
+      json.contains("advance_achieved") && json.at("advance_achieved").is_boolean()
+          ? json.at("advance_achieved").get<bool>()
+          : false;
   // Checkpoints from before --label-sigma used kHeatmapSigmaCells.
   options->label_sigma_cells = kHeatmapSigmaCells;
   if (json.contains("label_sigma_cells")) {
@@ -750,6 +756,7 @@ Trainer::Trainer(Policy policy, TrainingSet* data, TrainerOptions options)
     : impl_(std::make_unique<Impl>(std::move(policy), std::move(options))) {
   GOS_CHECK(data != nullptr);
   impl_->set = data;
+  impl_->options.advance_achieved = data->options().advance_achieved;  // the set pairs
   impl_->Initialise();
 }
 
@@ -786,6 +793,9 @@ void Trainer::Resume(const CheckpointMeta& meta, const std::string& source_name)
   differ("augmentation", stored.augment ? "on" : "off", mine.augment ? "on" : "off");
   differ("task balancing", stored.balance_tasks ? "on" : "off", mine.balance_tasks ? "on" : "off");
   differ("label sigma", text(stored.label_sigma_cells), text(mine.label_sigma_cells));
+  differ("pairing of achieved --every frames",
+         stored.advance_achieved ? "with the next keyframe" : "with the keyframe reached",
+         mine.advance_achieved ? "with the next keyframe" : "with the keyframe reached");
   const auto joined = [](const std::vector<std::string>& prefixes) {
     std::string text;
     for (const std::string& prefix : prefixes) text += (text.empty() ? "" : ",") + prefix;
@@ -874,6 +884,7 @@ TrainingResumePlan PlanTrainingResume(const LoadedCheckpoint& checkpoint, const 
   if (!given.augment) options.augment = stored.augment;
   if (!given.balance_tasks) options.balance_tasks = stored.balance_tasks;
   if (!given.label_sigma_cells) options.label_sigma_cells = stored.label_sigma_cells;
+  if (!given.advance_achieved) options.advance_achieved = stored.advance_achieved;
   if (!given.trainable_prefixes) options.trainable_prefixes = stored.trainable_prefixes;
   if (!given.anchor_parts) options.anchor_parts = stored.anchor_parts;
   options.final_lr_fraction = stored.final_lr_fraction;

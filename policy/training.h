@@ -122,6 +122,10 @@ struct TrainerOptions {
   // small config's 48-cell view, where RVT's is 0.7% of its 224 px: a peak 1 cell off then
   // costs only d^2 / (2 sigma^2) = 0.22 nats per view.
   double label_sigma_cells = kHeatmapSigmaCells;
+  // The pairing rule of the training set (TrainingSetOptions::advance_achieved; a Trainer on a
+  // TrainingSet takes it from the set), recorded so that a resume pairs as the run began; false
+  // when a checkpoint predates it.
+  bool advance_achieved = true;
   // Only parameters whose name (GosNetImpl::named_parameters, e.g. "anchor.fc1.weight") starts
   // with one of these are trained; the others are frozen (no gradient, so autograd stops at the
   // trained modules' inputs: a head trained on a fixed backbone costs about its forward pass).
@@ -155,8 +159,9 @@ struct TrainingProgress {
 // The checkpoint's "training" metadata: the schedule options (epochs, batch_size,
 // learning_rate, weight_decay, warmup_steps, final_lr_fraction, gradient_clip_norm, seed,
 // augment, balance_tasks, label_sigma_cells -- 1.5 when a checkpoint predates it,
-// trainable_prefixes -- empty when it predates them, anchor_parts -- likewise), the progress
-// (epoch, step), and `extra` (a JSON object: loss, data, ...) merged in.
+// advance_achieved -- false when it predates it, trainable_prefixes -- empty when it predates them,
+// anchor_parts -- likewise), the progress (epoch, step), and `extra` (a JSON object: loss, data,
+// ...) merged in.
 std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgress& progress,
                               const std::string& extra_json = "{}");
 
@@ -234,6 +239,7 @@ struct ExplicitTrainerOptions {
   bool augment = false;
   bool balance_tasks = false;
   bool label_sigma_cells = false;
+  bool advance_achieved = false;
   bool trainable_prefixes = false;
   bool anchor_parts = false;
 };

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "base/error.h"
+#include "engine/held_joint_path.h"
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"
@@ -15,6 +16,7 @@
 #include "policy/relevance.h"
 #include "policy/rotation_decode.h"
 #include "scenes/camera_rig.h"
+#include "scenes/expert_reference.h"
 #include "scenes/scene.h"
 #include "scenes/task.h"
 
@@ -176,7 +178,39 @@ PolicyTarget TargetFromKeyframe(const DemoKeyframe& keyframe, int keyframe_index
   return target;
 }
 
-std::vector<ObservationPair> PairObservationsWithKeyframes(const DemoEpisode& episode) {
+bool KeyframeAchievedAt(const DemoEpisode& episode, int k, const Eigen::Isometry3d& X_WorldTcp) {
+  GOS_CHECK(k >= 0 && k < static_cast<int>(episode.keyframes.size()));
+  const DemoKeyframe& keyframe = episode.keyframes[k];
+  const bool commanded_open = k == 0 || episode.keyframes[k - 1].gripper_open;
+  if (keyframe.ignore_collisions || keyframe.gripper_open != commanded_open) return false;
+  return (X_WorldTcp.translation() - keyframe.tcp_position).norm() <= kAchievedPositionM &&
+         GripperSymmetricAngle(X_WorldTcp.linear(), keyframe.tcp_quaternion.toRotationMatrix()) <=
+             kAchievedRotationRad;
+}
+
+std::vector<std::optional<Eigen::Isometry3d>> ObservationTcpPoses(const DemoEpisode& episode) {
+  std::vector<std::optional<Eigen::Isometry3d>> poses(episode.observations.size());
+  for (size_t o = 0; o < episode.observations.size(); ++o) {
+    const DemoObservationRef& ref = episode.observations[o];
+    if (ref.keyframe >= 0 || ref.step <= 0) continue;
+    std::vector<Camera> cameras;
+    try {
+      cameras = ReadObservationCameras(episode.dir / ref.dir);
+    } catch (const InputError& error) {
+      throw InputError(episode.dir.string() + ": " + error.what());
+    }
+    for (const Camera& camera : cameras) {
+      if (camera.name == kCameraNames.back()) {  // the wrist
+        poses[o] = camera.X_WorldCamera * WristCameraInHand().inverse() * PandaX_HandTcp();
+      }
+    }
+  }
+  return poses;
+}
+
+std::vector<ObservationPair> PairObservationsWithKeyframes(
+    const DemoEpisode& episode, const std::vector<std::optional<Eigen::Isometry3d>>* tcp_poses) {
+  GOS_CHECK(tcp_poses == nullptr || tcp_poses->size() == episode.observations.size());
   std::vector<ObservationPair> pairs;
   const int keyframes = static_cast<int>(episode.keyframes.size());
   const bool labelled =
@@ -186,6 +220,10 @@ std::vector<ObservationPair> PairObservationsWithKeyframes(const DemoEpisode& ep
     const int step = episode.observations[o].step;
     int k = 0;
     while (k < keyframes && episode.keyframes[k].step <= step) ++k;
+    if (!labelled && tcp_poses != nullptr && (*tcp_poses)[o] &&
+        episode.observations[o].keyframe < 0) {
+      while (k < keyframes && KeyframeAchievedAt(episode, k, *(*tcp_poses)[o])) ++k;
+    }
     if (labelled) {
       // The recorded label is the target; the next keyframe (-1 after the last) is kept for
       // reference only.
@@ -654,7 +692,17 @@ TrainingSet::TrainingSet(const std::filesystem::path& root, TrainingSetOptions o
             throw InputError(episode.dir.string() + ": meta.json: " + error.what());
           }
         }
-        const std::vector<ObservationPair> pairs = PairObservationsWithKeyframes(episode);
+        const std::vector<std::optional<Eigen::Isometry3d>> tcp_poses =
+            options_.advance_achieved ? ObservationTcpPoses(episode)
+                                      : std::vector<std::optional<Eigen::Isometry3d>>();
+        const std::vector<ObservationPair> pairs = PairObservationsWithKeyframes(
+            episode, options_.advance_achieved ? &tcp_poses : nullptr);
+        if (options_.advance_achieved) {
+          const std::vector<ObservationPair> before = PairObservationsWithKeyframes(episode);
+          for (const ObservationPair& pair : pairs) {
+            advanced_pairs_ += std::find(before.begin(), before.end(), pair) == before.end();
+          }
+        }
         const int index = static_cast<int>(episodes_.size());
         for (const ObservationPair& pair : pairs) entries_.push_back({index, pair});
         episodes_.push_back(std::move(episode));

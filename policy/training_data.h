@@ -112,7 +112,29 @@ struct ObservationPair {
 // observation with the keyframe after it); observations with no later keyframe (the last
 // keyframe's own) are left out. In an episode with recorded labels (perturbed demos) every
 // labelled observation is a sample with its own label instead. In observation order.
-std::vector<ObservationPair> PairObservationsWithKeyframes(const DemoEpisode& episode);
+//
+// With `tcp_poses` (ObservationTcpPoses; nullopt where unknown), an `--every` observation (of an
+// episode without recorded labels, whose labels already are the reference's) whose
+// hand has already achieved the keyframe it would pair with is paired with the one after it
+// instead, as ExpertReference answers from that state (scenes/expert_reference.h): a move
+// without contact that leaves the gripper as it is, with the TCP within the expert's own
+// tolerance (kAchievedPositionM, kAchievedRotationRad, the gripper's half turn counted). The
+// executor settles for up to 0.5 s at every target, so 30-50% of the `--every` frames of
+// demos192 are such states (the hand within 2 cm of its label), and each was labelled "go where
+// you are": the label of the state a policy reaches one step short of the keyframe it meant.
+std::vector<ObservationPair> PairObservationsWithKeyframes(
+    const DemoEpisode& episode,
+    const std::vector<std::optional<Eigen::Isometry3d>>* tcp_poses = nullptr);
+
+// The TCP pose (world, m) at each `--every` observation, from its wrist camera's recorded pose
+// (X_WorldCamera * WristCameraInHand()^-1 * PandaX_HandTcp(): the measured hand); nullopt for
+// the start, keyframe observations and an observation without a wrist camera. Reads each such
+// observation's cameras.json (no image); throws InputError naming the file.
+std::vector<std::optional<Eigen::Isometry3d>> ObservationTcpPoses(const DemoEpisode& episode);
+
+// True when the hand at X_WorldTcp has achieved keyframe `k` of `episode` in the sense above
+// (the gripper commanded as keyframe k - 1 left it, open before keyframe 0).
+bool KeyframeAchievedAt(const DemoEpisode& episode, int k, const Eigen::Isometry3d& X_WorldTcp);
 
 // The supervision of a recorded label (perturbed demos): as TargetFromKeyframe.
 PolicyTarget TargetFromLabel(const DemoLabel& label, int keyframe_index, int num_bins = 72);
@@ -259,6 +281,10 @@ struct TrainingSetOptions {
   // Decode every PNG during the scan (slow; a corrupt image is then reported up front instead
   // of on first use).
   bool check_images = false;
+  // Pair `--every` observations whose hand already achieved their next keyframe with the one
+  // after it (PairObservationsWithKeyframes with ObservationTcpPoses). false: the rule before
+  // 2026-12-23, every such observation paired with the keyframe it is at.
+  bool advance_achieved = true;
   // LRU bound on the cached samples: their bytes with the masks bit-packed (8 pixels a byte;
   // a 96 px sample of 6 x 20 masks is then about 0.55 MB instead of 1.5 MB).
   size_t cache_bytes = size_t{1} << 30;
@@ -296,6 +322,8 @@ class TrainingSet {
   const TrainingSetOptions& options() const { return options_; }
   // Episodes left out by the filters (tasks, variants, only_successful), not errors.
   int filtered_out() const { return filtered_out_; }
+  // Samples paired past a keyframe their hand had achieved (TrainingSetOptions::advance_achieved).
+  int advanced_pairs() const { return advanced_pairs_; }
   // "<episode folder>: <file>: <problem>": one per broken episode found by the scan, plus one
   // per observation that failed to load later.
   std::vector<std::string> errors() const;
@@ -332,6 +360,7 @@ class TrainingSet {
   std::vector<DemoEpisode> episodes_;
   std::vector<Entry> entries_;
   int filtered_out_ = 0;
+  int advanced_pairs_ = 0;
 
   mutable std::mutex mutex_;  // guards everything below
   std::vector<std::string> errors_;

@@ -546,8 +546,8 @@ void WriteDatasetSummary(const fs::path& root, const DatasetSummary& summary) {
 // ---------------------------------------------------------------------------------------------
 // Reading
 
-DemoObservation ReadObservation(const fs::path& dir) {
-  DemoObservation observation;
+std::vector<Camera> ReadObservationCameras(const fs::path& dir) {
+  std::vector<Camera> result;
   const fs::path cameras_file = dir / "cameras.json";
   const Json cameras = ParseJsonFile(cameras_file);
   if (!cameras.is_object() || cameras.empty()) {
@@ -576,8 +576,14 @@ DemoObservation ReadObservation(const fs::path& dir) {
     }
     camera.X_WorldCamera.matrix() = m;
     ValidateDemoCamera(camera, cameras_file.string());
-    observation.cameras.push_back(camera);
+    result.push_back(camera);
   }
+  return result;
+}
+
+DemoObservation ReadObservation(const fs::path& dir) {
+  DemoObservation observation;
+  observation.cameras = ReadObservationCameras(dir);
   const fs::path segments_file = dir / "segments.json";
   const Json segments = ParseJsonFile(segments_file);
   if (!segments.is_object()) throw InputError(segments_file.string() + ": expected an object");

@@ -194,6 +194,9 @@ struct DemoObservation {
 // Reads an observation folder in `gos render` format. Throws InputError("<file>: <problem>").
 DemoObservation ReadObservation(const std::filesystem::path& dir);
 
+// Only its cameras.json (no image is decoded), as ReadObservation reads it.
+std::vector<Camera> ReadObservationCameras(const std::filesystem::path& dir);
+
 // Broken episodes are reported, not thrown, so one bad episode does not hide the others.
 struct EpisodeListing {
   std::vector<DemoEpisode> episodes;  // sorted by task, variant, seed

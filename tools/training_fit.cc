@@ -131,9 +131,20 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> coarse_all_mm;        // fine_zoom: the first pass
     std::map<std::string, std::vector<double>> label_window_all_mm;  // training's windows
     std::map<std::string, std::vector<AnchorFit>> anchor_fits;       // anchor_head
+    // The samples as the checkpoint's run paired them (TrainingSetOptions::advance_achieved).
+    gos::TrainerOptions trained;
+    try {
+      gos::ParseTrainingState(loaded.meta.training_json, argv[1], &trained);
+    } catch (const gos::InputError&) {
+      trained.advance_achieved = false;  // no training state: the rule before it was recorded
+    }
     for (int a = 2; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
-      for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(episode)) {
+      const std::vector<std::optional<Eigen::Isometry3d>> tcp_poses =
+          trained.advance_achieved ? gos::ObservationTcpPoses(episode)
+                                   : std::vector<std::optional<Eigen::Isometry3d>>();
+      for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(
+               episode, trained.advance_achieved ? &tcp_poses : nullptr)) {
         const gos::DemoObservation observation =
             gos::DatasetReader::LoadObservation(episode, pair.observation);
         const gos::TrainingSample sample =

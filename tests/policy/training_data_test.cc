@@ -237,9 +237,148 @@ TEST(TrainingDataTest, RecordedLabelsAreTheTargetsOfTheirObservations) {
             RotationBinsFromQuaternion(CanonicalGripperRotation(correction.tcp_quaternion)));
 }
 
+// Keyframes 0..3 10 cm apart along x, the TCP pointing down, the gripper open; keyframe 2
+// closes the gripper and keyframe 3 (the last) moves with contact (ignore_collisions).
+DemoEpisode EpisodeWithEveryFrames() {
+  DemoEpisode episode;
+  const Eigen::Quaterniond down(0, 1, 0, 0);  // TCP z pointing down
+  episode.keyframes.resize(4);
+  for (int k = 0; k < 4; ++k) {
+    episode.keyframes[k].step = 100 * (k + 1);
+    episode.keyframes[k].tcp_position = Eigen::Vector3d(0.1 * k, 0, 1);
+    episode.keyframes[k].tcp_quaternion = down;
+  }
+  episode.keyframes[2].gripper_open = false;
+  episode.keyframes[3].gripper_open = false;  // holds on
+  episode.keyframes[3].ignore_collisions = true;
+  // The start, then per keyframe k an --every frame 10 steps before it and k's own observation.
+  episode.observations.push_back({"obs_0000", 0, -1, std::nullopt});
+  for (int k = 0; k < 4; ++k) {
+    episode.observations.push_back({"every", 100 * (k + 1) - 10, -1, std::nullopt});
+    episode.observations.push_back({"keyframe", 100 * (k + 1), k, std::nullopt});
+    episode.keyframes[k].observation = static_cast<int>(episode.observations.size()) - 1;
+  }
+  return episode;
+}
+
+TEST(TrainingDataTest, EveryFramesThatAlreadyAchievedTheirKeyframePairWithTheNextOne) {
+  const Eigen::Quaterniond down(0, 1, 0, 0);
+  const auto at = [&](const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = p;
+    X.linear() = q.toRotationMatrix();
+    return std::optional<Eigen::Isometry3d>(X);
+  };
+  const DemoEpisode episode = EpisodeWithEveryFrames();
+  // Observations: 0 start, 1/2 before/at keyframe 0, 3/4 keyframe 1, 5/6 keyframe 2, 7/8
+  // keyframe 3.
+  std::vector<std::optional<Eigen::Isometry3d>> poses(episode.observations.size());
+  // 1 cm from keyframe 0, turned half a turn about the TCP's z (the same grasp): achieved.
+  poses[1] = at(Eigen::Vector3d(0.01, 0, 1), down * Eigen::Quaterniond(0, 0, 0, 1));
+  // 5 cm short of keyframe 1: not yet.
+  poses[3] = at(Eigen::Vector3d(0.05, 0, 1), down);
+  // At keyframe 2's pose, but keyframe 2 still has to close the gripper.
+  poses[5] = at(Eigen::Vector3d(0.2, 0, 1), down);
+  // At keyframe 3's pose, a contact move: ends where the contact stops it, never "achieved".
+  poses[7] = at(Eigen::Vector3d(0.3, 0, 1), down);
+  const std::vector<ObservationPair> before = PairObservationsWithKeyframes(episode);
+  const std::vector<ObservationPair> expected_before = {{0, 0, false}, {1, 0, false}, {2, 1, false},
+                                                        {3, 1, false}, {4, 2, false}, {5, 2, false},
+                                                        {6, 3, false}, {7, 3, false}};
+  EXPECT_EQ(before, expected_before);
+  std::vector<ObservationPair> expected = expected_before;
+  expected[1].keyframe = 1;
+  EXPECT_EQ(PairObservationsWithKeyframes(episode, &poses), expected);
+
+  // 2.5 cm off (beyond kAchievedPositionM) or 0.3 rad off: not achieved.
+  poses[1] = at(Eigen::Vector3d(0.025, 0, 1), down);
+  EXPECT_EQ(PairObservationsWithKeyframes(episode, &poses), expected_before);
+  poses[1] = at(Eigen::Vector3d(0, 0, 1),
+                down * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())));
+  EXPECT_EQ(PairObservationsWithKeyframes(episode, &poses), expected_before);
+
+  // A hand that achieved keyframes 0 and 1 both moves on to 2 (a via pose it passed).
+  DemoEpisode via = episode;
+  via.keyframes[1].tcp_position = via.keyframes[0].tcp_position;
+  poses[1] = at(Eigen::Vector3d(0, 0, 1), down);
+  expected[1].keyframe = 2;
+  EXPECT_EQ(PairObservationsWithKeyframes(via, &poses), expected);
+
+  // An --every frame at the last keyframe's pose after it was achieved has nothing left to
+  // learn: left out, as the last keyframe's own observation is.
+  DemoEpisode last = episode;
+  last.keyframes[3].ignore_collisions = false;
+  poses[1].reset();
+  std::vector<ObservationPair> expected_last = expected_before;
+  expected_last.erase(expected_last.begin() + 7);
+  EXPECT_EQ(PairObservationsWithKeyframes(last, &poses), expected_last);
+
+  EXPECT_TRUE(KeyframeAchievedAt(episode, 0, *at(Eigen::Vector3d(0.019, 0, 1), down)));
+  EXPECT_FALSE(KeyframeAchievedAt(episode, 2, *at(Eigen::Vector3d(0.2, 0, 1), down)));
+}
+
+TEST(TrainingDataTest, TcpPosesOfEveryFramesAreTheRecordedHands) {
+  TrainingSetOptions options;
+  options.sample.variant = ModelVariant::kDefault;
+  TrainingSet set(DatasetRoot(), options);
+  static const SerialChain chain = MakePandaArmChain(LoadUrdfFile(DefaultPandaUrdfPath()));
+  int every_frames = 0;
+  for (const DemoEpisode& episode : set.episodes()) {
+    const std::vector<std::optional<Eigen::Isometry3d>> poses = ObservationTcpPoses(episode);
+    ASSERT_EQ(poses.size(), episode.observations.size());
+    for (size_t o = 0; o < poses.size(); ++o) {
+      const DemoObservationRef& ref = episode.observations[o];
+      const bool every = ref.keyframe < 0 && ref.step > 0;
+      ASSERT_EQ(poses[o].has_value(), every) << o;
+      if (!every) continue;
+      // The arm that ObservationProprio's IK found for the same hand puts its TCP there.
+      const std::vector<Camera> cameras = ReadObservationCameras(episode.dir / ref.dir);
+      const auto wrist = std::find_if(cameras.begin(), cameras.end(),
+                                      [](const Camera& c) { return c.name == "wrist"; });
+      ASSERT_NE(wrist, cameras.end());
+      ProprioSource source = ProprioSource::kStart;
+      const std::vector<double> q =
+          ObservationProprio(episode, static_cast<int>(o), &*wrist, &source);
+      if (source != ProprioSource::kWristCamera) continue;  // the IK lost track (interpolated)
+      ++every_frames;
+      Eigen::VectorXd arm(7);
+      for (int j = 0; j < 7; ++j) arm[j] = q[j];
+      const Eigen::Isometry3d X_WorldTcp = PandaBasePoseInWorld() * chain.CalcToolPose(arm);
+      EXPECT_LT((X_WorldTcp.translation() - poses[o]->translation()).norm(), 1e-3);
+    }
+  }
+  EXPECT_GT(every_frames, 0);
+  // The set pairs with them: each --every frame with the first keyframe after it that its hand
+  // has not achieved (this small dataset's frames all fall outside a settle, so none skips one;
+  // the synthetic episode above covers skipping).
+  ASSERT_TRUE(set.options().advance_achieved);
+  int advanced = 0, checked = 0;
+  for (size_t i = 0; i < set.size(); ++i) {
+    const TrainingSet::Entry& entry = set.entry(i);
+    const DemoEpisode& episode = set.episodes()[entry.episode];
+    const DemoObservationRef& ref = episode.observations[entry.pair.observation];
+    if (ref.keyframe >= 0 || ref.step == 0) continue;
+    int k = 0;
+    while (k < static_cast<int>(episode.keyframes.size()) && episode.keyframes[k].step <= ref.step)
+      ++k;
+    const std::optional<Eigen::Isometry3d> pose =
+        ObservationTcpPoses(episode)[entry.pair.observation];
+    ASSERT_TRUE(pose.has_value());
+    for (int skipped = k; skipped < entry.pair.keyframe; ++skipped) {
+      EXPECT_TRUE(KeyframeAchievedAt(episode, skipped, *pose));
+    }
+    EXPECT_FALSE(KeyframeAchievedAt(episode, entry.pair.keyframe, *pose));
+    advanced += entry.pair.keyframe > k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+  EXPECT_EQ(advanced, set.advanced_pairs());
+}
+
 TEST(TrainingDataTest, SamplesOfARecordedDatasetAreLabelledWithTheNextKeyframe) {
   int progress_calls = 0;
   TrainingSetOptions options;
+  options.advance_achieved = false;  // the rule this test spells out (the one above aside)
   options.progress = [&](const TrainingSetProgress& progress) {
     ++progress_calls;
     EXPECT_EQ(progress.episodes_total, 2);
@@ -777,9 +916,16 @@ TEST(TrainingDataTest, FineViewsAreWindowsAroundTheLabelAndHalfTheBatchesUseThem
     // The wrist (the sixth view) has no heatmap and no window.
     EXPECT_EQ(sample.input.views[5].camera.cx, set.Get(batch.indices[k])->input.views[5].camera.cx);
   }
-  // A fair coin per sample and seed.
-  EXPECT_GT(fine_samples, static_cast<int>(batch.samples.size()) / 5);
-  EXPECT_LT(fine_samples, static_cast<int>(batch.samples.size()) * 4 / 5);
+  // A fair coin per sample and seed: over five seeds' batches, between a fifth and four fifths.
+  int draws = static_cast<int>(batch.samples.size());
+  for (uint64_t seed = 8; seed < 12; ++seed) {
+    for (const TrainingSample& sample : set.GetBatch(all, nullptr, seed).samples) {
+      fine_samples += sample.input.fine_pass ? 1 : 0;
+      ++draws;
+    }
+  }
+  EXPECT_GT(fine_samples, draws / 5);
+  EXPECT_LT(fine_samples, draws * 4 / 5);
   const TrainingSet::Batch same = set.GetBatch(all, nullptr, 7);
   for (size_t k = 0; k < same.samples.size(); ++k) {
     EXPECT_EQ(same.samples[k].input.fine_pass, batch.samples[k].input.fine_pass);

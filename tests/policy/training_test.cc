@@ -5,6 +5,7 @@
 #include "policy/training.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -319,6 +320,21 @@ TEST(TrainerTest, ResumeRefusesOtherOptionsAndCheckpointsWithoutTrainingState) {
   Trainer sharper_trainer(std::move(again.policy), samples, sharper);
   ExpectInputError([&] { sharper_trainer.Resume(again.meta, "a.ckpt"); },
                    "a.ckpt: the checkpoint was trained with label sigma 1.5, not 0.75");
+  // The pairing rule is recorded; a checkpoint from before it paired with the keyframe reached.
+  TrainerOptions reached = options;
+  reached.advance_achieved = false;
+  LoadedCheckpoint third = LoadCheckpoint(options.checkpoint);
+  Trainer reached_trainer(std::move(third.policy), samples, reached);
+  ExpectInputError(
+      [&] { reached_trainer.Resume(third.meta, "a.ckpt"); },
+      "a.ckpt: the checkpoint was trained with pairing of achieved --every frames with "
+      "the next keyframe, not with the keyframe reached");
+  nlohmann::json old_state = nlohmann::json::parse(third.meta.training_json);
+  ASSERT_TRUE(old_state.at("advance_achieved").get<bool>());
+  old_state.erase("advance_achieved");
+  TrainerOptions parsed;
+  ParseTrainingState(old_state.dump(), "old.ckpt", &parsed);
+  EXPECT_FALSE(parsed.advance_achieved);
 
   const Policy plain(ModelVariant::kGos, config, 1);
   SaveCheckpoint(dir.path() / "plain.ckpt", plain);
