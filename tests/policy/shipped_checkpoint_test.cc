@@ -1,5 +1,6 @@
 // The shipped policy (assets/policy/gos_small.ckpt, README "Training and evaluation"): it
-// loads as the small GoS network, says how it was trained, and acts on a task scene.
+// loads as the small GoS network with the yaw-frame anchor head (small_anchor_yaw), says how it
+// was trained, and acts on a task scene.
 #include <filesystem>
 #include <string>
 
@@ -19,17 +20,21 @@ namespace {
 const std::filesystem::path kShipped =
     std::filesystem::path(GOS_SOURCE_DIR) / "assets" / "policy" / "gos_small.ckpt";
 
-TEST(ShippedCheckpointTest, IsTheSmallGosNetworkTrainedOnFiveHundredDemos) {
+TEST(ShippedCheckpointTest, IsTheSmallAnchorGosNetworkTrainedOnAHundredDemosPerTask) {
   ASSERT_TRUE(std::filesystem::exists(kShipped)) << kShipped;
   // A few MB: the parameters without the optimizer state (tools/export_checkpoint).
   EXPECT_LT(std::filesystem::file_size(kShipped), 8u << 20);
   const LoadedCheckpoint loaded = LoadCheckpoint(kShipped, ModelVariant::kGos);
-  EXPECT_EQ(loaded.policy.config().name, "small");
+  EXPECT_EQ(loaded.policy.config().name, "small_anchor_yaw");
+  EXPECT_EQ(loaded.policy.config().anchor_head, 1);
+  EXPECT_EQ(loaded.policy.config().anchor_frame, 1);
   EXPECT_EQ(loaded.policy.schedule(), "B10,C8,B6,C5,A5,B4,A4");
   EXPECT_TRUE(loaded.meta.optimizer_state.empty());
   const nlohmann::json training = nlohmann::json::parse(loaded.meta.training_json);
   EXPECT_EQ(training.at("epoch"), training.at("epochs")) << "a finished schedule";
   EXPECT_GE(training.at("episodes").get<int>(), 495) << "100 demos per task";
+  EXPECT_EQ(training.at("camera_size_px"), 192) << "gos eval renders at the demos' size";
+  EXPECT_TRUE(training.at("advance_achieved").get<bool>()) << "the pairing it was trained with";
 }
 
 // Table 1's seven rows (docs/TABLE1.md): each a few MB, the variant its name says, trained to
