@@ -114,7 +114,7 @@ struct ObservationPair {
 // labelled observation is a sample with its own label instead. In observation order.
 //
 // With `tcp_poses` (ObservationTcpPoses; nullopt where unknown), an `--every` observation (of an
-// episode without recorded labels, whose labels already are the reference's) whose
+// episode without recorded labels: those keep their own, docs/TRAINING.md) whose
 // hand has already achieved the keyframe it would pair with is paired with the one after it
 // instead, as ExpertReference answers from that state (scenes/expert_reference.h): a move
 // without contact that leaves the gripper as it is, with the TCP within the expert's own
