@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "base/error.h"
-#include "engine/held_joint_path.h"
 #include "engine/kinematics.h"
 #include "engine/panda.h"
 #include "engine/robot_model.h"
@@ -180,12 +179,8 @@ PolicyTarget TargetFromKeyframe(const DemoKeyframe& keyframe, int keyframe_index
 
 bool KeyframeAchievedAt(const DemoEpisode& episode, int k, const Eigen::Isometry3d& X_WorldTcp) {
   GOS_CHECK(k >= 0 && k < static_cast<int>(episode.keyframes.size()));
-  const DemoKeyframe& keyframe = episode.keyframes[k];
   const bool commanded_open = k == 0 || episode.keyframes[k - 1].gripper_open;
-  if (keyframe.ignore_collisions || keyframe.gripper_open != commanded_open) return false;
-  return (X_WorldTcp.translation() - keyframe.tcp_position).norm() <= kAchievedPositionM &&
-         GripperSymmetricAngle(X_WorldTcp.linear(), keyframe.tcp_quaternion.toRotationMatrix()) <=
-             kAchievedRotationRad;
+  return ActionAchievedAt(episode.keyframes[k].ToAction(), X_WorldTcp, commanded_open);
 }
 
 std::vector<std::optional<Eigen::Isometry3d>> ObservationTcpPoses(const DemoEpisode& episode) {
@@ -209,7 +204,8 @@ std::vector<std::optional<Eigen::Isometry3d>> ObservationTcpPoses(const DemoEpis
 }
 
 std::vector<ObservationPair> PairObservationsWithKeyframes(
-    const DemoEpisode& episode, const std::vector<std::optional<Eigen::Isometry3d>>* tcp_poses) {
+    const DemoEpisode& episode, const std::vector<std::optional<Eigen::Isometry3d>>* tcp_poses,
+    int* advanced) {
   GOS_CHECK(tcp_poses == nullptr || tcp_poses->size() == episode.observations.size());
   std::vector<ObservationPair> pairs;
   const int keyframes = static_cast<int>(episode.keyframes.size());
@@ -222,7 +218,9 @@ std::vector<ObservationPair> PairObservationsWithKeyframes(
     while (k < keyframes && episode.keyframes[k].step <= step) ++k;
     if (!labelled && tcp_poses != nullptr && (*tcp_poses)[o] &&
         episode.observations[o].keyframe < 0) {
+      const int reached = k;
       while (k < keyframes && KeyframeAchievedAt(episode, k, *(*tcp_poses)[o])) ++k;
+      if (advanced != nullptr && k > reached && k < keyframes) ++*advanced;
     }
     if (labelled) {
       // The recorded label is the target; the next keyframe (-1 after the last) is kept for
@@ -235,6 +233,13 @@ std::vector<ObservationPair> PairObservationsWithKeyframes(
     }
   }
   return pairs;
+}
+
+std::vector<ObservationPair> PairTrainingObservations(const DemoEpisode& episode,
+                                                      bool advance_achieved, int* advanced) {
+  if (!advance_achieved) return PairObservationsWithKeyframes(episode);
+  const std::vector<std::optional<Eigen::Isometry3d>> tcp_poses = ObservationTcpPoses(episode);
+  return PairObservationsWithKeyframes(episode, &tcp_poses, advanced);
 }
 
 PolicyTarget TargetFromLabel(const DemoLabel& label, int keyframe_index, int num_bins) {
@@ -692,17 +697,8 @@ TrainingSet::TrainingSet(const std::filesystem::path& root, TrainingSetOptions o
             throw InputError(episode.dir.string() + ": meta.json: " + error.what());
           }
         }
-        const std::vector<std::optional<Eigen::Isometry3d>> tcp_poses =
-            options_.advance_achieved ? ObservationTcpPoses(episode)
-                                      : std::vector<std::optional<Eigen::Isometry3d>>();
-        const std::vector<ObservationPair> pairs = PairObservationsWithKeyframes(
-            episode, options_.advance_achieved ? &tcp_poses : nullptr);
-        if (options_.advance_achieved) {
-          const std::vector<ObservationPair> before = PairObservationsWithKeyframes(episode);
-          for (const ObservationPair& pair : pairs) {
-            advanced_pairs_ += std::find(before.begin(), before.end(), pair) == before.end();
-          }
-        }
+        const std::vector<ObservationPair> pairs =
+            PairTrainingObservations(episode, options_.advance_achieved, &advanced_pairs_);
         const int index = static_cast<int>(episodes_.size());
         for (const ObservationPair& pair : pairs) entries_.push_back({index, pair});
         episodes_.push_back(std::move(episode));

@@ -122,9 +122,18 @@ struct ObservationPair {
 // executor settles for up to 0.5 s at every target, so 30-50% of the `--every` frames of
 // demos192 are such states (the hand within 2 cm of its label), and each was labelled "go where
 // you are": the label of the state a policy reaches one step short of the keyframe it meant.
+// `advanced` (optional) counts the pairs so moved past a keyframe.
 std::vector<ObservationPair> PairObservationsWithKeyframes(
     const DemoEpisode& episode,
-    const std::vector<std::optional<Eigen::Isometry3d>>* tcp_poses = nullptr);
+    const std::vector<std::optional<Eigen::Isometry3d>>* tcp_poses = nullptr,
+    int* advanced = nullptr);
+
+// The training samples of an episode as `gos train` pairs them: with `advance_achieved`,
+// PairObservationsWithKeyframes with the episode's ObservationTcpPoses (reads their
+// cameras.json), else without. `advanced` as above.
+std::vector<ObservationPair> PairTrainingObservations(const DemoEpisode& episode,
+                                                      bool advance_achieved,
+                                                      int* advanced = nullptr);
 
 // The TCP pose (world, m) at each `--every` observation, from its wrist camera's recorded pose
 // (X_WorldCamera * WristCameraInHand()^-1 * PandaX_HandTcp(): the measured hand); nullopt for

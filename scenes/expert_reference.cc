@@ -14,16 +14,20 @@ bool SameKeyframe(const KeyframeAction& a, const KeyframeAction& b, ReferenceTol
              tolerance.rotation_rad;
 }
 
-bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda,
-                    ReferenceTolerance tolerance) {
+bool ActionAchievedAt(const KeyframeAction& action, const Eigen::Isometry3d& X_WorldTcp,
+                      bool gripper_commanded_open, ReferenceTolerance tolerance) {
   if (action.ignore_collisions) return false;  // contact moves end where the contact stops them
-  if (panda.gripper_commanded_open() != action.gripper_open) return false;
-  const Eigen::Isometry3d X_WorldTcp = panda.X_WorldTcp();
+  if (gripper_commanded_open != action.gripper_open) return false;
   if ((X_WorldTcp.translation() - action.X_WorldTcp.translation()).norm() > tolerance.position_m) {
     return false;
   }
   return GripperSymmetricAngle(X_WorldTcp.linear(), action.X_WorldTcp.linear()) <=
          tolerance.rotation_rad;
+}
+
+bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda,
+                    ReferenceTolerance tolerance) {
+  return ActionAchievedAt(action, panda.X_WorldTcp(), panda.gripper_commanded_open(), tolerance);
 }
 
 ExpertReference::ExpertReference(const TaskScene& task_scene, ReferenceTolerance tolerance)

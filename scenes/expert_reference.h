@@ -76,6 +76,10 @@ class ExpertReference {
 // `tolerance`) and the gripper is commanded as the action leaves it.
 bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda,
                     ReferenceTolerance tolerance = {});
+// The same for a hand at X_WorldTcp whose gripper is commanded open or not (a recorded state:
+// the training pairs of policy/training_data.h).
+bool ActionAchievedAt(const KeyframeAction& action, const Eigen::Isometry3d& X_WorldTcp,
+                      bool gripper_commanded_open, ReferenceTolerance tolerance = {});
 
 // True when two actions are the same keyframe within `tolerance`.
 bool SameKeyframe(const KeyframeAction& a, const KeyframeAction& b,

@@ -140,11 +140,8 @@ int main(int argc, char** argv) {
     }
     for (int a = 2; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
-      const std::vector<std::optional<Eigen::Isometry3d>> tcp_poses =
-          trained.advance_achieved ? gos::ObservationTcpPoses(episode)
-                                   : std::vector<std::optional<Eigen::Isometry3d>>();
-      for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(
-               episode, trained.advance_achieved ? &tcp_poses : nullptr)) {
+      for (const gos::ObservationPair& pair :
+           gos::PairTrainingObservations(episode, trained.advance_achieved)) {
         const gos::DemoObservation observation =
             gos::DatasetReader::LoadObservation(episode, pair.observation);
         const gos::TrainingSample sample =

@@ -288,7 +288,9 @@ TEST(TrainingDataTest, EveryFramesThatAlreadyAchievedTheirKeyframePairWithTheNex
   EXPECT_EQ(before, expected_before);
   std::vector<ObservationPair> expected = expected_before;
   expected[1].keyframe = 1;
-  EXPECT_EQ(PairObservationsWithKeyframes(episode, &poses), expected);
+  int advanced = 0;
+  EXPECT_EQ(PairObservationsWithKeyframes(episode, &poses, &advanced), expected);
+  EXPECT_EQ(advanced, 1);
 
   // 2.5 cm off (beyond kAchievedPositionM) or 0.3 rad off: not achieved.
   poses[1] = at(Eigen::Vector3d(0.025, 0, 1), down);
@@ -311,7 +313,9 @@ TEST(TrainingDataTest, EveryFramesThatAlreadyAchievedTheirKeyframePairWithTheNex
   poses[1].reset();
   std::vector<ObservationPair> expected_last = expected_before;
   expected_last.erase(expected_last.begin() + 7);
-  EXPECT_EQ(PairObservationsWithKeyframes(last, &poses), expected_last);
+  advanced = 0;
+  EXPECT_EQ(PairObservationsWithKeyframes(last, &poses, &advanced), expected_last);
+  EXPECT_EQ(advanced, 0);  // left out, not moved
 
   EXPECT_TRUE(KeyframeAchievedAt(episode, 0, *at(Eigen::Vector3d(0.019, 0, 1), down)));
   EXPECT_FALSE(KeyframeAchievedAt(episode, 2, *at(Eigen::Vector3d(0.2, 0, 1), down)));
