@@ -57,9 +57,10 @@ struct TrainArgs {
   double label_sigma = kHeatmapSigmaCells;  // the heatmap label's Gaussian, cells
   uint64_t seed = 0;
   int threads = 2;
-  std::string tasks;                   // "a,b": only these; empty: all
-  std::string train_only;              // "anchor,head": only parameters named so; empty: all
-  std::string anchor_assign = "part";  // anchor_head: "part" (AnchorPartTable) or "nearest"
+  std::string tasks;       // "a,b": only these; empty: all
+  std::string train_only;  // "anchor,head": only parameters named so; empty: all
+  // anchor_head: "part" (AnchorPartTable), "part-views" (its view rule too) or "nearest"
+  std::string anchor_assign = "part";
   bool no_augment = false;
   bool no_balance = false;  // visit samples uniformly instead of the same share per task
   // Pair --every frames whose hand already achieved their keyframe with that keyframe (the rule
@@ -254,6 +255,8 @@ void PrintAnchorParts(const AnchorPartTable& table) {
     std::string line;
     for (size_t k = 0; k < parts.size(); ++k) {
       line += (k ? ", " : "") + std::to_string(k) + " " + (parts[k].empty() ? "-" : parts[k]);
+      const std::vector<std::string> views = table.ViewsOf(task, static_cast<int>(k));
+      for (size_t v = 0; v < views.size(); ++v) line += (v ? "+" : " in ") + views[v];
     }
     std::fprintf(stderr, "gos train: anchor parts of %s: %s\n", task.c_str(), line.c_str());
   }
@@ -367,10 +370,12 @@ int RunTrain(const TrainArgs& args) {
     throw InputError("--anchor-assign: config '" + config.name +
                      "' has no anchor head (anchor_head = 0)");
   }
-  if (config.anchor_head != 0 && args.anchor_assign == "part" &&
+  if (config.anchor_head != 0 && args.anchor_assign != "nearest" &&
       (!args.resume || args.given.count("--anchor-assign"))) {
-    options.anchor_parts = ChooseAnchorParts(&set, config.translation_views,
-                                             static_cast<AnchorOffsetFrame>(config.anchor_frame));
+    options.anchor_parts = ChooseAnchorParts(
+        &set, config.translation_views, static_cast<AnchorOffsetFrame>(config.anchor_frame),
+        /*episodes_per_task=*/30, /*min_share=*/0.8,
+        args.anchor_assign == "part-views" ? kAnchorViewToleranceMm : 0);
     if (talk) PrintAnchorParts(options.anchor_parts);
   }
 
@@ -448,10 +453,11 @@ VerbRunner AddTrainFlags(CLI::App* command) {
   command
       ->add_option("--anchor-assign", args->anchor_assign,
                    "anchor-head configs: assign each label to the part whose offset is the most "
-                   "constant for its keyframe, chosen from the data ('part'), or to the nearest "
+                   "constant for its keyframe, chosen from the data ('part'), to it only in the "
+                   "views where that offset is near constant ('part-views'), or to the nearest "
                    "centroids ('nearest', the rule before)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"part", "nearest"}));
+      ->check(CLI::IsMember({"part", "part-views", "nearest"}));
   command->add_flag("--no-augment", args->no_augment, "train without augmentation");
   command->add_flag("--no-advance-achieved", args->no_advance_achieved,
                     "pair an --every frame whose hand already reached its next keyframe with that "

@@ -21,9 +21,22 @@ std::string AnchorPartTable::PartOf(const std::string& task, int keyframe) const
   return it->second[keyframe];
 }
 
+std::vector<std::string> AnchorPartTable::ViewsOf(const std::string& task, int keyframe) const {
+  const auto it = views.find(task);
+  if (it == views.end() || keyframe < 0 || keyframe >= static_cast<int>(it->second.size()))
+    return {};
+  return it->second[keyframe];
+}
+
 std::string AnchorPartTable::Json() const {
   nlohmann::ordered_json json = nlohmann::ordered_json::object();
   for (const auto& [task, names] : parts) json[task] = names;
+  return json.dump();
+}
+
+std::string AnchorPartTable::ViewsJson() const {
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  for (const auto& [task, lists] : views) json[task] = lists;
   return json.dump();
 }
 
@@ -148,18 +161,29 @@ std::vector<AnchorPartChooser::KeyframeReport> AnchorPartChooser::Report(double 
   return reports;
 }
 
-AnchorPartTable AnchorPartChooser::Choose(double min_share) const {
+AnchorPartTable AnchorPartChooser::Choose(double min_share, double view_tolerance_mm) const {
   AnchorPartTable table;
   for (const KeyframeReport& report : Report(min_share)) {
     std::vector<std::string>& names = table.parts[report.task];
     if (static_cast<int>(names.size()) <= report.keyframe) names.resize(report.keyframe + 1);
-    if (!report.ranked.empty()) names[report.keyframe] = report.ranked.front().part;
+    if (view_tolerance_mm > 0) table.views[report.task].resize(names.size());
+    if (report.ranked.empty()) continue;
+    const Candidate& best = report.ranked.front();
+    names[report.keyframe] = best.part;
+    if (view_tolerance_mm <= 0) continue;
+    const double limit_mm = std::max(view_tolerance_mm, kAnchorViewRatio * best.leave_one_out_mm);
+    std::vector<std::string>& views = table.views[report.task][report.keyframe];
+    for (const Candidate& candidate : report.ranked) {  // best first, so the best view is in
+      if (candidate.part == best.part && candidate.leave_one_out_mm <= limit_mm)
+        views.push_back(candidate.view);
+    }
   }
   return table;
 }
 
 AnchorPartTable ChooseAnchorParts(TrainingSet* set, int translation_views, AnchorOffsetFrame frame,
-                                  int episodes_per_task, double min_share) {
+                                  int episodes_per_task, double min_share,
+                                  double view_tolerance_mm) {
   std::map<std::string, std::set<int>> chosen_episodes;  // task -> episode indices
   for (size_t e = 0; e < set->episodes().size(); ++e) {
     std::set<int>& episodes = chosen_episodes[set->episodes()[e].task];
@@ -181,14 +205,18 @@ AnchorPartTable ChooseAnchorParts(TrainingSet* set, int translation_views, Ancho
     chooser.Add(episode.task, static_cast<uint64_t>(entry.episode), entry.pair.keyframe,
                 sample->target.target_W, sample->input.views, translation_views);
   }
-  return chooser.Choose(min_share);
+  return chooser.Choose(min_share, view_tolerance_mm);
 }
 
 std::vector<float> AnchorAssignment(const PolicySample& input, int translation_views,
-                                    int max_segments, const std::string& part) {
+                                    int max_segments, const std::string& part,
+                                    const std::vector<std::string>& views) {
   std::vector<float> weights(static_cast<size_t>(translation_views) * max_segments, 0.0f);
   if (part.empty()) return weights;
   for (int v = 0; v < translation_views && v < static_cast<int>(input.views.size()); ++v) {
+    if (!views.empty() &&
+        std::find(views.begin(), views.end(), input.views[v].camera.name) == views.end())
+      continue;
     const std::vector<Segment>& segments = input.views[v].segments;
     for (int s = 0; s < max_segments && s < static_cast<int>(segments.size()); ++s) {
       if (segments[s].name != part || !segments[s].centroid_W.allFinite()) continue;

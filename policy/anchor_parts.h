@@ -30,13 +30,32 @@ namespace gos {
 // task -> the anchoring part name of keyframe k (index k); "" where none was chosen.
 struct AnchorPartTable {
   std::map<std::string, std::vector<std::string>> parts;
+  // task -> keyframe k -> the translation views (camera names) in which the part's segment takes
+  // the label (AnchorPartChooser::Choose with a view tolerance). No entry, or an empty list:
+  // every translation view (the rule before 2026-12-23).
+  std::map<std::string, std::vector<std::vector<std::string>>> views;
 
   bool empty() const { return parts.empty(); }
   // "" when the task or keyframe (negative: after the last) has no entry.
   std::string PartOf(const std::string& task, int keyframe) const;
+  // Empty (every view) when the task or keyframe has no entry.
+  std::vector<std::string> ViewsOf(const std::string& task, int keyframe) const;
   // {"task": ["part of keyframe 0", ...], ...}
   std::string Json() const;
+  // {"task": [["view", ...] of keyframe 0, ...], ...}; "{}" without view lists.
+  std::string ViewsJson() const;
 };
+
+// Choose's view rule (`view_tolerance_mm` > 0): a view of the chosen part takes the label when
+// its constant offset misses by at most max(view_tolerance_mm, kAnchorViewRatio x the best
+// view's). Why: tools/anchor_oracle found the part's offset constant in one view and 80-300 mm
+// from constant in the others for most keyframes (close_grill's pre-grasp: overhead
+// grill/handle 2.8 mm, the four side views 86-94 mm; the yaw frame's sign and the part's
+// visible extent differ per view), so labelling every view asked the head for offsets it
+// cannot learn, and the closed loop's mode came from those views (gos diagnose: close_grill's
+// step 0 anchored on a side view's handle, 67-120 mm off).
+inline constexpr double kAnchorViewToleranceMm = 15;
+inline constexpr double kAnchorViewRatio = 1.5;
 
 // Median over the seeds of |offset_s - mean of the other seeds' offsets|, mm; NaN below 3
 // seeds. The error of predicting each demonstration's offset by a constant learnt from the rest.
@@ -100,8 +119,9 @@ class AnchorPartChooser {
   // Per (task, keyframe) in order; candidates seen in fewer than min_share of the keyframe's
   // demonstrations are left out (a part that is usually hidden is not a reliable anchor).
   std::vector<KeyframeReport> Report(double min_share = 0.8) const;
-  // Each keyframe's best candidate's part ("" when none qualifies).
-  AnchorPartTable Choose(double min_share = 0.8) const;
+  // Each keyframe's best candidate's part ("" when none qualifies). With view_tolerance_mm > 0
+  // also the views that take its label (kAnchorViewToleranceMm's rule; the best view always).
+  AnchorPartTable Choose(double min_share = 0.8, double view_tolerance_mm = 0) const;
 
  private:
   struct Keyframe {
@@ -121,13 +141,16 @@ class AnchorPartChooser {
 // are in set->errors()).
 AnchorPartTable ChooseAnchorParts(TrainingSet* set, int translation_views,
                                   AnchorOffsetFrame frame = AnchorOffsetFrame::kWorld,
-                                  int episodes_per_task = 30, double min_share = 0.8);
+                                  int episodes_per_task = 30, double min_share = 0.8,
+                                  double view_tolerance_mm = 0);
 
 // The assignment weights of one sample, [translation_views * max_segments] (the anchor head's
 // slot order: view-major, segment s of view v at v * max_segments + s): 1 for the largest
 // region named `part` in each translation view (among its first max_segments segments, with a
-// centroid), 0 elsewhere. All zero when `part` is "" or not seen.
+// centroid), 0 elsewhere; with `views` non-empty only in the views whose camera is named there.
+// All zero when `part` is "" or not seen.
 std::vector<float> AnchorAssignment(const PolicySample& input, int translation_views,
-                                    int max_segments, const std::string& part);
+                                    int max_segments, const std::string& part,
+                                    const std::vector<std::string>& views = {});
 
 }  // namespace gos

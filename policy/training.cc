@@ -159,7 +159,8 @@ TrainingTargets BuildTrainingTargets(const std::vector<TrainingSample>& samples,
     float* assign = targets.anchor_assign.data_ptr<float>();
     for (int64_t b = 0; b < B; ++b) {
       const std::vector<float> weights = AnchorAssignment(
-          samples[b].input, Vt, S, anchor_parts->PartOf(samples[b].task, samples[b].keyframe));
+          samples[b].input, Vt, S, anchor_parts->PartOf(samples[b].task, samples[b].keyframe),
+          anchor_parts->ViewsOf(samples[b].task, samples[b].keyframe));
       std::copy(weights.begin(), weights.end(), assign + b * Vt * S);
     }
   }
@@ -297,6 +298,8 @@ std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgr
   json["advance_achieved"] = options.advance_achieved;
   json["trainable_prefixes"] = options.trainable_prefixes;
   json["anchor_parts"] = nlohmann::ordered_json::parse(options.anchor_parts.Json());
+  if (!options.anchor_parts.views.empty())
+    json["anchor_views"] = nlohmann::ordered_json::parse(options.anchor_parts.ViewsJson());
   const nlohmann::ordered_json extra = nlohmann::ordered_json::parse(extra_json, nullptr, false);
   GOS_CHECK(extra.is_object());
   for (const auto& [key, value] : extra.items()) json[key] = value;
@@ -379,6 +382,28 @@ TrainingProgress ParseTrainingState(const std::string& training_json,
       for (const nlohmann::json& name : names) {
         if (!name.is_string()) throw bad();
         parts.push_back(name.get<std::string>());
+      }
+    }
+  }
+  // Checkpoints from before the view rule assigned every view (no "anchor_views").
+  if (json.contains("anchor_views")) {
+    const nlohmann::json& table = json.at("anchor_views");
+    const auto bad = [&] {
+      return InputError(source_name +
+                        ": checkpoint training.anchor_views is not an object of lists of view-name "
+                        "lists");
+    };
+    if (!table.is_object()) throw bad();
+    for (const auto& [task, lists] : table.items()) {
+      if (!lists.is_array()) throw bad();
+      std::vector<std::vector<std::string>>& views = options->anchor_parts.views[task];
+      for (const nlohmann::json& list : lists) {
+        if (!list.is_array()) throw bad();
+        std::vector<std::string>& names = views.emplace_back();
+        for (const nlohmann::json& name : list) {
+          if (!name.is_string()) throw bad();
+          names.push_back(name.get<std::string>());
+        }
       }
     }
   }
@@ -801,10 +826,14 @@ void Trainer::Resume(const CheckpointMeta& meta, const std::string& source_name)
     for (const std::string& prefix : prefixes) text += (text.empty() ? "" : ",") + prefix;
     return text.empty() ? std::string("all parameters") : "--train-only " + text;
   };
-  if (stored.anchor_parts.Json() != mine.anchor_parts.Json()) {
+  const auto assignment = [](const AnchorPartTable& table) {
+    return std::string(table.empty() ? "nearest" : table.views.empty() ? "part" : "part-views");
+  };
+  if (stored.anchor_parts.Json() != mine.anchor_parts.Json() ||
+      stored.anchor_parts.ViewsJson() != mine.anchor_parts.ViewsJson()) {
     throw InputError(source_name + ": the checkpoint was trained with another anchor assignment (" +
-                     (stored.anchor_parts.empty() ? "nearest" : "part") + "), not this one (" +
-                     (mine.anchor_parts.empty() ? "nearest" : "part") +
+                     assignment(stored.anchor_parts) + "), not this one (" +
+                     assignment(mine.anchor_parts) +
                      "; leave --anchor-assign out to resume, or start afresh)");
   }
   if (joined(stored.trainable_prefixes) != joined(mine.trainable_prefixes)) {

@@ -46,3 +46,8 @@ target_link_libraries(training_fit PRIVATE gos_policy gos_warnings)
 #   anchor_oracle CKPT EPISODE_DIR...
 add_executable(anchor_oracle anchor_oracle.cc)
 target_link_libraries(anchor_oracle PRIVATE gos_policy gos_warnings)
+
+# How constant each keyframe's hand orientation is in the world and in a segment's yaw frame:
+#   rotation_oracle CKPT EPISODE_DIR...
+add_executable(rotation_oracle rotation_oracle.cc)
+target_link_libraries(rotation_oracle PRIVATE gos_policy gos_warnings)

@@ -122,6 +122,61 @@ TEST(AnchorPartsTest, ChooserPrefersAConstantOffsetOverTheNearestCentroid) {
   EXPECT_EQ(chooser.Choose(/*min_share=*/0.2).PartOf("open_oven", 0), "cup/rare");
 }
 
+// With a view tolerance the label goes only to the views in which the part's offset is near
+// constant: the front's handle sits at a fixed offset, the left one's jumps 10 cm from
+// demonstration to demonstration (a yaw frame's sign flipping), the right one's misses a
+// constant by 13 mm (kept by the 15 mm floor, dropped with a 5 mm one).
+TEST(AnchorPartsTest, ViewToleranceKeepsOnlyTheViewsWithANearConstantOffset) {
+  AnchorPartChooser chooser;
+  for (int e = 0; e < 10; ++e) {
+    const Eigen::Vector3d label_W(0.4 + 0.03 * e, -0.1 * (e % 3), 1.0);
+    const Eigen::Vector3d jump(0.1 * (e % 2), 0, 0), wobble(0.024 * (e % 2), 0, 0);
+    chooser.Add("close_grill", static_cast<uint64_t>(e), 0, label_W,
+                {View("front", {Part("grill/handle", label_W - Eigen::Vector3d(0.1, 0, 0))}),
+                 View("left", {Part("grill/handle", label_W - jump)}),
+                 View("right", {Part("grill/handle", label_W - wobble)})},
+                /*translation_views=*/3);
+  }
+  const AnchorPartTable all_views = chooser.Choose();
+  EXPECT_EQ(all_views.PartOf("close_grill", 0), "grill/handle");
+  EXPECT_TRUE(all_views.views.empty());
+  EXPECT_TRUE(all_views.ViewsOf("close_grill", 0).empty());  // every view
+
+  const AnchorPartTable table = chooser.Choose(0.8, kAnchorViewToleranceMm);
+  EXPECT_EQ(table.PartOf("close_grill", 0), "grill/handle");
+  EXPECT_EQ(table.ViewsOf("close_grill", 0), (std::vector<std::string>{"front", "right"}));
+  EXPECT_EQ(table.ViewsJson(), R"({"close_grill":[["front","right"]]})");
+  EXPECT_EQ(chooser.Choose(0.8, 5).ViewsOf("close_grill", 0), std::vector<std::string>{"front"});
+  EXPECT_TRUE(table.ViewsOf("close_grill", 1).empty());
+  EXPECT_TRUE(table.ViewsOf("open_oven", 0).empty());
+
+  // The assignment then marks the part in the listed views only.
+  PolicySample sample;
+  sample.views = {View("front", {Part("grill/handle", Eigen::Vector3d::Ones())}),
+                  View("left", {Part("grill/handle", Eigen::Vector3d::Ones())}),
+                  View("right", {Part("grill/handle", Eigen::Vector3d::Ones())})};
+  EXPECT_EQ(AnchorAssignment(sample, 3, 1, "grill/handle", table.ViewsOf("close_grill", 0)),
+            (std::vector<float>{1, 0, 1}));
+  EXPECT_EQ(AnchorAssignment(sample, 3, 1, "grill/handle"), (std::vector<float>{1, 1, 1}));
+
+  // The training state carries the view lists; one without them reads as every view, and a
+  // malformed list is refused.
+  TrainerOptions options;
+  options.anchor_parts = table;
+  TrainerOptions read;
+  ParseTrainingState(TrainingStateJson(options, {}), "x.ckpt", &read);
+  EXPECT_EQ(read.anchor_parts.ViewsJson(), table.ViewsJson());
+  options.anchor_parts = all_views;
+  ParseTrainingState(TrainingStateJson(options, {}), "x.ckpt", &read);
+  EXPECT_TRUE(read.anchor_parts.views.empty());
+  EXPECT_THROW(ParseTrainingState(R"({"epoch":0,"step":0,"epochs":1,"batch_size":1,)"
+                                  R"("learning_rate":1,"weight_decay":0,"warmup_steps":0,)"
+                                  R"("final_lr_fraction":1,"gradient_clip_norm":1,"seed":0,)"
+                                  R"("augment":true,"anchor_views":{"t":["front"]}})",
+                                  "x.ckpt", &read),
+               InputError);
+}
+
 TEST(AnchorPartsTest, TableLooksUpTaskAndKeyframe) {
   AnchorPartTable table;
   EXPECT_TRUE(table.empty());
