@@ -243,20 +243,6 @@ bool HaveChromium() {
   return false;
 }
 
-// Headless Chromium on file://PAGE#FRAGMENT with `mode` (--dump-dom or --screenshot=...): a
-// fresh profile per run, no GPU, 5 s of virtual time for the page's work, 60 s at most.
-RunResult RunChromium(const fs::path& page, const std::string& fragment, const std::string& mode,
-                      const std::string& extra = "") {
-  TempDir profile;
-  const std::string command =
-      "timeout 60 chromium --headless --disable-gpu --no-sandbox --no-first-run "
-      "--allow-file-access-from-files --enable-logging=stderr --v=0 "
-      "--virtual-time-budget=5000 --user-data-dir='" +
-      profile.path().string() + "' " + extra + " " + mode + " 'file://" + page.string() + "#" +
-      fragment + "'";
-  return RunCommand(command);
-}
-
 // The value of attribute `name` of the page's <output id="gos-status">, or "<missing>".
 std::string StatusAttribute(const std::string& dom, const std::string& name) {
   const size_t begin = dom.find("<output id=\"gos-status\"");
@@ -270,6 +256,31 @@ std::string StatusAttribute(const std::string& dom, const std::string& name) {
   const size_t start = value + key.size(), end = tag.find('"', start);
   if (end == std::string::npos) return "<missing>";
   return tag.substr(start, end - start);
+}
+
+// Headless Chromium on file://PAGE#FRAGMENT with `mode` (--dump-dom or --screenshot=...): a
+// fresh profile per run, no GPU, `budget_ms` of virtual time for the page's work, 60 s at most.
+RunResult RunChromiumOnce(const fs::path& page, const std::string& fragment,
+                          const std::string& mode, const std::string& extra, int budget_ms) {
+  TempDir profile;
+  const std::string command =
+      "timeout 60 chromium --headless --disable-gpu --no-sandbox --no-first-run "
+      "--allow-file-access-from-files --enable-logging=stderr --v=0 "
+      "--virtual-time-budget=" +
+      std::to_string(budget_ms) + " --user-data-dir='" + profile.path().string() + "' " + extra +
+      " " + mode + " 'file://" + page.string() + "#" + fragment + "'";
+  return RunCommand(command);
+}
+
+// RunChromiumOnce with 5 s of virtual time; a DOM dump whose page still says "loading" (its
+// image decoding is real work, which virtual time does not wait for: a CI run sharing the
+// cores with a training job once dumped it half-way) is taken again with 30 s.
+RunResult RunChromium(const fs::path& page, const std::string& fragment, const std::string& mode,
+                      const std::string& extra = "") {
+  RunResult run = RunChromiumOnce(page, fragment, mode, extra, 5000);
+  if (mode == "--dump-dom" && StatusAttribute(run.stdout_text, "data-state") == "loading")
+    run = RunChromiumOnce(page, fragment, mode, extra, 30000);
+  return run;
 }
 
 // The page reported ready, wrote no error, and the browser logged no script error, console
