@@ -61,6 +61,7 @@ struct TrainArgs {
   std::string train_only;  // "anchor,head": only parameters named so; empty: all
   // anchor_head: "part" (AnchorPartTable), "part-views" (its view rule too) or "nearest"
   std::string anchor_assign = "part";
+  double anchor_view_tolerance_mm = kAnchorViewToleranceMm;  // with "part-views"
   bool no_augment = false;
   bool no_balance = false;  // visit samples uniformly instead of the same share per task
   // Pair --every frames whose hand already achieved their keyframe with that keyframe (the rule
@@ -366,6 +367,9 @@ int RunTrain(const TrainArgs& args) {
   TrainingSet set(args.data, set_options);
   const std::map<std::string, int> episodes_per_task = CheckTrainingSet(args, set, tasks, talk);
   TrainerOptions options = RequestedOptions(args, set, episodes_per_task);
+  if (args.given.count("--anchor-view-tolerance") && args.anchor_assign != "part-views") {
+    throw InputError("--anchor-view-tolerance: only with --anchor-assign part-views");
+  }
   if (args.given.count("--anchor-assign") && config.anchor_head == 0) {
     throw InputError("--anchor-assign: config '" + config.name +
                      "' has no anchor head (anchor_head = 0)");
@@ -375,7 +379,7 @@ int RunTrain(const TrainArgs& args) {
     options.anchor_parts = ChooseAnchorParts(
         &set, config.translation_views, static_cast<AnchorOffsetFrame>(config.anchor_frame),
         /*episodes_per_task=*/30, /*min_share=*/0.8,
-        args.anchor_assign == "part-views" ? kAnchorViewToleranceMm : 0);
+        args.anchor_assign == "part-views" ? args.anchor_view_tolerance_mm : 0);
     if (talk) PrintAnchorParts(options.anchor_parts);
   }
 
@@ -458,6 +462,12 @@ VerbRunner AddTrainFlags(CLI::App* command) {
                    "centroids ('nearest', the rule before)")
       ->capture_default_str()
       ->check(CLI::IsMember({"part", "part-views", "nearest"}));
+  command
+      ->add_option("--anchor-view-tolerance", args->anchor_view_tolerance_mm,
+                   "with --anchor-assign part-views: a view takes the label when its constant "
+                   "offset misses by at most max(this, 1.5 x the best view's), mm")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1000.0));
   command->add_flag("--no-augment", args->no_augment, "train without augmentation");
   command->add_flag("--no-advance-achieved", args->no_advance_achieved,
                     "pair an --every frame whose hand already reached its next keyframe with that "
