@@ -337,6 +337,10 @@ int RunTrain(const TrainArgs& args) {
   if (!args.init.empty() && !fs::is_regular_file(args.init)) {
     throw InputError("--init " + args.init.string() + ": no such checkpoint file");
   }
+  // Flag combinations before the dataset is read.
+  if (args.given.count("--anchor-view-tolerance") && args.anchor_assign != "part-views") {
+    throw InputError("--anchor-view-tolerance: only with --anchor-assign part-views");
+  }
   // Rank 0 writes the checkpoint: an unwritable --out fails here, not after the first epoch.
   if (args.rank == 0) CheckWritableOutputFile(args.out);
   if (!fs::is_directory(args.data)) {
@@ -367,9 +371,6 @@ int RunTrain(const TrainArgs& args) {
   TrainingSet set(args.data, set_options);
   const std::map<std::string, int> episodes_per_task = CheckTrainingSet(args, set, tasks, talk);
   TrainerOptions options = RequestedOptions(args, set, episodes_per_task);
-  if (args.given.count("--anchor-view-tolerance") && args.anchor_assign != "part-views") {
-    throw InputError("--anchor-view-tolerance: only with --anchor-assign part-views");
-  }
   if (args.given.count("--anchor-assign") && config.anchor_head == 0) {
     throw InputError("--anchor-assign: config '" + config.name +
                      "' has no anchor head (anchor_head = 0)");

@@ -306,6 +306,21 @@ std::string TrainingStateJson(const TrainerOptions& options, const TrainingProgr
   return json.dump();
 }
 
+namespace {
+
+// `list`'s strings; `error` when it is not an array of strings.
+std::vector<std::string> StringList(const nlohmann::json& list, const InputError& error) {
+  if (!list.is_array()) throw error;
+  std::vector<std::string> strings;
+  for (const nlohmann::json& item : list) {
+    if (!item.is_string()) throw error;
+    strings.push_back(item.get<std::string>());
+  }
+  return strings;
+}
+
+}  // namespace
+
 TrainingProgress ParseTrainingState(const std::string& training_json,
                                     const std::string& source_name, TrainerOptions* options) {
   const nlohmann::json json = nlohmann::json::parse(training_json, nullptr, false);
@@ -377,12 +392,7 @@ TrainingProgress ParseTrainingState(const std::string& training_json,
     };
     if (!table.is_object()) throw bad();
     for (const auto& [task, names] : table.items()) {
-      if (!names.is_array()) throw bad();
-      std::vector<std::string>& parts = options->anchor_parts.parts[task];
-      for (const nlohmann::json& name : names) {
-        if (!name.is_string()) throw bad();
-        parts.push_back(name.get<std::string>());
-      }
+      options->anchor_parts.parts[task] = StringList(names, bad());
     }
   }
   // Checkpoints from before the view rule assigned every view (no "anchor_views").
@@ -397,14 +407,7 @@ TrainingProgress ParseTrainingState(const std::string& training_json,
     for (const auto& [task, lists] : table.items()) {
       if (!lists.is_array()) throw bad();
       std::vector<std::vector<std::string>>& views = options->anchor_parts.views[task];
-      for (const nlohmann::json& list : lists) {
-        if (!list.is_array()) throw bad();
-        std::vector<std::string>& names = views.emplace_back();
-        for (const nlohmann::json& name : list) {
-          if (!name.is_string()) throw bad();
-          names.push_back(name.get<std::string>());
-        }
-      }
+      for (const nlohmann::json& list : lists) views.push_back(StringList(list, bad()));
     }
   }
   // Checkpoints from before --train-only trained every parameter.

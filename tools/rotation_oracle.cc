@@ -19,6 +19,7 @@
 
 #include "base/bench_support.h"
 #include "base/error.h"
+#include "engine/held_joint_path.h"
 #include "policy/anchor_parts.h"
 #include "policy/checkpoint.h"
 #include "policy/training_data.h"
@@ -26,11 +27,9 @@
 
 namespace {
 
-// Geodesic angle (deg) between two TCP orientations, the smaller over b's half-turned twin.
+// Angle (deg) between two TCP orientations, the gripper's half turn counted as the same grasp.
 double GripperAngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  const Eigen::Quaterniond twin =
-      b * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
-  return std::min(a.angularDistance(b), a.angularDistance(twin)) * 180.0 / M_PI;
+  return gos::GripperSymmetricAngle(a.toRotationMatrix(), b.toRotationMatrix()) * 180.0 / M_PI;
 }
 
 // Median over demonstrations of the angle to the medoid of the others.
