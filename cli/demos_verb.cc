@@ -1,5 +1,7 @@
 // gos demos: records expert demonstrations into a dataset folder (scenes/dataset_recording.h:
 // resumable, in one process or in --jobs worker processes), one progress line per episode.
+// With --policy the checkpoint's actions are executed and the expert labels every state
+// (DAgger): the states a policy reaches, with the expert's way on from each.
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -11,8 +13,10 @@
 
 #include "base/duration_text.h"
 #include "base/error.h"
+#include "cli/episode_policy.h"
 #include "cli/flag_checks.h"
 #include "cli/verbs.h"
+#include "policy/evaluation.h"
 #include "scenes/dataset_recording.h"
 #include "scenes/task.h"
 
@@ -33,6 +37,36 @@ struct DemosArgs {
   double perturb_rotation_rad = 0.15;
   int jobs = 1;  // worker processes
   int size_px = 192;
+  std::filesystem::path policy;  // a checkpoint executing the actions; empty: the expert
+  int policy_steps = 12;         // keyframe actions per policy-driven episode
+};
+
+// The --policy checkpoint, loaded on the first episode of the process that records it (a
+// --jobs worker: LibTorch and EGL are set up after the fork), and its action source.
+struct PolicyDriver {
+  std::filesystem::path checkpoint;
+  int camera_size_px = 192;
+  EpisodePolicy loaded;
+  std::unique_ptr<PolicyActionSource> source;
+
+  ExecutedActionChooser ForEpisode(const TaskScene& task_scene) {
+    if (!source) {
+      loaded = LoadEpisodePolicy(checkpoint);
+      if (loaded.trained_camera_size_px > 0 && loaded.trained_camera_size_px != camera_size_px) {
+        throw InputError(checkpoint.string() + ": trained on " +
+                         std::to_string(loaded.trained_camera_size_px) + " px demos, not --size " +
+                         std::to_string(camera_size_px));
+      }
+      source = std::make_unique<PolicyActionSource>(*loaded.policy);
+    }
+    source->BeginEpisode(task_scene);
+    return [this](const TaskScene& scene, int action_index,
+                  const KeyframeAction&) -> std::optional<KeyframeAction> {
+      std::optional<ProposedAction> proposed = source->NextAction(scene, action_index);
+      if (!proposed) return std::nullopt;
+      return proposed->action;
+    };
+  }
 };
 
 // One stderr line per episode, with the elapsed time and an ETA from the episodes recorded so
@@ -93,6 +127,20 @@ int RunDemos(const DemosArgs& args) {
   plan.options.perturbation.position_m = args.perturb_position_m;
   plan.options.perturbation.rotation_rad = args.perturb_rotation_rad;
   plan.jobs = args.jobs;
+  if (!args.policy.empty()) {
+    if (args.perturb > 0) throw InputError("--policy and --perturb cannot be combined");
+    const auto driver = std::make_shared<PolicyDriver>();
+    driver->checkpoint = args.policy;
+    driver->camera_size_px = args.size_px;
+    plan.options.policy = args.policy.filename().string();
+    plan.options.choose_for_episode = [driver](const TaskScene& task_scene) {
+      return driver->ForEpisode(task_scene);
+    };
+    plan.options.policy_run.max_actions = args.policy_steps;
+    plan.options.policy_run.tolerance = kPolicyStepTolerance;
+    plan.options.policy_run.stop_when_knocked = true;
+    plan.options.policy_run.stop_when_repeated = true;
+  }
   Progress progress;
   const DatasetRecordingReport report = RecordDataset(plan, &progress);
   std::printf("gos demos: %zu episodes (%zu recorded, %zu skipped), %d successful, in %s -> %s\n",
@@ -138,6 +186,18 @@ VerbRunner AddDemosFlags(CLI::App* command) {
   command->add_option("--size", args->size_px, "camera width and height, px")
       ->capture_default_str()
       ->check(CLI::Range(8, 4096));
+  command
+      ->add_option("--policy", args->policy,
+                   "checkpoint whose actions are executed, every state labelled with the "
+                   "expert's next keyframe from it (DAgger); kept for training even when the "
+                   "episode fails")
+      ->check(CLI::ExistingFile);
+  command
+      ->add_option("--policy-steps", args->policy_steps,
+                   "keyframe actions per --policy episode (it also ends at success, an "
+                   "unreachable pose, a knocked constraint object, or a repeated action)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   return [args] { return RunDemos(*args); };
 }
 

@@ -435,6 +435,17 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
   sample.seed = episode.seed;
   sample.observation = pair.observation;
   sample.keyframe = pair.keyframe;
+  if (pair.labelled) {
+    // The anchor table's key is the expert plan's action: a policy-driven episode's own
+    // actions do not follow the plan's order (perturbed demos' do, so older ones without a
+    // plan_index keep the pairing's).
+    const DemoLabel& label = *episode.observations[pair.observation].label;
+    if (label.plan_index >= 0) {
+      sample.keyframe = label.plan_index;
+    } else if (!episode.policy.empty()) {
+      sample.keyframe = -1;
+    }
+  }
   sample.target = pair.labelled ? TargetFromLabel(*episode.observations[pair.observation].label,
                                                   pair.keyframe, options.rotation_bins)
                                 : TargetFromKeyframe(episode.keyframes[pair.keyframe],
@@ -673,7 +684,7 @@ TrainingSet::TrainingSet(const std::filesystem::path& root, TrainingSetOptions o
                                                 episode.variant) == options_.variants.end()) {
       return false;
     }
-    return episode.success || !options_.only_successful;
+    return episode.success || !options_.only_successful || !episode.policy.empty();
   };
   const SampleOptions& sample_options = options_.sample;
   const bool needs_task =

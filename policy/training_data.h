@@ -92,7 +92,8 @@ struct TrainingSample {
   uint64_t seed = 0;    // the episode's
   int observation = 0;  // index into DemoEpisode::observations
   // The keyframe the sample is paired with (ObservationPair::keyframe; for a labelled sample
-  // the next one, -1 after the last): AnchorPartTable's key.
+  // the next one, -1 after the last, or the label's plan_index when it has one, and -1 in a
+  // policy-driven episode when it has none): AnchorPartTable's key.
   int keyframe = -1;
   ProprioSource proprio_source = ProprioSource::kKeyframe;
 };
@@ -286,7 +287,9 @@ struct TrainingSetOptions {
   SampleOptions sample;
   std::vector<std::string> tasks;  // only these tasks; empty: all
   std::vector<Variant> variants;   // only these variants; empty: all
-  bool only_successful = true;     // failed expert attempts are recorded too (DATASET.md)
+  // Failed expert attempts are recorded too (DATASET.md); policy-driven episodes (`gos demos
+  // --policy`) are kept whatever their outcome: their labels are the expert's corrections.
+  bool only_successful = true;
   // Decode every PNG during the scan (slow; a corrupt image is then reported up front instead
   // of on first use).
   bool check_images = false;

@@ -168,9 +168,9 @@ bool DemoEpisode::SameContent(const DemoEpisode& other) const {
   return task == other.task && variant == other.variant && seed == other.seed &&
          language == other.language && success == other.success && reason == other.reason &&
          steps == other.steps && camera_size_px == other.camera_size_px && every == other.every &&
-         perturbation == other.perturbation && expert_actions == other.expert_actions &&
-         expert_failure == other.expert_failure && keyframes == other.keyframes &&
-         observations == other.observations;
+         perturbation == other.perturbation && policy == other.policy &&
+         expert_actions == other.expert_actions && expert_failure == other.expert_failure &&
+         keyframes == other.keyframes && observations == other.observations;
 }
 
 std::string DemoEpisodeJson(const DemoEpisode& episode) {
@@ -193,6 +193,7 @@ std::string DemoEpisodeJson(const DemoEpisode& episode) {
                             {"rotation_rad", p.rotation_rad},
                             {"max_actions", p.max_actions}};
   }
+  if (!episode.policy.empty()) json["policy"] = episode.policy;
   json["expert_actions"] = episode.expert_actions;
   json["expert_failure"] = episode.expert_failure;
   Json keyframes = Json::array();
@@ -219,6 +220,7 @@ std::string DemoEpisodeJson(const DemoEpisode& episode) {
                               {"tcp_quaternion_xyzw", Json::array({q.x(), q.y(), q.z(), q.w()})},
                               {"gripper_open", o.label->gripper_open},
                               {"ignore_collisions", o.label->ignore_collisions}};
+      if (o.label->plan_index >= 0) observation["label"]["plan_index"] = o.label->plan_index;
     }
     observations.push_back(observation);
   }
@@ -265,6 +267,10 @@ DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& sou
     episode.perturbation.rotation_rad = Get<double>(p, "rotation_rad", source);
     episode.perturbation.max_actions = Get<int>(p, "max_actions", source);
   }
+  if (json.contains("policy")) {
+    episode.policy = Get<std::string>(json, "policy", source);
+    if (episode.policy.empty()) throw InputError(source + ": 'policy' is empty");
+  }
   episode.expert_actions = Get<int>(json, "expert_actions", source);
   episode.expert_failure = Get<std::string>(json, "expert_failure", source);
   const Json observations = Get<Json>(json, "observations", source);
@@ -288,6 +294,13 @@ DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& sou
       }
       label.gripper_open = Get<bool>(l, "gripper_open", source);
       label.ignore_collisions = Get<bool>(l, "ignore_collisions", source);
+      if (l.contains("plan_index")) {
+        label.plan_index = Get<int>(l, "plan_index", source);
+        if (label.plan_index < 0) {
+          throw InputError(source + ": observation '" + ref.dir + "': label plan_index " +
+                           std::to_string(label.plan_index) + " is negative");
+        }
+      }
       ref.label = label;
     }
     // Observation folders are plain names inside the episode.
@@ -344,6 +357,15 @@ std::optional<DemoEpisode> FindFinishedEpisode(const fs::path& root, const std::
   if (episode.perturbation != options.perturbation) {
     throw InputError(dir.string() + ": recorded with other --perturb settings (use another --out)");
   }
+  if (episode.policy != options.policy) {
+    throw InputError(dir.string() + ": recorded with " +
+                     (episode.policy.empty() ? std::string("the expert's actions")
+                                             : "--policy '" + episode.policy + "'") +
+                     ", not " +
+                     (options.policy.empty() ? std::string("the expert's")
+                                             : "--policy '" + options.policy + "'") +
+                     " (use another --out)");
+  }
   if (episode.camera_size_px != options.camera_size_px || episode.every != options.every) {
     throw InputError(dir.string() + ": recorded with --size " +
                      std::to_string(episode.camera_size_px) + " --every " +
@@ -384,10 +406,16 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
     trajectory.push_back(CaptureStep(scene));
     snapshots.push_back(CaptureSnapshot(scene));
   };
-  // The scripted plan, or the perturbed run with the reference's labels (scenes/expert.h).
+  // The scripted plan, or a perturbed or policy-driven run with the reference's labels
+  // (scenes/expert.h).
   PerturbedExpertRun run;
+  const bool policy_driven = static_cast<bool>(options_.choose_for_episode);
   const bool perturbed = options_.perturbation.probability > 0;
-  if (perturbed) {
+  const bool labelled = perturbed || policy_driven;
+  if (policy_driven) {
+    run = RunRelabelledExpert(task_scene, options_.choose_for_episode(task_scene),
+                              options_.policy_run, after_step);
+  } else if (perturbed) {
     run = RunPerturbedExpert(task_scene, options_.perturbation, seed, after_step);
   } else {
     ExpertRun scripted = RunExpert(task_scene, after_step);
@@ -409,6 +437,7 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
   episode.camera_size_px = options_.camera_size_px;
   episode.every = options_.every;
   episode.perturbation = options_.perturbation;
+  episode.policy = options_.policy;
   episode.expert_actions = static_cast<int>(run.plan.size());
   for (size_t a = 0; a < run.motions.size(); ++a) {
     if (!run.motions[a].failure.empty()) {
@@ -425,7 +454,7 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
   int steps_so_far = 0;
   for (size_t a = 0; a < run.motions.size(); ++a) {
     const MotionResult& motion = run.motions[a];
-    if (motion.failure == "unreachable pose") break;
+    if (motion.failure == "unreachable pose" || motion.failure == "non-finite target pose") break;
     steps_so_far += motion.steps;
     GOS_CHECK(motion.steps > 0 && steps_so_far <= run.steps);
     const KeyframeAction& action = run.plan[a];
@@ -453,7 +482,7 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
   // start and an --every frame inside action a the one asked before a, keyframe a's the one
   // after it.
   const auto label_at = [&](int step, int keyframe) -> std::optional<DemoLabel> {
-    if (!perturbed) return std::nullopt;
+    if (!labelled) return std::nullopt;
     size_t index = 0;
     if (keyframe >= 0) {
       index = static_cast<size_t>(keyframe) + 1;
@@ -463,7 +492,8 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
     if (index >= run.labels.size() || !run.labels[index]) return std::nullopt;
     const KeyframeAction& action = *run.labels[index];
     return DemoLabel{action.X_WorldTcp.translation(), CanonicalQuaternion(action.X_WorldTcp),
-                     action.gripper_open, action.ignore_collisions};
+                     action.gripper_open, action.ignore_collisions,
+                     policy_driven ? run.label_plan_indices[index] : -1};
   };
   for (int step : observation_steps) {
     DemoObservationRef ref;

@@ -65,11 +65,15 @@ struct DemoLabel {
   Eigen::Quaterniond tcp_quaternion = Eigen::Quaterniond::Identity();  // stored xyzw, w >= 0
   bool gripper_open = true;
   bool ignore_collisions = false;
+  // The expert plan's action index this label is (ExpertAnswer::plan_index), stored as
+  // "plan_index"; -1 when not recorded (older demos) or the reference had replanned.
+  int plan_index = -1;
   KeyframeAction ToAction() const;
   bool operator==(const DemoLabel& other) const {
     return tcp_position == other.tcp_position &&
            tcp_quaternion.coeffs() == other.tcp_quaternion.coeffs() &&
-           gripper_open == other.gripper_open && ignore_collisions == other.ignore_collisions;
+           gripper_open == other.gripper_open && ignore_collisions == other.ignore_collisions &&
+           plan_index == other.plan_index;
   }
 };
 
@@ -95,8 +99,11 @@ struct DemoEpisode {
   int camera_size_px = 192;
   int every = 0;                    // observations also every `every` steps; 0 = keyframes only
   ExpertPerturbation perturbation;  // how the executed actions were perturbed (none: 0)
-  int expert_actions = 0;           // planned keyframe actions, detours included
-  std::string expert_failure;       // the first motion that failed, empty when none did
+  // The policy whose actions were executed, the expert labelling every observation (DemoOptions::
+  // policy); empty: the expert's own (possibly perturbed) actions.
+  std::string policy;
+  int expert_actions = 0;      // planned keyframe actions, detours included
+  std::string expert_failure;  // the first motion that failed, empty when none did
   std::vector<DemoKeyframe> keyframes;
   std::vector<DemoObservationRef> observations;
 
@@ -119,6 +126,13 @@ struct DemoOptions {
   // Noise on the executed actions, with every observation labelled by the expert's reference
   // (scenes/expert.h); probability 0: the scripted plan.
   ExpertPerturbation perturbation;
+  // Policy-driven episodes (DAgger): when `choose_for_episode` is set, it is called once per
+  // episode with the scene just built and returns what executes each action (scenes/expert.h);
+  // the expert's reference labels every observation, as with perturbation. `policy` names the
+  // policy in meta.json; `policy_run` ends the runs (its max_actions, tolerance, stops).
+  std::string policy;
+  std::function<ExecutedActionChooser(const TaskScene& task_scene)> choose_for_episode;
+  RelabelledRunOptions policy_run;
   SceneOptions scene;  // camera_size_px is taken from above
 };
 

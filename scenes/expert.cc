@@ -4,6 +4,7 @@
 
 #include "scenes/expert_reference.h"
 #include "scenes/expert_util.h"
+#include "scenes/variants.h"
 
 namespace gos {
 
@@ -33,23 +34,11 @@ ExpertRun RunExpert(TaskScene& task_scene, const std::function<void(int)>& after
 
 PerturbedExpertRun RunPerturbedExpert(TaskScene& task_scene, const ExpertPerturbation& noise,
                                       uint64_t seed, const std::function<void(int)>& after_step) {
-  PerturbedExpertRun run;
-  Scene& scene = *task_scene.scene;
-  MotionExecutor executor(&scene.panda(), [&] {
-    scene.Step();
-    if (after_step) after_step(run.steps);
-    ++run.steps;
-  });
   std::mt19937_64 rng(seed ^ 0x444152545f4e4fULL);  // "DART_NO"
   std::uniform_real_distribution<double> uniform(0, 1);
   std::normal_distribution<double> normal(0, 1);
-  ExpertReference reference(task_scene);
-  const KeyframeAction* executed = nullptr;
-  for (int a = 0; a < noise.max_actions; ++a) {
-    const ExpertAnswer answer = reference.Next(task_scene, executed);
-    run.labels.push_back(answer.action);
-    if (!answer.action) break;
-    KeyframeAction action = *answer.action;
+  const auto perturb = [&](const TaskScene&, int, const KeyframeAction& reference) {
+    KeyframeAction action = reference;
     if (uniform(rng) < noise.probability) {
       action.X_WorldTcp.translation() +=
           noise.position_m * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
@@ -59,19 +48,59 @@ PerturbedExpertRun RunPerturbedExpert(TaskScene& task_scene, const ExpertPerturb
           Eigen::AngleAxisd(noise.rotation_rad * normal(rng), axis).toRotationMatrix() *
           action.X_WorldTcp.linear();
     }
-    run.plan.push_back(action);
-    run.motions.push_back(executor.Execute(action));
+    return std::optional<KeyframeAction>(action);
+  };
+  RelabelledRunOptions options;
+  options.max_actions = noise.max_actions;
+  return RunRelabelledExpert(task_scene, perturb, options, after_step);
+}
+
+PerturbedExpertRun RunRelabelledExpert(TaskScene& task_scene, const ExecutedActionChooser& choose,
+                                       const RelabelledRunOptions& options,
+                                       const std::function<void(int)>& after_step) {
+  PerturbedExpertRun run;
+  Scene& scene = *task_scene.scene;
+  MotionExecutor executor(&scene.panda(), [&] {
+    scene.Step();
+    if (after_step) after_step(run.steps);
+    ++run.steps;
+  });
+  ExpertReference reference(task_scene, options.tolerance);
+  const KeyframeAction* executed = nullptr;
+  for (int a = 0; a < options.max_actions; ++a) {
+    const ExpertAnswer answer = reference.Next(task_scene, executed);
+    run.labels.push_back(answer.action);
+    run.label_plan_indices.push_back(answer.action && !answer.replanned ? answer.plan_index : -1);
+    if (!answer.action) break;
+    std::optional<KeyframeAction> action = choose(task_scene, a, *answer.action);
+    if (!action) break;
+    if (options.stop_when_repeated && executed != nullptr &&
+        SameKeyframe(*action, *executed, ReferenceTolerance{0.005, 0.05})) {
+      break;
+    }
+    run.plan.push_back(*action);
+    run.motions.push_back(executor.Execute(*action));
     executed = &run.plan.back();
-    if (run.motions.back().failure == "unreachable pose") break;
+    const std::string& failure = run.motions.back().failure;
+    if (failure == "unreachable pose" || failure == "non-finite target pose") break;
     // Done as evaluation judges it (which stops at the first success): nothing more to learn.
     run.check = CheckEpisode(task_scene);
     if (run.check.success) {
       run.labels.push_back(std::nullopt);
+      run.label_plan_indices.push_back(-1);
       return run;
+    }
+    if (options.stop_when_knocked &&
+        !CheckConstraintsUndisturbed(scene, task_scene.episode).success) {
+      run.labels.push_back(std::nullopt);  // nothing to learn from a failed episode's state
+      run.label_plan_indices.push_back(-1);
+      break;
     }
   }
   if (run.labels.size() == run.plan.size()) {
-    run.labels.push_back(reference.Next(task_scene, executed).action);
+    const ExpertAnswer answer = reference.Next(task_scene, executed);
+    run.labels.push_back(answer.action);
+    run.label_plan_indices.push_back(answer.action && !answer.replanned ? answer.plan_index : -1);
   }
   run.check = CheckEpisode(task_scene);
   return run;

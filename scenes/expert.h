@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/motion_executor.h"
+#include "scenes/expert_reference.h"
 #include "scenes/task_scene.h"
 
 namespace gos {
@@ -43,6 +44,9 @@ struct PerturbedExpertRun {
   std::vector<KeyframeAction> plan;
   std::vector<MotionResult> motions;
   std::vector<std::optional<KeyframeAction>> labels;
+  // Per label, the index of the scripted plan's action it is (ExpertAnswer::plan_index); -1
+  // when the reference had replanned, or with no label.
+  std::vector<int> label_plan_indices;
   int steps = 0;
 };
 
@@ -52,6 +56,29 @@ struct PerturbedExpertRun {
 PerturbedExpertRun RunPerturbedExpert(TaskScene& task_scene, const ExpertPerturbation& noise,
                                       uint64_t seed,
                                       const std::function<void(int step_index)>& after_step = {});
+
+// What is executed from the scene's current state, given the expert's reference answer for that
+// state: DART's noise on the reference (above), or a policy's own action, which ignores it
+// (DAgger, Ross et al. 2011: `gos demos --policy`). nullopt ends the run.
+using ExecutedActionChooser = std::function<std::optional<KeyframeAction>(
+    const TaskScene& task_scene, int action_index, const KeyframeAction& reference)>;
+
+struct RelabelledRunOptions {
+  int max_actions = 30;
+  ReferenceTolerance tolerance;  // the reference's "reached" tolerance (ExpertReference)
+  // End the run when a constraint object was knocked (the episode cannot succeed any more, as
+  // evaluation judges it) or when the chosen action repeats the previous one within 5 mm and
+  // 0.05 rad (the state, and so its label, would repeat too).
+  bool stop_when_knocked = false;
+  bool stop_when_repeated = false;
+};
+
+// The general loop behind RunPerturbedExpert: labels[a] is the reference's answer from the
+// state before action a, the action executed there is `choose`'s; it ends as RunPerturbedExpert
+// does, and as the options ask.
+PerturbedExpertRun RunRelabelledExpert(TaskScene& task_scene, const ExecutedActionChooser& choose,
+                                       const RelabelledRunOptions& options,
+                                       const std::function<void(int step_index)>& after_step = {});
 
 // `after_step(step_index)` runs after every physics step (e.g. to record a trajectory).
 // Execution stops early at an unreachable pose; the check runs at the end either way.

@@ -31,7 +31,40 @@ bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda,
 }
 
 ExpertReference::ExpertReference(const TaskScene& task_scene, ReferenceTolerance tolerance)
-    : tolerance_(tolerance), plan_(PlanExpertWithDetours(task_scene)) {}
+    : objects_before_(CaptureObjects(task_scene)),
+      hand_was_free_(!task_scene.scene->panda().grasped().has_value()),
+      tolerance_(tolerance),
+      plan_(PlanExpertWithDetours(task_scene)) {}
+
+ExpertReference::ObjectState ExpertReference::CaptureObjects(const TaskScene& task_scene) {
+  const Scene& scene = *task_scene.scene;
+  const PhysicsWorld& world = scene.world();
+  ObjectState state;
+  for (BodyId body = 0; body < world.num_bodies(); ++body) {
+    if (body == scene.panda().body()) continue;
+    state.origins_W.push_back(world.GetRootPose(body).translation());
+    state.joints.push_back(world.GetJointPositions(body));
+  }
+  return state;
+}
+
+namespace {
+
+bool ObjectsMoved(const std::vector<Eigen::Vector3d>& origins_a,
+                  const std::vector<Eigen::VectorXd>& joints_a,
+                  const std::vector<Eigen::Vector3d>& origins_b,
+                  const std::vector<Eigen::VectorXd>& joints_b) {
+  for (size_t i = 0; i < origins_a.size() && i < origins_b.size(); ++i) {
+    if ((origins_a[i] - origins_b[i]).norm() > kObjectMovedM) return true;
+    if (joints_a[i].size() == joints_b[i].size() && joints_a[i].size() > 0 &&
+        (joints_a[i] - joints_b[i]).cwiseAbs().maxCoeff() > kObjectMovedRad) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
 
 int ExpertReference::LatestAchieved(int from, const TaskScene& task_scene) const {
   for (int i = static_cast<int>(plan_.size()) - 1; i >= from; --i) {
@@ -51,6 +84,14 @@ bool ExpertReference::StateFitsProgress(const TaskScene& task_scene) const {
 
 ExpertAnswer ExpertReference::Next(const TaskScene& task_scene, const KeyframeAction* executed) {
   ExpertAnswer answer;
+  // An object moved while the hand held nothing, before and after: the plan's poses are stale.
+  const ObjectState objects = CaptureObjects(task_scene);
+  const bool hand_free = !task_scene.scene->panda().grasped().has_value();
+  const bool moved_by_free_hand = hand_was_free_ && hand_free &&
+                                  ObjectsMoved(objects_before_.origins_W, objects_before_.joints,
+                                               objects.origins_W, objects.joints);
+  objects_before_ = objects;
+  hand_was_free_ = hand_free;
   // Along the plan: the action asked for was done, or the latest achieved one moves it on.
   if (executed != nullptr && last_answer_ >= 0 &&
       SameKeyframe(*executed, plan_[last_answer_], tolerance_)) {
@@ -59,7 +100,8 @@ ExpertAnswer ExpertReference::Next(const TaskScene& task_scene, const KeyframeAc
   const int achieved = LatestAchieved(progress_, task_scene);
   if (achieved >= 0) progress_ = achieved + 1;
   last_answer_ = -1;
-  if (progress_ < static_cast<int>(plan_.size()) && StateFitsProgress(task_scene)) {
+  if (progress_ < static_cast<int>(plan_.size()) && !moved_by_free_hand &&
+      StateFitsProgress(task_scene)) {
     answer.action = plan_[progress_];
     answer.plan_index = progress_;
     answer.phase = "plan";

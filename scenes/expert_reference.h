@@ -12,7 +12,10 @@
 //     action leaves it; the answer is the action after the latest achieved one at or after the
 //     current progress (so a policy that skips a via pose moves on), else the next in order;
 //   - when the state contradicts the plan (the hand holds nothing where the plan expects a
-//     grasp, or holds something it should not, or the gripper is commanded otherwise), the
+//     grasp, or holds something it should not, or the gripper is commanded otherwise, or an
+//     object moved -- a joint by more than kObjectMovedRad, a body by more than kObjectMovedM --
+//     between two calls while the hand held nothing: a policy that pushed a door half open
+//     without its handle, or knocked the cup, left the plan's poses behind), the
 //     expert plans afresh from the current state (PlanExpertWithDetours: every task plans
 //     from its objects' current joint values and poses) and the same rule picks the action;
 //   - off the plan (or past its end), once the task's check succeeds (which for the tasks that
@@ -30,6 +33,10 @@ namespace gos {
 
 inline constexpr double kAchievedPositionM = 0.02;
 inline constexpr double kAchievedRotationRad = 0.2;
+// An object moved by a free hand (see above): joint values (rad, or m for a sliding joint),
+// body origins (m). Above what a part settles by after the expert lets go of it.
+inline constexpr double kObjectMovedRad = 0.1;
+inline constexpr double kObjectMovedM = 0.02;
 
 // How close a pose must be to a keyframe to count as it. The expert's own labels use the
 // defaults; a reference that judges a policy (policy/evaluation.h kPolicyStepTolerance) uses
@@ -65,6 +72,16 @@ class ExpertReference {
   // The latest achieved action index in [from, plan.size()), or -1.
   int LatestAchieved(int from, const TaskScene& task_scene) const;
   bool StateFitsProgress(const TaskScene& task_scene) const;
+
+  // Every body's origin and joint values but the Panda's, at the previous call (or at the
+  // start), and whether the hand held nothing then.
+  struct ObjectState {
+    std::vector<Eigen::Vector3d> origins_W;
+    std::vector<Eigen::VectorXd> joints;
+  };
+  static ObjectState CaptureObjects(const TaskScene& task_scene);
+  ObjectState objects_before_;
+  bool hand_was_free_ = true;
 
   ReferenceTolerance tolerance_;
   std::vector<KeyframeAction> plan_;

@@ -648,6 +648,39 @@ TEST(TrainingDataTest, FiltersOnTaskVariantAndSuccess) {
   EXPECT_TRUE(successful.errors().empty());
 }
 
+TEST(TrainingDataTest, PolicyDrivenEpisodesAreKeptAndKeyedByTheirLabelsPlanIndex) {
+  testing::TempDir dir;
+  CopyDataset(dir.path());
+  // Seed 1 as `gos demos --policy` would leave a failed episode: every observation but the last
+  // labelled, the first with the plan's action 2, the others replanned (no plan index).
+  const fs::path driven = EpisodeDir(dir.path(), kTask, Variant::kCanonical, 1);
+  DemoEpisode meta = DatasetReader::LoadMeta(driven);
+  meta.success = false;
+  meta.policy = "policy.ckpt";
+  ASSERT_GE(meta.observations.size(), 3u);
+  for (size_t o = 0; o + 1 < meta.observations.size(); ++o) {
+    DemoLabel label;
+    label.tcp_position = meta.keyframes[0].tcp_position;
+    label.tcp_quaternion = meta.keyframes[0].tcp_quaternion;
+    label.plan_index = o == 0 ? 2 : -1;
+    meta.observations[o].label = label;
+  }
+  std::ofstream(driven / "meta.json", std::ios::trunc) << DemoEpisodeJson(meta);
+
+  TrainingSet set(dir.path());  // only_successful, the default
+  ASSERT_EQ(set.episodes().size(), 2u);
+  EXPECT_EQ(set.filtered_out(), 0);
+  int driven_samples = 0;
+  for (size_t i = 0; i < set.size(); ++i) {
+    const std::shared_ptr<const TrainingSample> sample = set.Get(i);
+    if (sample->seed != 1) continue;
+    ++driven_samples;
+    EXPECT_EQ(sample->keyframe, sample->observation == 0 ? 2 : -1) << sample->observation;
+    EXPECT_LT((sample->target.target_W - meta.keyframes[0].tcp_position).norm(), 1e-9);
+  }
+  EXPECT_EQ(driven_samples, static_cast<int>(meta.observations.size()) - 1);
+}
+
 // ---- Augmentation -------------------------------------------------------------------------------
 
 TEST(TrainingDataTest, RigidAugmentationKeepsTheTargetOnTheSamePixelInEveryView) {

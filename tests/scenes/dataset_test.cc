@@ -215,6 +215,32 @@ TEST(DemoEpisodeJsonTest, LabelsAndThePerturbationRoundTrip) {
   EXPECT_EQ(plain.find("\"perturbation\""), std::string::npos);
 }
 
+TEST(DemoEpisodeJsonTest, ThePolicyAndTheLabelsPlanIndexRoundTrip) {
+  DemoEpisode episode = SyntheticEpisode();
+  episode.policy = "gos_small.ckpt";
+  DemoLabel label;
+  label.tcp_position = Eigen::Vector3d(0.3, 0.1, 0.9);
+  label.plan_index = 3;
+  episode.observations[0].label = label;
+  label.plan_index = -1;  // replanned: not stored
+  episode.observations[1].label = label;
+  const std::string text = DemoEpisodeJson(episode);
+  EXPECT_NE(text.find("\"policy\": \"gos_small.ckpt\""), std::string::npos);
+  const DemoEpisode parsed = ParseDemoEpisodeJson(text, "meta.json");
+  EXPECT_TRUE(parsed.SameContent(episode));
+  EXPECT_EQ(parsed.observations[0].label->plan_index, 3);
+  EXPECT_EQ(parsed.observations[1].label->plan_index, -1);
+  EXPECT_EQ(DemoEpisodeJson(parsed), text);
+  // An expert's episode writes no policy; a negative plan_index or an empty policy is refused.
+  EXPECT_EQ(DemoEpisodeJson(SyntheticEpisode()).find("\"policy\""), std::string::npos);
+  std::string bad = text;
+  bad.replace(bad.find("\"plan_index\": 3"), 15, "\"plan_index\": -2");
+  EXPECT_THROW(ParseDemoEpisodeJson(bad, "meta.json"), InputError);
+  bad = text;
+  bad.replace(bad.find("\"gos_small.ckpt\""), 16, "\"\"");
+  EXPECT_THROW(ParseDemoEpisodeJson(bad, "meta.json"), InputError);
+}
+
 TEST(DemoEpisodeJsonTest, BadMetaIsAOneLineErrorNamingTheFile) {
   const auto expect_error = [](const std::string& text, const std::string& fragment) {
     try {
@@ -428,6 +454,94 @@ TEST(DatasetTest, PerturbedEpisodesLabelEveryObservationWithTheExpertsCorrection
   DemoOptions other = options;
   other.perturbation.probability = 0.5;
   EXPECT_THROW(DemoRecorder(dir.path(), other).Record(kLift, Variant::kCanonical, 5), InputError);
+}
+
+// A stand-in policy for `gos demos --policy`: the expert's reference, but its first action is
+// moved 4 cm along +y (a near miss the reference must correct), and from action `repeat_from`
+// on it repeats its previous action.
+ExecutedActionChooser NearMissPolicy(int repeat_from = 1000) {
+  auto previous = std::make_shared<std::optional<KeyframeAction>>();
+  return [previous, repeat_from](const TaskScene&, int index,
+                                 const KeyframeAction& reference) -> std::optional<KeyframeAction> {
+    if (index >= repeat_from && *previous) return **previous;
+    KeyframeAction action = reference;
+    if (index == 0) action.X_WorldTcp.translation().y() += 0.04;
+    *previous = action;
+    return action;
+  };
+}
+
+TEST(DatasetTest, PolicyDrivenEpisodesExecuteThePolicyAndLabelWithTheReference) {
+  RegisterTestTasksOnce();
+  gos::testing::TempDir dir;
+  DemoOptions options = SmallOptions();
+  options.policy = "near_miss.ckpt";
+  options.choose_for_episode = [](const TaskScene&) { return NearMissPolicy(); };
+  options.policy_run.max_actions = 12;
+  options.policy_run.stop_when_repeated = true;
+  options.policy_run.stop_when_knocked = true;
+  DemoRecorder recorder(dir.path(), options);
+  const DemoEpisode episode = recorder.Record(kLift, Variant::kCanonical, 5).episode;
+  EXPECT_TRUE(episode.success) << episode.reason;
+  EXPECT_EQ(episode.policy, "near_miss.ckpt");
+  EXPECT_EQ(episode.perturbation.probability, 0);
+  // The executed first action is the policy's (4 cm off); the start's label is the expert's
+  // first action, plan index 0, and the label after the near miss asks for it again (it was not
+  // reached within the 2 cm tolerance).
+  TaskScene scene = MakeTaskScene(kLift, Variant::kCanonical, 5, options.scene);
+  const std::vector<KeyframeAction> plan = PlanExpertWithDetours(scene);
+  ASSERT_GE(episode.keyframes.size(), plan.size() + 1);
+  EXPECT_NEAR((episode.keyframes[0].tcp_position - plan[0].X_WorldTcp.translation()).norm(), 0.04,
+              1e-9);
+  ASSERT_TRUE(episode.observations[0].label.has_value());
+  EXPECT_LT((episode.observations[0].label->tcp_position - plan[0].X_WorldTcp.translation()).norm(),
+            1e-9);
+  EXPECT_EQ(episode.observations[0].label->plan_index, 0);
+  const DemoObservationRef& after_miss = episode.observations[episode.keyframes[0].observation];
+  ASSERT_TRUE(after_miss.label.has_value());
+  EXPECT_EQ(after_miss.label->plan_index, 0);
+  // Every later label is the plan's action, in order, and the last observation (done) has none.
+  for (size_t k = 1; k < episode.keyframes.size(); ++k) {
+    const DemoObservationRef& ref = episode.observations[episode.keyframes[k].observation];
+    if (k + 1 == episode.keyframes.size()) {
+      EXPECT_FALSE(ref.label.has_value());
+    } else {
+      ASSERT_TRUE(ref.label.has_value()) << k;
+      EXPECT_EQ(ref.label->plan_index, static_cast<int>(k)) << k;
+    }
+  }
+  // Replaying the executed (policy) keyframes ends as the recording did.
+  const DemoEpisode read =
+      DatasetReader::LoadEpisode(EpisodeDir(dir.path(), kLift, Variant::kCanonical, 5));
+  EXPECT_TRUE(read.SameContent(episode));
+  EXPECT_TRUE(ReplayEpisode(read).check.success);
+  // Recording the same folder with another policy, or with the expert, is refused.
+  DemoOptions other = options;
+  other.policy = "other.ckpt";
+  EXPECT_THROW(DemoRecorder(dir.path(), other).Record(kLift, Variant::kCanonical, 5), InputError);
+  EXPECT_THROW(DemoRecorder(dir.path(), SmallOptions()).Record(kLift, Variant::kCanonical, 5),
+               InputError);
+}
+
+TEST(DatasetTest, APolicyRepeatingItselfEndsItsEpisode) {
+  RegisterTestTasksOnce();
+  gos::testing::TempDir dir;
+  DemoOptions options = SmallOptions();
+  options.policy = "stuck.ckpt";
+  options.choose_for_episode = [](const TaskScene&) { return NearMissPolicy(/*repeat_from=*/1); };
+  options.policy_run.max_actions = 12;
+  options.policy_run.stop_when_repeated = true;
+  const DemoEpisode episode =
+      DemoRecorder(dir.path(), options).Record(kLift, Variant::kCanonical, 5).episode;
+  // One executed action, then its repeat was refused: the start and the state after it, both
+  // labelled with the expert's first action, and a failed episode.
+  EXPECT_FALSE(episode.success);
+  ASSERT_EQ(episode.keyframes.size(), 1u);
+  ASSERT_EQ(episode.observations.size(), 2u);
+  for (const DemoObservationRef& ref : episode.observations) {
+    ASSERT_TRUE(ref.label.has_value());
+    EXPECT_EQ(ref.label->plan_index, 0);
+  }
 }
 
 TEST(DatasetTest, AFailedExpertIsRecordedAndCounted) {

@@ -6,6 +6,7 @@
 #include "scenes/expert.h"
 #include "scenes/task.h"
 #include "scenes/task_scene.h"
+#include "scenes/tasks/oven_common.h"
 
 namespace gos {
 namespace {
@@ -112,6 +113,36 @@ TEST(ExpertReferenceTest, AGripperClosedOnNothingMakesTheExpertPlanAfresh) {
   // The fresh plan starts with the open-handed approach of the cup.
   EXPECT_TRUE(answer.action->gripper_open);
   EXPECT_EQ(answer.plan_index, 0);
+}
+
+TEST(ExpertReferenceTest, AnObjectMovedByAFreeHandMakesTheExpertPlanAfresh) {
+  // A policy that pushed the oven door half open without holding its handle: the plan's grasp,
+  // fixed in the door frame when the plan was made, is where the handle no longer is.
+  TaskScene task_scene = MakeTaskScene("open_oven", Variant::kCanonical, 2);
+  Scene& scene = *task_scene.scene;
+  ExpertReference reference(task_scene);
+  const std::vector<KeyframeAction> stale = reference.plan();
+  EXPECT_EQ(reference.Next(task_scene).phase, "plan");
+  // A joint change below kObjectMovedRad (a part settling) keeps the plan.
+  oven::SetJointPosition(scene.world(), task_scene.episode.task_body, oven::kDoorJoint,
+                         0.5 * kObjectMovedRad);
+  EXPECT_EQ(reference.Next(task_scene).phase, "plan");
+  oven::SetJointPosition(scene.world(), task_scene.episode.task_body, oven::kDoorJoint, 0.6);
+  const ExpertAnswer answer = reference.Next(task_scene);
+  EXPECT_TRUE(answer.replanned);
+  EXPECT_EQ(answer.phase, "replan");
+  ASSERT_TRUE(answer.action.has_value());
+  ASSERT_GE(answer.plan_index, 0);
+  ASSERT_LT(answer.plan_index, static_cast<int>(stale.size()));
+  EXPECT_GT(
+      (answer.action->X_WorldTcp.translation() - stale[answer.plan_index].X_WorldTcp.translation())
+          .norm(),
+      0.05);
+  // What a reference made in this state asks for.
+  ExpertReference fresh(task_scene);
+  const ExpertAnswer fresh_answer = fresh.Next(task_scene);
+  ASSERT_TRUE(fresh_answer.action.has_value());
+  EXPECT_TRUE(SameAction(*answer.action, *fresh_answer.action));
 }
 
 }  // namespace
