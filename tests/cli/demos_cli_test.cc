@@ -71,6 +71,44 @@ TEST(DemosCliTest, HelpWorks) {
   }
 }
 
+// `--policy`: the shipped checkpoint drives the episodes (loaded in each worker after the fork),
+// the expert's reference labels every state.
+TEST(DemosCliTest, PolicyDrivenEpisodesAreLabelledByTheExpertInWorkers) {
+  gos::testing::TempDir dir;
+  const fs::path out = dir.path() / "dagger";
+  const std::string shipped =
+      (fs::path(GOS_SOURCE_DIR) / "assets" / "policy" / "gos_small.ckpt").string();
+  const RunResult result = RunGos("demos --task open_oven --episodes 2 --seed 7000 --jobs 2 "
+                                  "--policy-steps 3 --policy " +
+                                  shipped + " --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  for (const char* seed : {"7000", "7001"}) {
+    const fs::path episode = out / "open_oven" / "canonical" / (std::string("episode_") + seed);
+    const nlohmann::json meta = nlohmann::json::parse(ReadFile(episode / "meta.json"));
+    EXPECT_EQ(meta.at("policy"), "gos_small.ckpt") << seed;
+    EXPECT_GE(meta.at("keyframes").size(), 1u) << seed;
+    EXPECT_LE(meta.at("keyframes").size(), 3u) << seed;
+    // The start's label is the expert's first action.
+    const nlohmann::json& start = meta.at("observations").at(0);
+    ASSERT_TRUE(start.contains("label")) << seed;
+    EXPECT_EQ(start.at("label").at("plan_index"), 0) << seed;
+  }
+  // The same folder with the expert's own actions is refused, as are bad combinations.
+  ExpectOneLineError(
+      RunGos("demos --task open_oven --episodes 1 --seed 7000 --out " + out.string()),
+      "recorded with --policy 'gos_small.ckpt'");
+  const std::string other = " --out " + (dir.path() / "other").string();
+  ExpectOneLineError(
+      RunGos("demos --task open_oven --episodes 1 --perturb 0.3 --policy " + shipped + other),
+      "--policy and --perturb cannot be combined");
+  ExpectOneLineError(RunGos("demos --task open_oven --episodes 1 --policy " +
+                            (dir.path() / "none.ckpt").string() + other),
+                     "none.ckpt");
+  ExpectOneLineError(
+      RunGos("demos --task open_oven --episodes 1 --size 96 --policy " + shipped + other),
+      "trained on 192 px demos, not --size 96");
+}
+
 TEST(DemosCliTest, RecordsADatasetThatReplaysAndMatchesRender) {
   gos::testing::TempDir dir;
   const fs::path out = dir.path() / "demos";
