@@ -230,38 +230,16 @@ std::string FormatTarget(const Eigen::Vector3d& p_W) {
 // What "nothing moved" compares: the TCP, and every other body's root position and joints.
 struct SceneState {
   Eigen::Vector3d p_WorldTcp = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> roots;
-  std::vector<Eigen::VectorXd> joints;
+  ObjectState objects;
 };
 
 SceneState CaptureSceneState(const Scene& scene) {
-  SceneState state;
-  state.p_WorldTcp = scene.panda().X_WorldTcp().translation();
-  const PhysicsWorld& world = scene.world();
-  for (BodyId body = 0; body < world.num_bodies(); ++body) {
-    if (body == scene.panda().body()) continue;
-    state.roots.push_back(world.GetRootPose(body).translation());
-    state.joints.push_back(world.GetJointPositions(body));
-  }
-  return state;
+  return {scene.panda().X_WorldTcp().translation(), CaptureObjectState(scene)};
 }
 
 bool NothingMoved(const SceneState& a, const SceneState& b) {
-  if ((a.p_WorldTcp - b.p_WorldTcp).norm() > 0.005) return false;
-  for (size_t i = 0; i < a.roots.size() && i < b.roots.size(); ++i) {
-    if ((a.roots[i] - b.roots[i]).norm() > 0.005) return false;
-    if (a.joints[i].size() == b.joints[i].size() && a.joints[i].size() > 0 &&
-        (a.joints[i] - b.joints[i]).cwiseAbs().maxCoeff() > 0.01) {
-      return false;
-    }
-  }
-  return true;
-}
-
-bool SameAction(const KeyframeAction& a, const KeyframeAction& b) {
-  return (a.X_WorldTcp.translation() - b.X_WorldTcp.translation()).norm() <= 0.005 &&
-         GripperSymmetricAngle(a.X_WorldTcp.linear(), b.X_WorldTcp.linear()) <= 0.05 &&
-         a.gripper_open == b.gripper_open;
+  return (a.p_WorldTcp - b.p_WorldTcp).norm() <= 0.005 &&
+         !ObjectsMoved(a.objects, b.objects, /*origin_m=*/0.005, /*joint_value=*/0.01);
 }
 
 void CompareWithReference(const ExpertAnswer& answer, const KeyframeAction& proposed,
@@ -374,7 +352,8 @@ EvalEpisodeResult RunEvalEpisode(const EvalEpisodeSpec& spec, ActionSource& sour
     diagnosis.executor_error_m = executed.motion.position_error_m;
     const SuccessCheck undisturbed = CheckConstraintsUndisturbed(scene, task_scene.episode);
     if (!undisturbed.success) diagnosis.executor = undisturbed.reason;
-    diagnosis.stuck = previous_action && SameAction(*previous_action, proposed->action) &&
+    diagnosis.stuck = previous_action &&
+                      SameKeyframe(*previous_action, proposed->action, kRepeatedActionTolerance) &&
                       NothingMoved(state_before, CaptureSceneState(scene));
     previous_action = proposed->action;
     if (options.on_step) options.on_step(task_scene, executed);

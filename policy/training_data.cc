@@ -435,21 +435,20 @@ TrainingSample MakeTrainingSample(const DemoEpisode& episode, const DemoObservat
   sample.seed = episode.seed;
   sample.observation = pair.observation;
   sample.keyframe = pair.keyframe;
-  if (pair.labelled) {
+  const DemoLabel* label = pair.labelled ? &*episode.observations[pair.observation].label : nullptr;
+  if (label != nullptr) {
     // The anchor table's key is the expert plan's action: a policy-driven episode's own
     // actions do not follow the plan's order (perturbed demos' do, so older ones without a
     // plan_index keep the pairing's).
-    const DemoLabel& label = *episode.observations[pair.observation].label;
-    if (label.plan_index >= 0) {
-      sample.keyframe = label.plan_index;
+    if (label->plan_index >= 0) {
+      sample.keyframe = label->plan_index;
     } else if (!episode.policy.empty()) {
       sample.keyframe = -1;
     }
   }
-  sample.target = pair.labelled ? TargetFromLabel(*episode.observations[pair.observation].label,
-                                                  pair.keyframe, options.rotation_bins)
-                                : TargetFromKeyframe(episode.keyframes[pair.keyframe],
-                                                     pair.keyframe, options.rotation_bins);
+  sample.target = label != nullptr ? TargetFromLabel(*label, pair.keyframe, options.rotation_bins)
+                                   : TargetFromKeyframe(episode.keyframes[pair.keyframe],
+                                                        pair.keyframe, options.rotation_bins);
   if (options.fine_zoom > 0) {
     // From the full-resolution frames, before they are shrunk and lose their part ids.
     const Eigen::Vector3d center_W =

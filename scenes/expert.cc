@@ -66,16 +66,21 @@ PerturbedExpertRun RunRelabelledExpert(TaskScene& task_scene, const ExecutedActi
     ++run.steps;
   });
   ExpertReference reference(task_scene, options.tolerance);
+  // labels and label_plan_indices stay in step; nullptr: no label (the run is over).
+  const auto add_label = [&](const ExpertAnswer* answer) {
+    const bool has_action = answer != nullptr && answer->action.has_value();
+    run.labels.push_back(has_action ? answer->action : std::nullopt);
+    run.label_plan_indices.push_back(has_action && !answer->replanned ? answer->plan_index : -1);
+  };
   const KeyframeAction* executed = nullptr;
   for (int a = 0; a < options.max_actions; ++a) {
     const ExpertAnswer answer = reference.Next(task_scene, executed);
-    run.labels.push_back(answer.action);
-    run.label_plan_indices.push_back(answer.action && !answer.replanned ? answer.plan_index : -1);
+    add_label(&answer);
     if (!answer.action) break;
     std::optional<KeyframeAction> action = choose(task_scene, a, *answer.action);
     if (!action) break;
     if (options.stop_when_repeated && executed != nullptr &&
-        SameKeyframe(*action, *executed, ReferenceTolerance{0.005, 0.05})) {
+        SameKeyframe(*action, *executed, kRepeatedActionTolerance)) {
       break;
     }
     run.plan.push_back(*action);
@@ -86,21 +91,18 @@ PerturbedExpertRun RunRelabelledExpert(TaskScene& task_scene, const ExecutedActi
     // Done as evaluation judges it (which stops at the first success): nothing more to learn.
     run.check = CheckEpisode(task_scene);
     if (run.check.success) {
-      run.labels.push_back(std::nullopt);
-      run.label_plan_indices.push_back(-1);
+      add_label(nullptr);
       return run;
     }
     if (options.stop_when_knocked &&
         !CheckConstraintsUndisturbed(scene, task_scene.episode).success) {
-      run.labels.push_back(std::nullopt);  // nothing to learn from a failed episode's state
-      run.label_plan_indices.push_back(-1);
+      add_label(nullptr);  // nothing to learn from a failed episode's state
       break;
     }
   }
   if (run.labels.size() == run.plan.size()) {
     const ExpertAnswer answer = reference.Next(task_scene, executed);
-    run.labels.push_back(answer.action);
-    run.label_plan_indices.push_back(answer.action && !answer.replanned ? answer.plan_index : -1);
+    add_label(&answer);
   }
   run.check = CheckEpisode(task_scene);
   return run;

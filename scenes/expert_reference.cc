@@ -31,13 +31,12 @@ bool ActionAchieved(const KeyframeAction& action, const PandaRobot& panda,
 }
 
 ExpertReference::ExpertReference(const TaskScene& task_scene, ReferenceTolerance tolerance)
-    : objects_before_(CaptureObjects(task_scene)),
+    : objects_before_(CaptureObjectState(*task_scene.scene)),
       hand_was_free_(!task_scene.scene->panda().grasped().has_value()),
       tolerance_(tolerance),
       plan_(PlanExpertWithDetours(task_scene)) {}
 
-ExpertReference::ObjectState ExpertReference::CaptureObjects(const TaskScene& task_scene) {
-  const Scene& scene = *task_scene.scene;
+ObjectState CaptureObjectState(const Scene& scene) {
   const PhysicsWorld& world = scene.world();
   ObjectState state;
   for (BodyId body = 0; body < world.num_bodies(); ++body) {
@@ -48,23 +47,18 @@ ExpertReference::ObjectState ExpertReference::CaptureObjects(const TaskScene& ta
   return state;
 }
 
-namespace {
-
-bool ObjectsMoved(const std::vector<Eigen::Vector3d>& origins_a,
-                  const std::vector<Eigen::VectorXd>& joints_a,
-                  const std::vector<Eigen::Vector3d>& origins_b,
-                  const std::vector<Eigen::VectorXd>& joints_b) {
-  for (size_t i = 0; i < origins_a.size() && i < origins_b.size(); ++i) {
-    if ((origins_a[i] - origins_b[i]).norm() > kObjectMovedM) return true;
-    if (joints_a[i].size() == joints_b[i].size() && joints_a[i].size() > 0 &&
-        (joints_a[i] - joints_b[i]).cwiseAbs().maxCoeff() > kObjectMovedRad) {
+bool ObjectsMoved(const ObjectState& before, const ObjectState& after, double origin_m,
+                  double joint_value) {
+  for (size_t i = 0; i < before.origins_W.size() && i < after.origins_W.size(); ++i) {
+    if ((before.origins_W[i] - after.origins_W[i]).norm() > origin_m) return true;
+    const Eigen::VectorXd& a = before.joints[i];
+    const Eigen::VectorXd& b = after.joints[i];
+    if (a.size() == b.size() && a.size() > 0 && (a - b).cwiseAbs().maxCoeff() > joint_value) {
       return true;
     }
   }
   return false;
 }
-
-}  // namespace
 
 int ExpertReference::LatestAchieved(int from, const TaskScene& task_scene) const {
   for (int i = static_cast<int>(plan_.size()) - 1; i >= from; --i) {
@@ -85,11 +79,11 @@ bool ExpertReference::StateFitsProgress(const TaskScene& task_scene) const {
 ExpertAnswer ExpertReference::Next(const TaskScene& task_scene, const KeyframeAction* executed) {
   ExpertAnswer answer;
   // An object moved while the hand held nothing, before and after: the plan's poses are stale.
-  const ObjectState objects = CaptureObjects(task_scene);
+  const ObjectState objects = CaptureObjectState(*task_scene.scene);
   const bool hand_free = !task_scene.scene->panda().grasped().has_value();
-  const bool moved_by_free_hand = hand_was_free_ && hand_free &&
-                                  ObjectsMoved(objects_before_.origins_W, objects_before_.joints,
-                                               objects.origins_W, objects.joints);
+  const bool moved_by_free_hand =
+      hand_was_free_ && hand_free &&
+      ObjectsMoved(objects_before_, objects, kObjectMovedM, kObjectMovedRad);
   objects_before_ = objects;
   hand_was_free_ = hand_free;
   // Along the plan: the action asked for was done, or the latest achieved one moves it on.

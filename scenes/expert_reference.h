@@ -47,6 +47,22 @@ struct ReferenceTolerance {
   double rotation_rad = kAchievedRotationRad;
 };
 
+// Every body's origin and joint values but the Panda's: what "an object moved" compares (the
+// reference's replan below; policy/evaluation.cc's stuck flag).
+struct ObjectState {
+  std::vector<Eigen::Vector3d> origins_W;  // m
+  std::vector<Eigen::VectorXd> joints;     // rad, or m for a sliding joint
+};
+ObjectState CaptureObjectState(const Scene& scene);
+// True when a body's origin moved by more than `origin_m` or one of its joints by more than
+// `joint_value` from `before` to `after`.
+bool ObjectsMoved(const ObjectState& before, const ObjectState& after, double origin_m,
+                  double joint_value);
+
+// Two actions this close (and with the same gripper command, SameKeyframe) are one action
+// repeated: 5 mm, 0.05 rad.
+inline constexpr ReferenceTolerance kRepeatedActionTolerance{0.005, 0.05};
+
 struct ExpertAnswer {
   std::optional<KeyframeAction> action;  // nullopt: done (the task's check succeeds)
   int plan_index = -1;                   // into the plan in use
@@ -73,13 +89,7 @@ class ExpertReference {
   int LatestAchieved(int from, const TaskScene& task_scene) const;
   bool StateFitsProgress(const TaskScene& task_scene) const;
 
-  // Every body's origin and joint values but the Panda's, at the previous call (or at the
-  // start), and whether the hand held nothing then.
-  struct ObjectState {
-    std::vector<Eigen::Vector3d> origins_W;
-    std::vector<Eigen::VectorXd> joints;
-  };
-  static ObjectState CaptureObjects(const TaskScene& task_scene);
+  // The objects at the previous call (or at the start), and whether the hand held nothing then.
   ObjectState objects_before_;
   bool hand_was_free_ = true;
 
