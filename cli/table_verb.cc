@@ -34,6 +34,7 @@
 #include "cli/child_process.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
+#include "cli/training_child.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
 #include "policy/flops.h"
@@ -196,38 +197,10 @@ void TrainRow(const TableArgs& args, const TableRecipe& recipe, ModelVariant row
   fs::remove(paths.canonical);
   fs::remove(paths.challenging);
 
-  std::vector<TrainRun> runs = ReadTrainRuns(paths.train_runs);
-  runs.push_back({trained_epochs, trained_epochs, 0.0});
-  const auto start = std::chrono::steady_clock::now();
-  std::error_code error;
-  fs::file_time_type seen = fs::exists(paths.checkpoint)
-                                ? fs::last_write_time(paths.checkpoint, error)
-                                : fs::file_time_type::min();
-  const auto record = [&] {
-    if (!fs::exists(paths.checkpoint)) return;
-    const fs::file_time_type written = fs::last_write_time(paths.checkpoint, error);
-    if (error || written == seen) return;
-    seen = written;
-    try {
-      TrainerOptions stored;
-      runs.back().to_epoch = ParseTrainingState(LoadCheckpoint(paths.checkpoint).meta.training_json,
-                                                paths.checkpoint.string(), &stored)
-                                 .epoch;
-    } catch (const InputError&) {
-      return;  // being replaced right now: the next poll reads it
-    }
-    runs.back().seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    WriteTrainRuns(paths.train_runs, runs);
-  };
   std::fprintf(stderr, "gos table: %s: %s\n", ModelVariantName(row),
                GosCommandLine(command).c_str());
-  const int code = RunGosChild(command, record);
-  record();
-  if (code != 0) {
-    throw std::runtime_error(std::string(ModelVariantName(row)) + ": gos train exited with " +
-                             std::to_string(code));
-  }
+  RunTrainingChild(command, paths.checkpoint, paths.train_runs, trained_epochs,
+                   ModelVariantName(row));
 }
 
 // 2. Evaluation of one variant: gos eval of the row's checkpoint on the recipe's seeds.

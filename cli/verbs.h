@@ -29,5 +29,6 @@ Verb GoldenVerb();     // golden_verb.cc
 Verb CheckVerb();      // check_verb.cc
 Verb InfluenceVerb();  // influence_verb.cc
 Verb TableVerb();      // table_verb.cc
+Verb RecipeVerb();     // recipe_verb.cc
 
 }  // namespace gos

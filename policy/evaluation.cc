@@ -424,6 +424,24 @@ std::vector<EvalEpisodeSpec> SelectShard(const std::vector<EvalEpisodeSpec>& pla
   return selected;
 }
 
+bool HoldsThePlan(const EvalResults& results, const std::vector<EvalEpisodeSpec>& plan) {
+  if (results.episodes.size() != plan.size()) return false;
+  std::vector<EvalEpisodeSpec> held;
+  for (const EvalEpisodeResult& episode : results.episodes) {
+    held.push_back({episode.task, episode.variant, episode.seed});
+  }
+  const auto key = [](const EvalEpisodeSpec& spec) {
+    return std::make_tuple(spec.task, static_cast<int>(spec.variant), spec.seed);
+  };
+  std::vector<EvalEpisodeSpec> wanted = plan;
+  const auto less = [&](const EvalEpisodeSpec& a, const EvalEpisodeSpec& b) {
+    return key(a) < key(b);
+  };
+  std::sort(held.begin(), held.end(), less);
+  std::sort(wanted.begin(), wanted.end(), less);
+  return held == wanted;
+}
+
 // ---- 4. Aggregates ----------------------------------------------------------------------------
 
 std::pair<double, double> WilsonInterval(int successes, int trials, double z) {

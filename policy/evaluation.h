@@ -336,6 +336,9 @@ struct EvalResults {
   std::vector<EvalEpisodeResult> episodes;
 };
 
+// The episodes of `results` are exactly the plan's (any order).
+bool HoldsThePlan(const EvalResults& results, const std::vector<EvalEpisodeSpec>& plan);
+
 // Sorts episodes by task (AllTasks() order, unknown names after, by name), variant, seed.
 void SortEpisodes(std::vector<EvalEpisodeResult>* episodes);
 

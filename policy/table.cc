@@ -72,25 +72,6 @@ Json StatsJson(const SuccessStats& stats) {
           {"ci95", {stats.ci95_low, stats.ci95_high}}};
 }
 
-// The episodes of `results` are exactly the plan's (any order).
-bool HoldsThePlan(const EvalResults& results, const std::vector<EvalEpisodeSpec>& plan) {
-  if (results.episodes.size() != plan.size()) return false;
-  std::vector<EvalEpisodeSpec> held;
-  for (const EvalEpisodeResult& episode : results.episodes) {
-    held.push_back({episode.task, episode.variant, episode.seed});
-  }
-  const auto key = [](const EvalEpisodeSpec& spec) {
-    return std::make_tuple(spec.task, static_cast<int>(spec.variant), spec.seed);
-  };
-  std::vector<EvalEpisodeSpec> wanted = plan;
-  const auto less = [&](const EvalEpisodeSpec& a, const EvalEpisodeSpec& b) {
-    return key(a) < key(b);
-  };
-  std::sort(held.begin(), held.end(), less);
-  std::sort(wanted.begin(), wanted.end(), less);
-  return held == wanted;
-}
-
 std::vector<EvalEpisodeSpec> PlanOf(const TableRecipe& recipe, Variant variant) {
   return PlanEvalEpisodes(
       SweepTasks(recipe.eval_tasks), variant,
