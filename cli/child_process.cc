@@ -49,4 +49,24 @@ std::string GosCommandLine(const std::vector<std::string>& args) {
   return line;
 }
 
+std::vector<std::string> GosEvalCommand(const EvalCommandSpec& spec) {
+  return {"eval",
+          "--checkpoint",
+          spec.checkpoint,
+          "--task",
+          spec.task,
+          "--variant",
+          spec.variant,
+          "--episodes",
+          std::to_string(spec.episodes),
+          "--seed",
+          std::to_string(spec.seed),
+          "--size",
+          std::to_string(spec.camera_size_px),
+          "--max-steps",
+          std::to_string(spec.max_steps),
+          "--out",
+          spec.out};
+}
+
 }  // namespace gos

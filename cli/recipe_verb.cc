@@ -20,11 +20,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "base/duration_text.h"
 #include "base/error.h"
 #include "base/file_io.h"
 #include "cli/child_process.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
+#include "cli/recipe_commands.h"
 #include "cli/training_child.h"
 #include "cli/verbs.h"
 #include "policy/checkpoint.h"
@@ -48,17 +50,6 @@ struct RecipeArgs {
 std::string ReadText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-std::string Minutes(double seconds) {
-  char text[32];
-  if (seconds >= 3600) {
-    std::snprintf(text, sizeof(text), "%d h %02d min", static_cast<int>(seconds / 3600),
-                  static_cast<int>(seconds / 60) % 60);
-  } else {
-    std::snprintf(text, sizeof(text), "%.1f min", seconds / 60);
-  }
-  return text;
 }
 
 PolicyRecipe MakeRecipe(const RecipeArgs& args) {
@@ -208,11 +199,11 @@ int RunRecipe(const RecipeArgs& args) {
   }
   const double network_s = TrainSeconds(paths.network_runs);
   const double anchor_s = has_anchor_stage ? TrainSeconds(paths.anchor_runs) : 0.0;
-  std::printf("gos recipe: finished -> %s; training %s (network %d epochs %s%s)\n",
-              paths.policy.string().c_str(), Minutes(network_s + anchor_s).c_str(), recipe.epochs,
-              Minutes(network_s).c_str(),
+  std::printf("gos recipe: finished -> %s; training %s (network %d epochs %s%s; h:mm:ss)\n",
+              paths.policy.string().c_str(), FormatDuration(network_s + anchor_s).c_str(),
+              recipe.epochs, FormatDuration(network_s).c_str(),
               has_anchor_stage ? (", anchor head " + std::to_string(recipe.anchor_epochs) +
-                                  " epochs " + Minutes(anchor_s))
+                                  " epochs " + FormatDuration(anchor_s))
                                      .c_str()
                                : "");
   if (recipe.evaluate) {

@@ -208,24 +208,16 @@ void EvaluateRow(const TableArgs& args, const TableRecipe& recipe, ModelVariant 
                  Variant variant) {
   const TableRowPaths paths = RowPaths(args.out, row);
   const bool canonical = variant == Variant::kCanonical;
-  const std::vector<std::string> command = {
-      "eval",
-      "--checkpoint",
-      paths.checkpoint.string(),
-      "--task",
-      recipe.eval_tasks,
-      "--variant",
-      VariantName(variant),
-      "--episodes",
-      std::to_string(canonical ? recipe.canonical_episodes : recipe.challenging_episodes),
-      "--seed",
-      std::to_string(recipe.eval_seed),
-      "--size",
-      std::to_string(recipe.eval_size_px),
-      "--max-steps",
-      std::to_string(recipe.max_steps),
-      "--out",
-      (canonical ? paths.canonical : paths.challenging).string()};
+  EvalCommandSpec spec;
+  spec.checkpoint = paths.checkpoint.string();
+  spec.task = recipe.eval_tasks;
+  spec.variant = VariantName(variant);
+  spec.episodes = canonical ? recipe.canonical_episodes : recipe.challenging_episodes;
+  spec.seed = recipe.eval_seed;
+  spec.camera_size_px = recipe.eval_size_px;
+  spec.max_steps = recipe.max_steps;
+  spec.out = (canonical ? paths.canonical : paths.challenging).string();
+  const std::vector<std::string> command = GosEvalCommand(spec);
   std::fprintf(stderr, "gos table: %s: %s\n", ModelVariantName(row),
                GosCommandLine(command).c_str());
   const int code = RunGosChild(command);

@@ -9,6 +9,7 @@
 
 #include "base/error.h"
 #include "policy/checkpoint.h"
+#include "policy/json_fields.h"
 #include "policy/model_config.h"
 #include "policy/training.h"
 
@@ -51,44 +52,24 @@ std::string PolicyRecipeJson(const PolicyRecipe& recipe) {
 }
 
 PolicyRecipe ParsePolicyRecipe(const std::string& text, const std::string& source_name) {
-  const Json json = Json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!json.is_object()) throw InputError(source_name + ": not a JSON object");
-  const auto field = [&](const char* key) -> const Json& {
-    if (!json.contains(key)) throw InputError(source_name + ": lacks '" + key + "'");
-    return json.at(key);
-  };
-  const auto text_field = [&](const char* key) {
-    if (!field(key).is_string()) throw InputError(source_name + ": '" + key + "' is not text");
-    return field(key).get<std::string>();
-  };
-  const auto int_field = [&](const char* key) {
-    if (!field(key).is_number_integer() || field(key).get<int64_t>() < 0) {
-      throw InputError(source_name + ": '" + key + "' is not a non-negative integer");
-    }
-    return field(key).get<int64_t>();
-  };
+  const JsonFields fields(text, source_name);
   PolicyRecipe recipe;
-  recipe.demos = text_field("demos");
-  recipe.task = text_field("task");
-  recipe.camera_size_px = static_cast<int>(int_field("camera_size_px"));
-  recipe.every = static_cast<int>(int_field("every"));
-  if (!field("demo_scale").is_number() || !(field("demo_scale").get<double>() > 0)) {
-    throw InputError(source_name + ": 'demo_scale' is not a positive number");
-  }
-  recipe.demo_scale = field("demo_scale").get<double>();
-  recipe.model = text_field("model");
-  recipe.config = text_field("config");
-  recipe.epochs = static_cast<int>(int_field("epochs"));
-  recipe.batch = static_cast<int>(int_field("batch"));
-  recipe.seed = static_cast<uint64_t>(int_field("seed"));
-  recipe.anchor_epochs = static_cast<int>(int_field("anchor_epochs"));
-  if (!field("evaluate").is_boolean())
-    throw InputError(source_name + ": 'evaluate' is not true/false");
-  recipe.evaluate = field("evaluate").get<bool>();
-  recipe.canonical_episodes = static_cast<int>(int_field("canonical_episodes"));
-  recipe.challenging_episodes = static_cast<int>(int_field("challenging_episodes"));
-  recipe.eval_seed = static_cast<uint64_t>(int_field("eval_seed"));
-  recipe.max_steps = static_cast<int>(int_field("max_steps"));
+  recipe.demos = fields.Text("demos");
+  recipe.task = fields.Text("task");
+  recipe.camera_size_px = static_cast<int>(fields.NonNegativeInt("camera_size_px"));
+  recipe.every = static_cast<int>(fields.NonNegativeInt("every"));
+  recipe.demo_scale = fields.PositiveNumber("demo_scale");
+  recipe.model = fields.Text("model");
+  recipe.config = fields.Text("config");
+  recipe.epochs = static_cast<int>(fields.NonNegativeInt("epochs"));
+  recipe.batch = static_cast<int>(fields.NonNegativeInt("batch"));
+  recipe.seed = static_cast<uint64_t>(fields.NonNegativeInt("seed"));
+  recipe.anchor_epochs = static_cast<int>(fields.NonNegativeInt("anchor_epochs"));
+  recipe.evaluate = fields.Bool("evaluate");
+  recipe.canonical_episodes = static_cast<int>(fields.NonNegativeInt("canonical_episodes"));
+  recipe.challenging_episodes = static_cast<int>(fields.NonNegativeInt("challenging_episodes"));
+  recipe.eval_seed = static_cast<uint64_t>(fields.NonNegativeInt("eval_seed"));
+  recipe.max_steps = static_cast<int>(fields.NonNegativeInt("max_steps"));
   return recipe;
 }
 
@@ -241,123 +222,6 @@ PolicyRecipeState InspectRecipe(const fs::path& out, const PolicyRecipe& recipe,
     state.challenging_done = done(paths.challenging, Variant::kChallenging);
   }
   return state;
-}
-
-// ---- 3. Command lines ---------------------------------------------------------------------------
-
-namespace {
-
-std::string FlagNumber(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
-
-// The flags both training stages share.
-std::vector<std::string> TrainCommon(const PolicyRecipe& recipe, const RecipeMachine& machine,
-                                     const fs::path& out) {
-  std::vector<std::string> command = {"train",
-                                      "--data",
-                                      recipe.demos.string(),
-                                      "--model",
-                                      recipe.model,
-                                      "--config",
-                                      recipe.config,
-                                      "--out",
-                                      out.string(),
-                                      "--batch",
-                                      std::to_string(recipe.batch),
-                                      "--threads",
-                                      std::to_string(machine.threads),
-                                      "--cache-mb",
-                                      std::to_string(machine.cache_mb)};
-  if (recipe.task != "all") command.insert(command.end(), {"--tasks", recipe.task});
-  return command;
-}
-
-void AddAnchorAssignment(std::vector<std::string>* command) {
-  command->insert(command->end(), {"--anchor-assign", "part-views", "--anchor-view-tolerance",
-                                   std::to_string(kRecipeAnchorViewToleranceMm)});
-}
-
-}  // namespace
-
-std::vector<std::vector<std::string>> RecipeDemoCommands(const PolicyRecipe& recipe,
-                                                         const RecipeMachine& machine) {
-  std::vector<std::vector<std::string>> commands;
-  for (const RecipeDemoSet& set : DefaultRecipeDemoSets(recipe.demo_scale)) {
-    std::vector<std::string> command = {"demos",
-                                        "--task",
-                                        recipe.task,
-                                        "--variant",
-                                        VariantName(set.variant),
-                                        "--episodes",
-                                        std::to_string(set.episodes),
-                                        "--seed",
-                                        std::to_string(set.seed),
-                                        "--every",
-                                        std::to_string(recipe.every),
-                                        "--size",
-                                        std::to_string(recipe.camera_size_px),
-                                        "--jobs",
-                                        std::to_string(machine.jobs),
-                                        "--out",
-                                        recipe.demos.string()};
-    if (set.perturb > 0) command.insert(command.end(), {"--perturb", FlagNumber(set.perturb)});
-    commands.push_back(std::move(command));
-  }
-  return commands;
-}
-
-std::vector<std::string> RecipeNetworkCommand(const PolicyRecipe& recipe,
-                                              const PolicyRecipePaths& paths,
-                                              const RecipeMachine& machine, bool has_anchor_head,
-                                              bool resume) {
-  std::vector<std::string> command = TrainCommon(recipe, machine, paths.network);
-  command.insert(command.end(), {"--epochs", std::to_string(recipe.epochs), "--seed",
-                                 std::to_string(recipe.seed)});
-  if (has_anchor_head) AddAnchorAssignment(&command);
-  if (resume) command.push_back("--resume");
-  return command;
-}
-
-std::vector<std::string> RecipeAnchorCommand(const PolicyRecipe& recipe,
-                                             const PolicyRecipePaths& paths,
-                                             const RecipeMachine& machine, bool resume) {
-  std::vector<std::string> command = TrainCommon(recipe, machine, paths.anchor);
-  command.insert(command.end(),
-                 {"--epochs", std::to_string(recipe.anchor_epochs), "--seed",
-                  std::to_string(recipe.seed + 1), "--train-only", "anchor", "--lr",
-                  FlagNumber(kRecipeAnchorLr), "--warmup", std::to_string(kRecipeAnchorWarmup)});
-  AddAnchorAssignment(&command);
-  if (resume) {
-    command.push_back("--resume");
-  } else {
-    command.insert(command.end(), {"--init", paths.network.string()});
-  }
-  return command;
-}
-
-std::vector<std::string> RecipeEvalCommand(const PolicyRecipe& recipe,
-                                           const PolicyRecipePaths& paths, Variant variant) {
-  const bool canonical = variant == Variant::kCanonical;
-  return {"eval",
-          "--checkpoint",
-          paths.policy.string(),
-          "--task",
-          recipe.task,
-          "--variant",
-          VariantName(variant),
-          "--episodes",
-          std::to_string(canonical ? recipe.canonical_episodes : recipe.challenging_episodes),
-          "--seed",
-          std::to_string(recipe.eval_seed),
-          "--size",
-          std::to_string(recipe.camera_size_px),
-          "--max-steps",
-          std::to_string(recipe.max_steps),
-          "--out",
-          (canonical ? paths.canonical : paths.challenging).string()};
 }
 
 }  // namespace gos

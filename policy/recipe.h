@@ -1,11 +1,11 @@
 // The training recipe as one command (issue 12, `gos recipe`), torch-free: the rules; the verb
-// (cli/recipe_verb.cc) runs each stage as its own `gos` child process.
+// (cli/recipe_verb.cc) runs each stage as its own `gos` child process, whose command lines are
+// cli/recipe_commands.h's.
 //
 //   1. The recipe: the demonstrations (four `gos demos` sets, as the shipped policy's chain
 //      recorded them), the whole-network training, the anchor head alone, the evaluation sweep;
 //      recipe.json in the output folder, compared on every run.
 //   2. The folder and its state: what is done, what is left (the resume rule).
-//   3. The stages' command lines.
 //
 // The recipe folder:
 //   OUT/recipe.json            the recipe (section 1)
@@ -121,26 +121,5 @@ PolicyRecipeState InspectRecipe(const std::filesystem::path& out, const PolicyRe
 
 // The checkpoint stage 4 exports: anchor.ckpt with an anchor stage, else network.ckpt.
 const std::filesystem::path& ExportedFrom(const PolicyRecipePaths& paths, bool has_anchor_stage);
-
-// ---- 3. The stages' command lines (gos arguments, without "gos") -------------------------------
-
-struct RecipeMachine {
-  int jobs = 2;          // gos demos --jobs
-  int threads = 2;       // gos train --threads
-  int cache_mb = 14000;  // gos train --cache-mb (the default recipe's samples fit in 14 GB)
-};
-
-std::vector<std::vector<std::string>> RecipeDemoCommands(const PolicyRecipe& recipe,
-                                                         const RecipeMachine& machine);
-// `resume`: the stage's checkpoint exists and is continued.
-std::vector<std::string> RecipeNetworkCommand(const PolicyRecipe& recipe,
-                                              const PolicyRecipePaths& paths,
-                                              const RecipeMachine& machine, bool has_anchor_head,
-                                              bool resume);
-std::vector<std::string> RecipeAnchorCommand(const PolicyRecipe& recipe,
-                                             const PolicyRecipePaths& paths,
-                                             const RecipeMachine& machine, bool resume);
-std::vector<std::string> RecipeEvalCommand(const PolicyRecipe& recipe,
-                                           const PolicyRecipePaths& paths, Variant variant);
 
 }  // namespace gos

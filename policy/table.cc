@@ -13,6 +13,7 @@
 #include "base/error.h"
 #include "base/file_io.h"
 #include "policy/checkpoint.h"
+#include "policy/json_fields.h"
 #include "policy/training.h"
 #include "scenes/task.h"
 
@@ -173,35 +174,20 @@ std::string TableRecipeJson(const TableRecipe& recipe) {
 }
 
 TableRecipe ParseTableRecipe(const std::string& text, const std::string& source_name) {
-  const Json json = Json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!json.is_object()) throw InputError(source_name + ": not a JSON object");
-  const auto field = [&](const char* key) -> const Json& {
-    if (!json.contains(key)) throw InputError(source_name + ": lacks '" + key + "'");
-    return json.at(key);
-  };
-  const auto text_field = [&](const char* key) {
-    if (!field(key).is_string()) throw InputError(source_name + ": '" + key + "' is not text");
-    return field(key).get<std::string>();
-  };
-  const auto int_field = [&](const char* key) {
-    if (!field(key).is_number_integer() || field(key).get<int64_t>() < 0) {
-      throw InputError(source_name + ": '" + key + "' is not a non-negative integer");
-    }
-    return field(key).get<int64_t>();
-  };
+  const JsonFields fields(text, source_name);
   TableRecipe recipe;
-  recipe.data = text_field("data");
-  recipe.config = text_field("config");
-  recipe.epochs = static_cast<int>(int_field("epochs"));
-  recipe.batch = static_cast<int>(int_field("batch"));
-  recipe.seed = static_cast<uint64_t>(int_field("seed"));
-  recipe.tasks = text_field("tasks");
-  recipe.eval_tasks = text_field("eval_tasks");
-  recipe.canonical_episodes = static_cast<int>(int_field("canonical_episodes"));
-  recipe.challenging_episodes = static_cast<int>(int_field("challenging_episodes"));
-  recipe.eval_seed = static_cast<uint64_t>(int_field("eval_seed"));
-  recipe.eval_size_px = static_cast<int>(int_field("eval_size_px"));
-  recipe.max_steps = static_cast<int>(int_field("max_steps"));
+  recipe.data = fields.Text("data");
+  recipe.config = fields.Text("config");
+  recipe.epochs = static_cast<int>(fields.NonNegativeInt("epochs"));
+  recipe.batch = static_cast<int>(fields.NonNegativeInt("batch"));
+  recipe.seed = static_cast<uint64_t>(fields.NonNegativeInt("seed"));
+  recipe.tasks = fields.Text("tasks");
+  recipe.eval_tasks = fields.Text("eval_tasks");
+  recipe.canonical_episodes = static_cast<int>(fields.NonNegativeInt("canonical_episodes"));
+  recipe.challenging_episodes = static_cast<int>(fields.NonNegativeInt("challenging_episodes"));
+  recipe.eval_seed = static_cast<uint64_t>(fields.NonNegativeInt("eval_seed"));
+  recipe.eval_size_px = static_cast<int>(fields.NonNegativeInt("eval_size_px"));
+  recipe.max_steps = static_cast<int>(fields.NonNegativeInt("max_steps"));
   return recipe;
 }
 
