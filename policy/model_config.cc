@@ -177,6 +177,7 @@ const std::vector<ModelConfigField>& ModelConfigIntFields() {
       {"anchor_heatmap_product", &ModelConfig::anchor_heatmap_product, 0, 1},
       {"anchor_frame", &ModelConfig::anchor_frame, 0, 2},
       {"anchor_frame_input", &ModelConfig::anchor_frame_input, 0, 1},
+      {"gripper_open_margin_tenths", &ModelConfig::gripper_open_margin_tenths, 0, 100},
       {"translation_views", &ModelConfig::translation_views, 1, 16},
       {"head_hidden", &ModelConfig::head_hidden, 1, 4096},
       {"workspace_grid", &ModelConfig::workspace_grid, 1, 128},

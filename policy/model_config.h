@@ -115,6 +115,10 @@ struct ModelConfig {
   // it can tell an offset in the segment's yaw frame from one in the world axes of a segment
   // that has none (an occluded handle); 3 more inputs to the head's first layer.
   int anchor_frame_input = 0;
+  // Decoding only: the gripper is decoded open when its open logit exceeds the closed one by
+  // more than this / 10 (0: the argmax). > 0 favours closing: `gos diagnose` found the policy
+  // keeping the hand open one step past the expert's grasp (docs/POLICY.md).
+  int gripper_open_margin_tenths = 0;
   int translation_views = 5;  // the first views get a heatmap; the rest (the wrist) do not
   int head_hidden = 128;      // MLP of the rotation / gripper / collision head
   int workspace_grid = 32;    // cells per axis of the 3D grid over the workspace

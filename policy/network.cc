@@ -259,6 +259,10 @@ void DecodeAnchorTarget(const AnchorArrays& anchors, int b, const PolicyBatch& b
 
 }  // namespace
 
+bool DecodeGripperOpen(const std::array<float, 2>& gripper_logits, int margin_tenths) {
+  return gripper_logits[1] - gripper_logits[0] > 0.1f * static_cast<float>(margin_tenths);
+}
+
 PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
                            const PolicyForwardOptions& options) const {
   at::NoGradGuard no_grad;
@@ -324,7 +328,8 @@ PolicyOutput Policy::Infer(const std::vector<PolicySample>& samples,
     sample.action.quaternion_xyzw = QuaternionFromEulerXyzDeg(sample.action.euler_xyz_deg);
     sample.gripper_logits = {gripper[b * 2], gripper[b * 2 + 1]};
     sample.collision_logits = {collision[b * 2], collision[b * 2 + 1]};
-    sample.action.gripper_open = sample.gripper_logits[1] > sample.gripper_logits[0];
+    sample.action.gripper_open =
+        DecodeGripperOpen(sample.gripper_logits, config_.gripper_open_margin_tenths);
     sample.action.ignore_collisions = sample.collision_logits[1] > sample.collision_logits[0];
     for (int v = 0; v < V; ++v) {
       sample.final_tokens_per_view.push_back(static_cast<int>(alive[b * V + v]));

@@ -136,6 +136,11 @@ struct PolicySampleOutput {
   std::vector<std::vector<TraceBlock>> blocks;
 };
 
+// The gripper's decoding from its logits (PolicySampleOutput::gripper_logits: closed, open):
+// open when the open logit exceeds the closed one by more than margin_tenths / 10
+// (ModelConfig::gripper_open_margin_tenths).
+bool DecodeGripperOpen(const std::array<float, 2>& gripper_logits, int margin_tenths);
+
 struct PolicyOutput {
   std::vector<PolicySampleOutput> samples;
   // E.g. "clip: no relevance map given; zeros were used" (once per call).

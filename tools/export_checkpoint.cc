@@ -27,7 +27,8 @@
 namespace {
 
 // Config fields that only change how outputs are decoded, not which parameters exist.
-constexpr const char* kDecodeOnlyFields[] = {"anchor_gate_mm", "anchor_heatmap_product"};
+constexpr const char* kDecodeOnlyFields[] = {"anchor_gate_mm", "anchor_heatmap_product",
+                                             "gripper_open_margin_tenths"};
 
 int Usage() {
   std::fprintf(stderr,

@@ -438,5 +438,24 @@ TEST(TextEncoderTest, TheGoalChangesTheOutput) {
   EXPECT_NE(policy.Infer({sample}).samples[0].rotation_logits, open);
 }
 
+TEST(NetworkTest, TheGripperMarginOnlyMovesTheOpenDecision) {
+  EXPECT_TRUE(DecodeGripperOpen({0.0f, 0.5f}, 0));
+  EXPECT_FALSE(DecodeGripperOpen({0.0f, 0.5f}, 10));  // open needs a gap above 1.0
+  EXPECT_TRUE(DecodeGripperOpen({0.0f, 1.5f}, 10));
+  EXPECT_FALSE(DecodeGripperOpen({0.0f, 0.0f}, 0));  // a tie is closed, as the argmax was
+  // Through Infer: the same weights decode the same logits; only the decision moves.
+  ModelConfig config = SmallConfig();
+  const Policy plain(ModelVariant::kGos, config, 0);
+  config.gripper_open_margin_tenths = 100;
+  const Policy biased(ModelVariant::kGos, config, 0);
+  const PolicySample sample = SampleWithCounts({20, 20, 20, 20, 20, 20}, 14);
+  const PolicySampleOutput a = plain.Infer({sample}).samples[0];
+  const PolicySampleOutput b = biased.Infer({sample}).samples[0];
+  EXPECT_EQ(a.gripper_logits, b.gripper_logits);
+  EXPECT_EQ(a.action.gripper_open, a.gripper_logits[1] > a.gripper_logits[0]);
+  EXPECT_EQ(b.action.gripper_open, b.gripper_logits[1] - b.gripper_logits[0] > 10.0f);
+  EXPECT_EQ(a.action.target_W, b.action.target_W);
+}
+
 }  // namespace
 }  // namespace gos
