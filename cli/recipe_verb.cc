@@ -11,8 +11,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -23,6 +21,7 @@
 #include "base/duration_text.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/text_file.h"
 #include "cli/child_process.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
@@ -46,11 +45,6 @@ struct RecipeArgs {
   RecipeMachine machine;
   bool no_eval = false;
 };
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 PolicyRecipe MakeRecipe(const RecipeArgs& args) {
   PolicyRecipe recipe = args.recipe;
@@ -103,7 +97,8 @@ int RunRecipe(const RecipeArgs& args) {
   PrepareOutputFolder(args.out);
   const PolicyRecipePaths paths = RecipePaths(args.out);
   if (fs::exists(paths.recipe)) {
-    const PolicyRecipe stored = ParsePolicyRecipe(ReadText(paths.recipe), paths.recipe.string());
+    const PolicyRecipe stored =
+        ParsePolicyRecipe(ReadTextFile(paths.recipe), paths.recipe.string());
     const std::string difference = PolicyRecipeDifference(stored, recipe);
     if (!difference.empty()) {
       throw InputError(paths.recipe.string() + " holds another recipe: " + difference +
@@ -143,7 +138,7 @@ int RunRecipe(const RecipeArgs& args) {
   }
   // 3. The anchor head alone on the frozen network.
   if (has_anchor_stage && !state.anchor_done) {
-    if (state.anchor_epochs < 0) {  // trained on an older network.ckpt
+    if (state.anchor_stale) {  // trained on an older network.ckpt
       fs::remove(paths.anchor);
       fs::remove(paths.anchor_runs);
       state.anchor_epochs = 0;

@@ -17,8 +17,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -31,6 +29,7 @@
 #include "base/bench_support.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/text_file.h"
 #include "cli/child_process.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
@@ -89,11 +88,6 @@ std::vector<ModelVariant> ParseRows(const std::string& csv) {
   return rows;
 }
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // The evaluation must run on scenes the rows were not trained on: a (task, variant, seed) of
 // the sweep that is a demo in --data (DIR/<task>/<variant>/episode_<seed>, the demos' layout)
 // is refused. (The default seeds once started at 1000, the shipped demos' first seed.)
@@ -135,7 +129,7 @@ int DemoCameraSizePx(const fs::path& data) {
                      "meta.json); give --eval-size or a folder of gos demos");
   }
   const fs::path first = *std::min_element(metas.begin(), metas.end());
-  return ParseDemoEpisodeJson(ReadText(first), first.string()).camera_size_px;
+  return ParseDemoEpisodeJson(ReadTextFile(first), first.string()).camera_size_px;
 }
 
 // The recipe the flags ask for; refused when OUT/recipe.json holds another one.
@@ -157,7 +151,7 @@ TableRecipe CheckRecipe(const TableArgs& args) {
   recipe.max_steps = args.max_steps;
   const fs::path stored_path = args.out / "recipe.json";
   if (fs::exists(stored_path)) {
-    const TableRecipe stored = ParseTableRecipe(ReadText(stored_path), stored_path.string());
+    const TableRecipe stored = ParseTableRecipe(ReadTextFile(stored_path), stored_path.string());
     const std::string difference = RecipeDifference(stored, recipe);
     if (!difference.empty()) {
       throw InputError(stored_path.string() + ": this table was started with " + difference +

@@ -198,9 +198,10 @@ PolicyRecipeState InspectRecipe(const fs::path& out, const PolicyRecipe& recipe,
     state.anchor_epochs = TrainedEpochs(paths.anchor, recipe.model);
     if (state.anchor_epochs > 0 && OlderThan(paths.anchor, paths.network)) {
       note(paths.anchor, "older than network.ckpt");
-      state.anchor_epochs = -1;  // made again from the new network
+      state.anchor_stale = true;
     }
-    state.anchor_done = state.network_done && state.anchor_epochs >= recipe.anchor_epochs;
+    state.anchor_done =
+        state.network_done && !state.anchor_stale && state.anchor_epochs >= recipe.anchor_epochs;
   } else {
     state.anchor_done = state.network_done;
   }

@@ -99,8 +99,9 @@ PolicyRecipePaths RecipePaths(const std::filesystem::path& out);
 // stale (a stage was redone under it) and is made again; `problem` says which file was not
 // accepted and why.
 struct PolicyRecipeState {
-  int network_epochs = 0;  // from network.ckpt; 0 when there is none
-  int anchor_epochs = 0;   // from anchor.ckpt
+  int network_epochs = 0;     // from network.ckpt; 0 when there is none
+  int anchor_epochs = 0;      // from anchor.ckpt
+  bool anchor_stale = false;  // anchor.ckpt is older than network.ckpt: made again
   bool network_done = false;
   bool anchor_done = false;  // also when the recipe has no anchor stage
   bool exported = false;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <tuple>
 
@@ -12,6 +10,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/text_file.h"
 #include "policy/checkpoint.h"
 #include "policy/json_fields.h"
 #include "policy/training.h"
@@ -23,11 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // "all" or "a,b,c" -> task names (unknown ones refused by FindTask).
 std::vector<std::string> SweepTasks(const std::string& tasks) {
@@ -241,7 +235,7 @@ TableRowPaths RowPaths(const fs::path& table_dir, ModelVariant model) {
 std::vector<TrainRun> ReadTrainRuns(const fs::path& path) {
   std::vector<TrainRun> runs;
   if (!fs::exists(path)) return runs;
-  const Json json = Json::parse(ReadText(path), nullptr, false);
+  const Json json = Json::parse(ReadTextFile(path), nullptr, false);
   if (!json.is_array()) return runs;  // rewritten by the next run
   for (const Json& entry : json) {
     if (!entry.is_object() || !entry.value("seconds", Json()).is_number()) continue;
@@ -271,7 +265,7 @@ std::string RowBenchJson(const RowBench& bench) {
 
 std::optional<RowBench> ReadRowBench(const fs::path& path) {
   if (!fs::exists(path)) return std::nullopt;
-  const Json json = Json::parse(ReadText(path), nullptr, false);
+  const Json json = Json::parse(ReadTextFile(path), nullptr, false);
   if (!json.is_object()) return std::nullopt;
   for (const char* key : {"gflops", "forward_ms", "tokens_per_view", "threads"}) {
     if (!json.contains(key) || !json.at(key).is_number()) return std::nullopt;
