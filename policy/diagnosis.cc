@@ -4,16 +4,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
 #include "base/file_io.h"
 #include "base/html_escape.h"
+#include "base/text_file.h"
 #include "scenes/camera_rig.h"
 
 namespace gos {
@@ -346,14 +345,6 @@ std::filesystem::path ShardFile(const std::filesystem::path& dir, Shard shard) {
          ("shard_" + std::to_string(shard.index) + "_of_" + std::to_string(shard.count) + ".json");
 }
 
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
 DiagnosisResults RunDiagnosis(const std::vector<EvalEpisodeSpec>& plan, ActionSource& source,
@@ -369,7 +360,7 @@ DiagnosisResults RunDiagnosis(const std::vector<EvalEpisodeSpec>& plan, ActionSo
   results.camera_size_px = options.eval.scene.camera_size_px;
   // Resume: the episodes this shard's file already holds (same run settings) are kept.
   if (std::filesystem::exists(shard_file)) {
-    DiagnosisResults previous = ParseDiagnosisJson(ReadText(shard_file), shard_file.string());
+    DiagnosisResults previous = ParseDiagnosisJson(ReadTextFile(shard_file), shard_file.string());
     if (previous.model != results.model || previous.checkpoint != results.checkpoint ||
         previous.max_steps != results.max_steps ||
         previous.camera_size_px != results.camera_size_px) {
@@ -422,7 +413,7 @@ DiagnosisResults RunDiagnosis(const std::vector<EvalEpisodeSpec>& plan, ActionSo
   for (int i = 0; i < options.shard.count; ++i) {
     const std::filesystem::path file = ShardFile(options.out_dir, {i, options.shard.count});
     if (!std::filesystem::exists(file)) return results;
-    parts.push_back(ParseDiagnosisJson(ReadText(file), file.string()));
+    parts.push_back(ParseDiagnosisJson(ReadTextFile(file), file.string()));
     names.push_back(file.string());
     episodes += parts.back().episodes.size();
   }

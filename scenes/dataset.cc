@@ -3,16 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
 #include "base/file_io.h"
 #include "base/json_limits.h"
+#include "base/text_file.h"
 #include "engine/image_io.h"
 #include "engine/panda.h"
 #include "engine/renderer.h"
@@ -71,14 +70,6 @@ Json ToJsonArray(const Eigen::MatrixBase<Derived>& v) {
   Json array = Json::array();
   for (int i = 0; i < v.size(); ++i) array.push_back(v[i]);
   return array;
-}
-
-std::string ReadTextFile(const fs::path& path) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw InputError(path.string() + ": cannot open");
-  std::ostringstream text;
-  text << stream.rdbuf();
-  return text.str();
 }
 
 Json ParseJsonFile(const fs::path& path) {
@@ -169,8 +160,9 @@ bool DemoEpisode::SameContent(const DemoEpisode& other) const {
          language == other.language && success == other.success && reason == other.reason &&
          steps == other.steps && camera_size_px == other.camera_size_px && every == other.every &&
          perturbation == other.perturbation && policy == other.policy &&
-         expert_actions == other.expert_actions && expert_failure == other.expert_failure &&
-         keyframes == other.keyframes && observations == other.observations;
+         expert_revision == other.expert_revision && expert_actions == other.expert_actions &&
+         expert_failure == other.expert_failure && keyframes == other.keyframes &&
+         observations == other.observations;
 }
 
 std::string DemoEpisodeJson(const DemoEpisode& episode) {
@@ -194,6 +186,7 @@ std::string DemoEpisodeJson(const DemoEpisode& episode) {
                             {"max_actions", p.max_actions}};
   }
   if (!episode.policy.empty()) json["policy"] = episode.policy;
+  json["expert_revision"] = episode.expert_revision;
   json["expert_actions"] = episode.expert_actions;
   json["expert_failure"] = episode.expert_failure;
   Json keyframes = Json::array();
@@ -270,6 +263,11 @@ DemoEpisode ParseDemoEpisodeJson(const std::string& text, const std::string& sou
   if (json.contains("policy")) {
     episode.policy = Get<std::string>(json, "policy", source);
     if (episode.policy.empty()) throw InputError(source + ": 'policy' is empty");
+  }
+  // Demos recorded before revisions were stored are revision 1.
+  if (json.contains("expert_revision")) {
+    episode.expert_revision = Get<int>(json, "expert_revision", source);
+    if (episode.expert_revision < 1) throw InputError(source + ": 'expert_revision' below 1");
   }
   episode.expert_actions = Get<int>(json, "expert_actions", source);
   episode.expert_failure = Get<std::string>(json, "expert_failure", source);
@@ -354,6 +352,12 @@ std::optional<DemoEpisode> FindFinishedEpisode(const fs::path& root, const std::
     return std::nullopt;  // broken: to be redone
   }
   if (episode.task != task || episode.variant != variant) return std::nullopt;
+  const int expert_revision = FindTask(task)->expert_revision();
+  if (episode.expert_revision != expert_revision) {
+    throw InputError(dir.string() + ": recorded by " + task + "'s expert revision " +
+                     std::to_string(episode.expert_revision) + ", not the current " +
+                     std::to_string(expert_revision) + " (use another --out)");
+  }
   if (episode.perturbation != options.perturbation) {
     throw InputError(dir.string() + ": recorded with other --perturb settings (use another --out)");
   }
@@ -438,6 +442,7 @@ RecordResult DemoRecorder::Record(const std::string& task, Variant variant, uint
   episode.every = options_.every;
   episode.perturbation = options_.perturbation;
   episode.policy = options_.policy;
+  episode.expert_revision = task_scene.task->expert_revision();
   episode.expert_actions = static_cast<int>(run.plan.size());
   for (size_t a = 0; a < run.motions.size(); ++a) {
     if (!run.motions[a].failure.empty()) {

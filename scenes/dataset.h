@@ -102,6 +102,7 @@ struct DemoEpisode {
   // The policy whose actions were executed, the expert labelling every observation (DemoOptions::
   // policy); empty: the expert's own (possibly perturbed) actions.
   std::string policy;
+  int expert_revision = 1;     // TaskSpec::expert_revision() of the expert that planned it
   int expert_actions = 0;      // planned keyframe actions, detours included
   std::string expert_failure;  // the first motion that failed, empty when none did
   std::vector<DemoKeyframe> keyframes;

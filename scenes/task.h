@@ -132,6 +132,9 @@ class TaskSpec {
                                                           const TaskEpisode& episode) const;
   // Names of the parts (RenderPart names) related to the goal: the `vlm` oracle list.
   virtual std::vector<std::string> GoalPartNames() const = 0;
+  // Raised whenever PlanExpert's plans change, so that demos of an older expert (stored in
+  // their meta.json) are refused instead of mixed with the new one's.
+  virtual int expert_revision() const { return 1; }
 };
 
 // All tasks in the paper's order: open_oven, turn_oven_on, open_grill, close_grill,

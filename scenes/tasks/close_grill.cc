@@ -17,7 +17,10 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kLowerThresholdRad = 50.0 / kRadToDeg;
 constexpr double kStartMinRad = 1.30, kStartMaxRad = 1.50;
 // The expert lowers the lid by 1.0 rad (57 deg): past the threshold with margin, while the
-// grip, which turns with the lid, stays comfortable for the Panda.
+// grip, which turns with the lid, stays comfortable for the Panda. 1.2 rad (69 deg) moved a
+// fine-tuned policy's 40-49 deg near misses past 50 deg (runs/gos_small_close_grill_lower_v1),
+// but fails other seeds (canonical 2) and, since challenging scenes place their constraint
+// objects off the expert's path, would change the challenging benchmark; it stayed 1.0.
 constexpr double kExpertLowerRad = 1.0;
 
 class CloseGrillTask : public TaskSpec {

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -191,6 +192,16 @@ TEST(DemoEpisodeJsonTest, RoundTripsExactlyAndHasTheDesignedFields) {
   EXPECT_EQ(k["observation"], 2);
 }
 
+TEST(DemoEpisodeJsonTest, TheExpertRevisionRoundTripsAndIsOneWhereAbsent) {
+  DemoEpisode episode = SyntheticEpisode();
+  episode.expert_revision = 3;
+  nlohmann::json json = nlohmann::json::parse(DemoEpisodeJson(episode));
+  EXPECT_EQ(json["expert_revision"], 3);
+  EXPECT_EQ(ParseDemoEpisodeJson(json.dump(), "meta.json").expert_revision, 3);
+  json.erase("expert_revision");  // demos recorded before revisions were stored
+  EXPECT_EQ(ParseDemoEpisodeJson(json.dump(), "meta.json").expert_revision, 1);
+}
+
 TEST(DemoEpisodeJsonTest, LabelsAndThePerturbationRoundTrip) {
   DemoEpisode episode = SyntheticEpisode();
   episode.perturbation.probability = 0.3;
@@ -269,6 +280,9 @@ TEST(DemoEpisodeJsonTest, BadMetaIsAOneLineErrorNamingTheFile) {
   json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
   json["observations"][0]["dir"] = "../../etc";
   expect_error(json.dump(), "bad observation folder");
+  json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
+  json["expert_revision"] = 0;
+  expect_error(json.dump(), "'expert_revision' below 1");
   json = nlohmann::json::parse(DemoEpisodeJson(SyntheticEpisode()));
   json["format"] = "gos-demo-1";  // keyframes from arm stops, which dropped waypoints
   expect_error(json.dump(), "is no longer read; record the demos again with gos demos");
@@ -559,6 +573,36 @@ TEST(DatasetTest, AFailedExpertIsRecordedAndCounted) {
   const EpisodeListing listing = DatasetReader(dir.path()).ListEpisodes();
   ASSERT_EQ(listing.episodes.size(), 1u);
   EXPECT_FALSE(listing.episodes[0].success);
+}
+
+TEST(DatasetTest, AnEpisodeOfAnotherExpertRevisionIsRefusedNotMixed) {
+  RegisterTestTasksOnce();
+  gos::testing::TempDir dir;
+  DemoRecorder recorder(dir.path(), SmallOptions());
+  EXPECT_EQ(recorder.Record(kLift, Variant::kCanonical, 0).episode.expert_revision, 1);
+  const fs::path meta = EpisodeDir(dir.path(), kLift, Variant::kCanonical, 0) / "meta.json";
+  const auto rewrite_revision = [&](std::optional<int> revision) {
+    nlohmann::json json = nlohmann::json::parse(ReadFile(meta));
+    if (revision) {
+      json["expert_revision"] = *revision;
+    } else {
+      json.erase("expert_revision");
+    }
+    std::ofstream(meta) << json.dump();
+  };
+  // Demos from before revisions were stored count as revision 1: still skipped.
+  rewrite_revision(std::nullopt);
+  EXPECT_TRUE(recorder.Record(kLift, Variant::kCanonical, 0).skipped);
+  rewrite_revision(2);
+  try {
+    recorder.Record(kLift, Variant::kCanonical, 0);
+    ADD_FAILURE() << "no error for an episode of another expert revision";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              meta.parent_path().string() + ": recorded by " + kLift +
+                  "'s expert revision 2, not the current 1 (use another --out)");
+  }
+  EXPECT_TRUE(fs::exists(meta));  // refused, not deleted
 }
 
 TEST(DatasetTest, SameSeedSameBytesAndAKilledRunResumesToTheSameDataset) {
