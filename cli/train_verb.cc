@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/machine_memory.h"
 #include "cli/flag_checks.h"
 #include "cli/output_paths.h"
 #include "cli/verbs.h"
@@ -357,6 +358,15 @@ int RunTrain(const TrainArgs& args) {
     resumed.emplace(LoadCheckpoint(args.out, variant));
   } else if (fs::exists(args.out)) {
     throw InputError(out_name + ": exists (pass --resume to continue it, or choose another --out)");
+  }
+  // A cache that outgrows the memory gets the process killed, often epochs in; say so first.
+  // A warning, not an error: a dataset smaller than --cache-mb never fills it.
+  if (const std::optional<int64_t> available_mib = AvailableMemoryMiB();
+      talk && available_mib && args.cache_mb > *available_mib) {
+    std::fprintf(stderr,
+                 "gos train: warning: --cache-mb %d is more than the %lld MiB of memory available "
+                 "now; a dataset that fills the cache would run out of memory (lower --cache-mb)\n",
+                 args.cache_mb, static_cast<long long>(*available_mib));
   }
   TrainingSetOptions set_options;
   set_options.sample = SampleOptionsFor(variant, config);

@@ -233,6 +233,21 @@ TEST(TrainCliTest, InitStartsAFreshRunFromAnotherCheckpointsWeights) {
       "holds a 'gos' network, not 'sam'");
 }
 
+TEST(TrainCliTest, ACacheLargerThanTheFreeMemoryIsWarnedOfNotRefused) {
+  gos::testing::TempDir dir;
+  // 16 TiB, the flag's maximum: more than any machine this runs on has free.
+  const RunResult huge =
+      RunGos(TrainArgs(dir.path() / "huge.ckpt", "--epochs 1 --cache-mb 16777216"));
+  ASSERT_EQ(huge.exit_code, 0) << huge.stderr_text;
+  EXPECT_NE(huge.stderr_text.find("gos train: warning: --cache-mb 16777216 is more than the "),
+            std::string::npos)
+      << huge.stderr_text;
+  EXPECT_TRUE(fs::exists(dir.path() / "huge.ckpt"));
+  const RunResult small = RunGos(TrainArgs(dir.path() / "small.ckpt", "--epochs 1 --cache-mb 16"));
+  ASSERT_EQ(small.exit_code, 0) << small.stderr_text;
+  EXPECT_EQ(small.stderr_text.find("--cache-mb"), std::string::npos) << small.stderr_text;
+}
+
 TEST(TrainCliTest, BadCheckpointsGiveOneLineErrors) {
   gos::testing::TempDir dir;
   const fs::path out = dir.path() / "gos.ckpt";
