@@ -1,7 +1,9 @@
 #include "base/machine_memory.h"
 
-#include <fstream>
 #include <sstream>
+
+#include "base/error.h"
+#include "base/text_file.h"
 
 namespace gos {
 
@@ -20,11 +22,11 @@ std::optional<int64_t> ParseMemAvailableMiB(const std::string& meminfo_text) {
 }
 
 std::optional<int64_t> AvailableMemoryMiB() {
-  std::ifstream in("/proc/meminfo");
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseMemAvailableMiB(text.str());
+  try {
+    return ParseMemAvailableMiB(ReadTextFile("/proc/meminfo"));
+  } catch (const InputError&) {
+    return std::nullopt;  // not Linux, or no /proc
+  }
 }
 
 }  // namespace gos
