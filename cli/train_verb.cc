@@ -35,6 +35,7 @@
 #include "policy/network.h"
 #include "policy/training.h"
 #include "policy/training_data.h"
+#include "scenes/dataset.h"
 #include "scenes/task.h"
 
 namespace gos {
@@ -218,6 +219,10 @@ void PrintRunStart(const TrainArgs& args, ModelVariant variant, const ModelConfi
   }
   std::fprintf(stderr, "gos train: %s: %zu episodes (%s), %zu samples\n",
                args.data.string().c_str(), set.episodes().size(), per_task.c_str(), set.size());
+  for (const std::string& mismatch : ExpertRevisionMismatches(set.episodes())) {
+    std::fprintf(stderr, "gos train: warning: %s: %s: demos of another expert than this build's\n",
+                 args.data.string().c_str(), mismatch.c_str());
+  }
   if (set.options().advance_achieved) {
     std::fprintf(stderr,
                  "gos train: %d --every frames whose hand had reached their keyframe are paired "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <set>
 
@@ -787,6 +788,31 @@ EpisodeListing DatasetReader::ListEpisodes(bool check_images) const {
 
 // ---------------------------------------------------------------------------------------------
 // Replay
+
+std::vector<std::string> ExpertRevisionMismatches(const std::vector<DemoEpisode>& episodes) {
+  std::map<std::string, std::map<int, int>> counts;  // task -> revision -> episodes
+  for (const DemoEpisode& episode : episodes) ++counts[episode.task][episode.expert_revision];
+  std::vector<std::string> lines;
+  for (const auto& [task, by_revision] : counts) {
+    int current = 0;
+    try {
+      current = FindTask(task)->expert_revision();
+    } catch (const InputError&) {
+      continue;  // not a task of this build: nothing to compare with
+    }
+    if (by_revision.size() == 1 && by_revision.begin()->first == current) continue;
+    std::string line = task + ":";
+    bool first = true;
+    for (const auto& [revision, count] : by_revision) {
+      line += std::string(first ? " " : ", ") + std::to_string(count) +
+              (count == 1 ? " episode" : " episodes") + " by " + (first ? "expert " : "") +
+              "revision " + std::to_string(revision);
+      first = false;
+    }
+    lines.push_back(line + " (the current is " + std::to_string(current) + ")");
+  }
+  return lines;
+}
 
 ReplayResult ReplayEpisode(const DemoEpisode& episode, const SceneOptions& options) {
   TaskScene task_scene = MakeTaskScene(episode.task, episode.variant, episode.seed, options);

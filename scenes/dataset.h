@@ -243,6 +243,12 @@ class DatasetReader {
   std::filesystem::path root_;
 };
 
+// One line per task whose episodes were planned by an expert revision other than the task's
+// current one (TaskSpec::expert_revision), or by several, e.g. "close_grill: 190 episodes by
+// expert revision 1, 192 by revision 2 (the current is 2)". gos demos refuses to mix revisions
+// in one folder; this catches folders assembled by hand. Unregistered tasks are left out.
+std::vector<std::string> ExpertRevisionMismatches(const std::vector<DemoEpisode>& episodes);
+
 struct ReplayResult {
   SuccessCheck check;
   int steps = 0;             // physics steps of the replay

@@ -11,6 +11,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "policy/checkpoint.h"
 #include "policy/distributed.h"
@@ -18,6 +19,7 @@
 #include "policy/model_config.h"
 #include "policy/training.h"
 #include "tests/cli/run_gos.h"
+#include "tests/support/files.h"
 #include "tests/support/subprocess.h"
 #include "tests/support/temp_dir.h"
 
@@ -246,6 +248,27 @@ TEST(TrainCliTest, ACacheLargerThanTheFreeMemoryIsWarnedOfNotRefused) {
   const RunResult small = RunGos(TrainArgs(dir.path() / "small.ckpt", "--epochs 1 --cache-mb 16"));
   ASSERT_EQ(small.exit_code, 0) << small.stderr_text;
   EXPECT_EQ(small.stderr_text.find("--cache-mb"), std::string::npos) << small.stderr_text;
+}
+
+TEST(TrainCliTest, DemosOfAnotherExpertRevisionAreWarnedOf) {
+  gos::testing::TempDir dir;
+  const fs::path data = dir.path() / "data";
+  fs::copy(Data(), data, fs::copy_options::recursive);
+  const fs::path meta = data / "open_oven" / "canonical" / "episode_0" / "meta.json";
+  nlohmann::json json = nlohmann::json::parse(gos::testing::ReadFile(meta));
+  json["expert_revision"] = 5;
+  std::ofstream(meta) << json.dump();
+  const RunResult run =
+      RunGos("train --data " + data.string() + " --model gos --config " + TinyConfig() + " --out " +
+             (dir.path() / "a.ckpt").string() + " --batch 4 --threads 1 --epochs 1");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("gos train: warning: " + data.string() +
+                                 ": open_oven: 1 episode by expert revision 5 (the current is 1)"),
+            std::string::npos)
+      << run.stderr_text;
+  const RunResult current = RunGos(TrainArgs(dir.path() / "b.ckpt", "--epochs 1"));
+  ASSERT_EQ(current.exit_code, 0) << current.stderr_text;
+  EXPECT_EQ(current.stderr_text.find("expert revision"), std::string::npos) << current.stderr_text;
 }
 
 TEST(TrainCliTest, BadCheckpointsGiveOneLineErrors) {

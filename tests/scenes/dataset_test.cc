@@ -605,6 +605,26 @@ TEST(DatasetTest, AnEpisodeOfAnotherExpertRevisionIsRefusedNotMixed) {
   EXPECT_TRUE(fs::exists(meta));  // refused, not deleted
 }
 
+TEST(DatasetTest, ExpertRevisionMismatchesNameEachTaskWhoseDemosAreOfAnotherExpert) {
+  RegisterTestTasksOnce();
+  const auto episode = [](const std::string& task, int revision) {
+    DemoEpisode result;
+    result.task = task;
+    result.expert_revision = revision;
+    return result;
+  };
+  // All of the current revision (1 for the test tasks): nothing to say.
+  EXPECT_TRUE(ExpertRevisionMismatches({episode(kLift, 1), episode(kLift, 1)}).empty());
+  // Mixed, and all of another revision; a task this build does not know is left out.
+  EXPECT_EQ(
+      ExpertRevisionMismatches({episode(kLift, 2), episode(kLift, 1), episode(kLift, 1),
+                                episode(kUnreachable, 3), episode("no_such_task", 7)}),
+      (std::vector<std::string>{
+          std::string(kLift) + ": 2 episodes by expert revision 1, 1 episode by revision 2 "
+                               "(the current is 1)",
+          std::string(kUnreachable) + ": 1 episode by expert revision 3 (the current is 1)"}));
+}
+
 TEST(DatasetTest, SameSeedSameBytesAndAKilledRunResumesToTheSameDataset) {
   RegisterTestTasksOnce();
   gos::testing::TempDir a;
