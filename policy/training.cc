@@ -457,6 +457,7 @@ struct Trainer::Impl {
   int64_t run_steps = 0;
   double run_seconds = 0;
   size_t errors_reported = 0;
+  bool cache_stop_reported = false;
 
   Impl(Policy policy_in, TrainerOptions options_in)
       : policy(std::move(policy_in)), options(std::move(options_in)) {}
@@ -675,6 +676,22 @@ struct Trainer::Impl {
       if (printing()) {
         std::fprintf(stderr, "%s: warning: %s\n", options.progress_prefix.c_str(),
                      errors[errors_reported].c_str());
+      }
+    }
+    if (!cache_stop_reported) {
+      const TrainingSetCacheStats cache = set->cache_stats();
+      if (cache.stopped_growing) {
+        cache_stop_reported = true;
+        if (printing()) {
+          std::fprintf(stderr,
+                       "%s: warning: the sample cache stopped growing at %zu of %zu MB: the "
+                       "machine has %lld MiB free (under %lld); samples it cannot hold are "
+                       "decoded again each epoch\n",
+                       options.progress_prefix.c_str(), cache.stopped_at_bytes >> 20,
+                       set->options().cache_bytes >> 20,
+                       static_cast<long long>(cache.free_mib_when_stopped),
+                       static_cast<long long>(set->options().keep_free_mib));
+        }
       }
     }
   }

@@ -670,7 +670,7 @@ AugmentationDraw Augment(const AugmentationOptions& options, uint64_t seed,
 // ---- The training set --------------------------------------------------------------------------
 
 TrainingSet::TrainingSet(const std::filesystem::path& root, TrainingSetOptions options)
-    : options_(std::move(options)) {
+    : options_(std::move(options)), cache_limit_bytes_(options_.cache_bytes) {
   const DatasetReader reader(root);
   EpisodeListing listing = reader.ListEpisodes(/*check_images=*/false);
   errors_ = std::move(listing.errors);
@@ -765,11 +765,25 @@ TrainingSample TrainingSet::Load(size_t i) const {
 
 void TrainingSet::Insert(size_t i, std::shared_ptr<const PackedSample> sample, size_t bytes) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (cached_.count(i) || bytes > options_.cache_bytes) return;  // another thread; too big
+  if (cached_.count(i)) return;  // another thread loaded it too
+  const size_t grown = stats_.bytes + bytes;
+  if (!stats_.stopped_growing && options_.keep_free_mib > 0 && options_.available_memory_mib &&
+      grown <= cache_limit_bytes_ && grown > next_memory_check_bytes_) {
+    const std::optional<int64_t> free_mib = options_.available_memory_mib();
+    if (free_mib && *free_mib < options_.keep_free_mib) {
+      cache_limit_bytes_ = stats_.bytes;  // keeps what it holds, evicting for what comes
+      stats_.stopped_growing = true;
+      stats_.stopped_at_bytes = stats_.bytes;
+      stats_.free_mib_when_stopped = *free_mib;
+    } else {
+      next_memory_check_bytes_ = grown + options_.memory_check_step_bytes;
+    }
+  }
+  if (bytes > cache_limit_bytes_) return;  // too big
   lru_.push_front({i, bytes, std::move(sample)});
   cached_[i] = lru_.begin();
   stats_.bytes += bytes;
-  while (stats_.bytes > options_.cache_bytes) {
+  while (stats_.bytes > cache_limit_bytes_) {
     const CacheItem& oldest = lru_.back();
     stats_.bytes -= oldest.bytes;
     cached_.erase(oldest.index);

@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "base/machine_memory.h"
 #include "policy/backproject.h"
 #include "policy/fine_pass.h"
 #include "policy/model_config.h"
@@ -300,6 +301,13 @@ struct TrainingSetOptions {
   // LRU bound on the cached samples: their bytes with the masks bit-packed (8 pixels a byte;
   // a 96 px sample of 6 x 20 masks is then about 0.55 MB instead of 1.5 MB).
   size_t cache_bytes = size_t{1} << 30;
+  // The cache stops growing when the machine has less than this free (MemAvailable, checked
+  // every memory_check_step_bytes of growth): a second run started beside this one sees the
+  // memory free at its start too, and two full caches would not fit. 0: never checked.
+  int64_t keep_free_mib = 1024;
+  size_t memory_check_step_bytes = size_t{64} << 20;
+  // MemAvailable in MiB (nullopt: unknown, the cache grows); tests stand in for the machine.
+  std::function<std::optional<int64_t>()> available_memory_mib = AvailableMemoryMiB;
   std::function<void(const TrainingSetProgress&)> progress;  // after each episode of the scan
   // Threads that load a batch's samples (GetBatch): a miss decodes 18 PNGs and segments six
   // views, several times the training step's work for that sample in the first epoch.
@@ -311,6 +319,11 @@ struct TrainingSetCacheStats {
   size_t entries = 0;  // samples held now
   size_t hits = 0;
   size_t misses = 0;  // loads from disk
+  // Whether the cache stopped growing because the machine ran low (keep_free_mib), at what
+  // size and with how much free.
+  bool stopped_growing = false;
+  size_t stopped_at_bytes = 0;
+  int64_t free_mib_when_stopped = 0;
 };
 
 // The samples of a dataset folder. The index (episode, observation, keyframe) is built from
@@ -380,6 +393,8 @@ class TrainingSet {
   std::list<CacheItem> lru_;  // most recently used first
   std::unordered_map<size_t, std::list<CacheItem>::iterator> cached_;
   TrainingSetCacheStats stats_;
+  size_t cache_limit_bytes_ = 0;  // options_.cache_bytes, or where the cache stopped growing
+  size_t next_memory_check_bytes_ = 0;
 };
 
 // A seed for item `index` of a stream seeded with `seed` (SplitMix64 of both).

@@ -887,6 +887,72 @@ TEST(TrainingDataTest, TheCacheStaysWithinItsByteBound) {
   EXPECT_EQ(none.cache_stats().misses, 2u);
 }
 
+TEST(TrainingDataTest, TheCacheStopsGrowingWhenTheMachineRunsLowAndKeepsWhatItHolds) {
+  TrainingSetOptions options;
+  options.sample.variant = ModelVariant::kDefault;
+  size_t sample_bytes = 0;  // as the cache counts it
+  {
+    TrainingSet probe(DatasetRoot(), options);
+    probe.Get(0);
+    sample_bytes = probe.cache_stats().bytes;
+  }
+  ASSERT_GT(sample_bytes, 0u);
+  int64_t free_mib = 100000;
+  int checks = 0;
+  options.keep_free_mib = 1024;
+  options.memory_check_step_bytes = sample_bytes * 3 / 2;  // checked at samples 0, 2, 4, ...
+  options.available_memory_mib = [&]() -> std::optional<int64_t> {
+    ++checks;
+    return free_mib;
+  };
+  TrainingSet set(DatasetRoot(), options);
+  ASSERT_GE(set.size(), 4u);
+  set.Get(0);
+  set.Get(1);
+  EXPECT_EQ(checks, 1);
+  EXPECT_EQ(set.cache_stats().entries, 2u);
+  const size_t held_bytes = set.cache_stats().bytes;
+  free_mib = 900;  // another process took the memory
+  set.Get(2);      // grows past the step: checked, refused
+  EXPECT_EQ(checks, 2);
+  TrainingSetCacheStats stats = set.cache_stats();
+  EXPECT_TRUE(stats.stopped_growing);
+  EXPECT_EQ(stats.stopped_at_bytes, held_bytes);
+  EXPECT_EQ(stats.free_mib_when_stopped, 900);
+  EXPECT_EQ(stats.entries, 2u);
+  EXPECT_LE(stats.bytes, held_bytes);
+  // Stopped for good: no more checks, samples are still served (evicting within the two).
+  free_mib = 100000;
+  for (size_t i = 0; i < set.size(); ++i) EXPECT_NE(set.Get(i), nullptr);
+  EXPECT_EQ(checks, 2);
+  EXPECT_LE(set.cache_stats().entries, 2u);
+
+  // Low from the start: nothing cached; unknown memory or keep_free_mib 0: the cache grows.
+  free_mib = 10;
+  checks = 0;
+  TrainingSet low(DatasetRoot(), options);
+  low.Get(0);
+  low.Get(0);
+  EXPECT_EQ(low.cache_stats().entries, 0u);
+  EXPECT_EQ(low.cache_stats().misses, 2u);
+  EXPECT_TRUE(low.cache_stats().stopped_growing);
+  options.available_memory_mib = [] { return std::optional<int64_t>(); };
+  TrainingSet unknown(DatasetRoot(), options);
+  for (size_t i = 0; i < 4; ++i) unknown.Get(i);
+  EXPECT_EQ(unknown.cache_stats().entries, 4u);
+  EXPECT_FALSE(unknown.cache_stats().stopped_growing);
+  options.keep_free_mib = 0;
+  options.available_memory_mib = [&]() -> std::optional<int64_t> {
+    ++checks;
+    return 10;
+  };
+  checks = 0;
+  TrainingSet unchecked(DatasetRoot(), options);
+  for (size_t i = 0; i < 4; ++i) unchecked.Get(i);
+  EXPECT_EQ(checks, 0);
+  EXPECT_EQ(unchecked.cache_stats().entries, 4u);
+}
+
 // ---- The coarse-to-fine second pass's samples ---------------------------------------------------
 
 TEST(TrainingDataTest, FineViewsAreWindowsAroundTheLabelAndHalfTheBatchesUseThem) {
