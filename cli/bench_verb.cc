@@ -114,6 +114,11 @@ int RunBench(const BenchArgs& args) {
   json["gl_version"] = render.gl_version;
   json["cpu"] = CpuModelName();
   json["cpu_threads"] = std::thread::hardware_concurrency();
+  // How LibTorch's and OpenBLAS's idle workers wait (main.cc sets both when unset).
+  for (const char* name : {"OMP_WAIT_POLICY", "OPENBLAS_THREAD_TIMEOUT"}) {
+    const char* value = std::getenv(name);
+    json["environment"][name] = value ? value : "";
+  }
   std::printf("%s\n", json.dump(2).c_str());
   return 0;
 }

@@ -105,10 +105,17 @@ int main(int argc, char** argv) {
   setenv("ONEDNN_PRIMITIVE_CACHE_CAPACITY", "16", /*overwrite=*/0);
   // LibTorch's OpenMP workers busy-wait between parallel regions (libgomp's default). On two
   // cores that spinning starves the data-loading thread and the simulator: training's first
-  // epoch ran 3.3x slower (3.5 vs 11.5 samples/s). libgomp reads the policy when it loads, so
-  // gos sets it and runs itself again, once; a policy the user set is kept.
-  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
-    ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  // epoch ran 3.3x slower (3.5 vs 11.5 samples/s). OpenBLAS's worker spins too, calling
+  // sched_yield for 2^28 cycles after each matrix product (about 80% of its time, a third of
+  // a core, in a profile of training); 2^4 makes it sleep at once: small_anchor_yaw training
+  // went from 27.1-28.0 to 30.0-31.5 samples/s, the same losses. Both libraries read their
+  // setting when they load, so gos sets what is unset and runs itself again, once; a user's
+  // own settings are kept.
+  const bool set_omp = std::getenv("OMP_WAIT_POLICY") == nullptr;
+  const bool set_blas = std::getenv("OPENBLAS_THREAD_TIMEOUT") == nullptr;
+  if (set_omp) ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  if (set_blas) ::setenv("OPENBLAS_THREAD_TIMEOUT", "4", 1);
+  if (set_omp || set_blas) {
     ::execv("/proc/self/exe", argv);  // returns only on failure: then go on as we are
   }
   return gos::Main(argc, argv);

@@ -86,6 +86,24 @@ TEST(CliTest, HelpWorksOnEveryVerb) {
   }
 }
 
+TEST(CliTest, IdleWorkersSleepUnlessTheUserChoseOtherwise) {
+  // gos sets what is unset and runs itself again (main.cc); gos bench prints what it ran with.
+  const auto environment = [](const std::string& env) {
+    const RunResult result = RunGos("bench --observations 30 --physics-steps 240 --size 64", env);
+    EXPECT_EQ(result.exit_code, 0) << result.stderr_text;
+    return nlohmann::json::parse(result.stdout_text).at("environment");
+  };
+  const nlohmann::json defaults = environment("env -u OMP_WAIT_POLICY -u OPENBLAS_THREAD_TIMEOUT");
+  EXPECT_EQ(defaults.at("OMP_WAIT_POLICY"), "PASSIVE");
+  EXPECT_EQ(defaults.at("OPENBLAS_THREAD_TIMEOUT"), "4");
+  const nlohmann::json chosen = environment("OMP_WAIT_POLICY=ACTIVE OPENBLAS_THREAD_TIMEOUT=20");
+  EXPECT_EQ(chosen.at("OMP_WAIT_POLICY"), "ACTIVE");
+  EXPECT_EQ(chosen.at("OPENBLAS_THREAD_TIMEOUT"), "20");
+  const nlohmann::json one = environment("env -u OPENBLAS_THREAD_TIMEOUT OMP_WAIT_POLICY=ACTIVE");
+  EXPECT_EQ(one.at("OMP_WAIT_POLICY"), "ACTIVE");
+  EXPECT_EQ(one.at("OPENBLAS_THREAD_TIMEOUT"), "4");
+}
+
 TEST(CliTest, RobotFkPrintsTcpPoseJson) {
   const RunResult result = RunGos("robot fk --q 0,-0.785398,0,-2.356194,0,1.570796,0.785398");
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
