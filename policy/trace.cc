@@ -84,7 +84,7 @@ class Node {
   }
 
   // Requires an object with exactly `keys` (a missing or an unknown key is an error).
-  void ExpectFields(std::initializer_list<const char*> keys) const {
+  void ExpectFields(const std::vector<const char*>& keys) const {
     if (!value_.is_object()) Fail("expected an object, got " + Describe());
     for (const char* key : keys) {
       if (!value_.contains(key)) Fail(std::string("missing field '") + key + "'");
@@ -435,16 +435,12 @@ TraceAnchor ParseAnchor(const Node& node) {
 
 // Schema 2 steps have no "result", schema 2 and 3 steps no "anchor".
 Trace ParseStep(const Node& node, int schema = kTraceSchema) {
-  if (schema == 2) {
-    node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant",
-                       "language", "seed", "step", "views", "action"});
-  } else if (schema == 3) {
-    node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant",
-                       "language", "seed", "step", "views", "action", "result"});
-  } else {
-    node.ExpectFields({"model", "config", "schedule", "segment_source", "task", "variant",
-                       "language", "seed", "step", "views", "action", "result", "anchor"});
-  }
+  std::vector<const char*> fields = {"model", "config",  "schedule", "segment_source",
+                                     "task",  "variant", "language", "seed",
+                                     "step",  "views",   "action"};
+  if (schema >= 3) fields.push_back("result");
+  if (schema >= 4) fields.push_back("anchor");
+  node.ExpectFields(fields);
   Trace trace;
   trace.model = node.Field("model").String();
   trace.config = node.Field("config").String();
