@@ -8,10 +8,12 @@
 #include <thread>
 
 #include "base/bench_support.h"
+#include "base/idle_workers.h"
 #include "policy/flops.h"
 #include "policy/network.h"
 
 int main(int argc, char** argv) {
+  gos::SleepIdleWorkersOrRerun(argv);  // as gos does (cli/main.cc)
   const int threads = argc > 1 ? std::atoi(argv[1]) : 2;
   if (threads < 1) {
     std::fprintf(stderr, "policy_forward: THREADS must be a positive number\n");

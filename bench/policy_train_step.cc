@@ -6,7 +6,6 @@
 //                                 [--samples 48] [--models gos,sam,...] [--vlm-segments 6]
 // The first epoch warms up (allocations); the second is timed. Run it at low priority on a
 // shared machine (nice -n 19) and quote the load average it prints.
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "base/bench_support.h"
+#include "base/idle_workers.h"
 #include "policy/flops.h"
 #include "policy/network.h"
 #include "policy/training.h"
@@ -124,11 +124,7 @@ Measured Measure(gos::ModelVariant variant, const gos::ModelConfig& config, cons
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As gos does (cli/main.cc): OpenMP workers that busy-wait between regions slow two cores.
-  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
-    ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-    ::execv("/proc/self/exe", argv);
-  }
+  gos::SleepIdleWorkersOrRerun(argv);  // as gos does (cli/main.cc)
   const Args args = ParseArgs(argc, argv);
   gos::ModelConfig config;
   try {

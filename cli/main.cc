@@ -1,6 +1,5 @@
 // The `gos` binary: one CLI11 subcommand per verb of cli/verbs.h, parsed, then run. Every error is
 // one line on stderr and a non-zero exit (cli/verb.h); --help works on every verb.
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "base/error.h"
+#include "base/idle_workers.h"
 #include "base/message_text.h"
 #include "cli/flag_checks.h"
 #include "cli/verbs.h"
@@ -103,20 +103,6 @@ int main(int argc, char** argv) {
   // by ~0.5 GB a step until the kernel killed it at 22 GB. 16 shapes bound it (RSS steady at
   // ~5 GB) and cost nothing measurable; a user's own setting wins.
   setenv("ONEDNN_PRIMITIVE_CACHE_CAPACITY", "16", /*overwrite=*/0);
-  // LibTorch's OpenMP workers busy-wait between parallel regions (libgomp's default). On two
-  // cores that spinning starves the data-loading thread and the simulator: training's first
-  // epoch ran 3.3x slower (3.5 vs 11.5 samples/s). OpenBLAS's worker spins too, calling
-  // sched_yield for 2^28 cycles after each matrix product (about 80% of its time, a third of
-  // a core, in a profile of training); 2^4 makes it sleep at once: small_anchor_yaw training
-  // went from 27.1-28.0 to 30.0-31.5 samples/s, the same losses. Both libraries read their
-  // setting when they load, so gos sets what is unset and runs itself again, once; a user's
-  // own settings are kept.
-  const bool set_omp = std::getenv("OMP_WAIT_POLICY") == nullptr;
-  const bool set_blas = std::getenv("OPENBLAS_THREAD_TIMEOUT") == nullptr;
-  if (set_omp) ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-  if (set_blas) ::setenv("OPENBLAS_THREAD_TIMEOUT", "4", 1);
-  if (set_omp || set_blas) {
-    ::execv("/proc/self/exe", argv);  // returns only on failure: then go on as we are
-  }
+  gos::SleepIdleWorkersOrRerun(argv);
   return gos::Main(argc, argv);
 }
