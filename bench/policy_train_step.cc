@@ -29,18 +29,12 @@ struct Args {
   std::vector<gos::ModelVariant> models;
 };
 
-[[noreturn]] void Refuse(const std::string& problem) {
-  std::fprintf(stderr, "policy_train_step: %s\n", problem.c_str());
-  std::exit(2);
-}
+constexpr const char* kProgram = "policy_train_step";
+
+[[noreturn]] void Refuse(const std::string& problem) { gos::RefuseCommandLine(kProgram, problem); }
 
 int PositiveInt(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  const long value = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || value < 1 || value > 1 << 20) {
-    Refuse(flag + " must be a positive number, not '" + text + "'");
-  }
-  return static_cast<int>(value);
+  return gos::PositiveCountFlag(kProgram, flag, text);
 }
 
 Args ParseArgs(int argc, char** argv) {

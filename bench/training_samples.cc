@@ -28,18 +28,12 @@ struct Args {
   int samples = 256, batch = 16, loader_threads = 2;
 };
 
-[[noreturn]] void Refuse(const std::string& problem) {
-  std::fprintf(stderr, "training_samples: %s\n", problem.c_str());
-  std::exit(2);
-}
+constexpr const char* kProgram = "training_samples";
+
+[[noreturn]] void Refuse(const std::string& problem) { gos::RefuseCommandLine(kProgram, problem); }
 
 int PositiveInt(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  const long value = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || value < 1 || value > 1 << 20) {
-    Refuse(flag + " must be a positive number, not '" + text + "'");
-  }
-  return static_cast<int>(value);
+  return gos::PositiveCountFlag(kProgram, flag, text);
 }
 
 Args ParseArgs(int argc, char** argv) {
