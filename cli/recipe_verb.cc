@@ -8,6 +8,9 @@
 // training stage continues from its last epoch's checkpoint (gos train --resume); a later stage's
 // file older than the one it came from is made again. The recipe is stored in OUT/recipe.json,
 // and a run that asks for another one is refused (one line naming the flag).
+//
+// `gos recipe --out OUT --status` prints where a folder stands (epochs, training time and the
+// time left at its pace, results) from its files, and runs nothing.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +20,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "base/duration_text.h"
 #include "base/error.h"
@@ -44,6 +48,7 @@ struct RecipeArgs {
   PolicyRecipe recipe;  // demos and config made absolute in MakeRecipe
   RecipeMachine machine;
   bool no_eval = false;
+  bool status = false;
 };
 
 PolicyRecipe MakeRecipe(const RecipeArgs& args) {
@@ -80,7 +85,127 @@ void PrintResults(const fs::path& path, const char* variant) {
               100 * stats.ci95_high, path.string().c_str());
 }
 
+// What a training checkpoint's last epoch recorded (training metadata "loss", "samples",
+// "samples_per_s"); 0 where it recorded nothing.
+struct LastEpoch {
+  double loss = 0, samples = 0, samples_per_s = 0;
+};
+
+LastEpoch ReadLastEpoch(const fs::path& checkpoint, ModelVariant variant) {
+  const LoadedCheckpoint loaded = LoadCheckpoint(checkpoint, variant);
+  const nlohmann::json training = nlohmann::json::parse(loaded.meta.training_json, nullptr, false);
+  const auto number = [](const nlohmann::json& object, const char* key) {
+    return object.is_object() && object.contains(key) && object[key].is_number()
+               ? object[key].get<double>()
+               : 0.0;
+  };
+  LastEpoch last;
+  if (training.is_object() && training.contains("loss")) {
+    last.loss = number(training["loss"], "total");
+  }
+  last.samples = number(training, "samples");
+  last.samples_per_s = number(training, "samples_per_s");
+  return last;
+}
+
+// "2/5 network: 12/24 epochs (loss 3.19, 27.7 samples/s), trained 5:18:44 in 4 processes; about
+// 3:00:00 left at that speed". The time left is the last epoch's (samples / samples_per_s per
+// epoch): earlier epochs' pace counts first-epoch caching and pauses.
+void PrintTrainingStatus(const char* stage, const fs::path& checkpoint, const fs::path& runs_path,
+                         int epochs_done, int epochs, ModelVariant variant) {
+  char buffer[96];
+  std::string line = std::string("  ") + stage + ": " + std::to_string(epochs_done) + "/" +
+                     std::to_string(epochs) + " epochs";
+  const LastEpoch last = epochs_done > 0 ? ReadLastEpoch(checkpoint, variant) : LastEpoch{};
+  if (last.loss > 0 && last.samples_per_s > 0) {
+    std::snprintf(buffer, sizeof buffer, " (loss %.2f, %.1f samples/s)", last.loss,
+                  last.samples_per_s);
+    line += buffer;
+  } else if (last.loss > 0) {
+    std::snprintf(buffer, sizeof buffer, " (loss %.2f)", last.loss);
+    line += buffer;
+  }
+  const std::vector<TrainRun> runs = ReadTrainRuns(runs_path);
+  if (!runs.empty()) {
+    double seconds = 0;
+    for (const TrainRun& run : runs) seconds += run.seconds;
+    line += ", trained " + FormatDuration(seconds) + " in " + std::to_string(runs.size()) +
+            (runs.size() == 1 ? " process" : " processes");
+  }
+  if (epochs_done >= epochs) {
+    line += "; done";
+  } else if (last.samples > 0 && last.samples_per_s > 0) {
+    const double epoch_s = last.samples / last.samples_per_s;
+    line += "; about " + FormatDuration((epochs - epochs_done) * epoch_s) + " left at that speed";
+  }
+  std::printf("%s\n", line.c_str());
+}
+
+// "5/5 eval canonical: 33/150 = 22.0% (95% CI 16.1-29.3%)", or how far an unfinished sweep got.
+void PrintEvalStatus(const fs::path& path, const char* variant, bool done, int expected) {
+  std::printf("  5/5 eval %s: ", variant);
+  if (!fs::exists(path)) {
+    std::printf("not yet\n");
+    return;
+  }
+  EvalResults results;
+  try {
+    results = ReadEvalResults(path);
+  } catch (const InputError& error) {
+    std::printf("not readable, made again (%s)\n", error.what());
+    return;
+  }
+  const SuccessStats stats = Aggregate(results.episodes);
+  if (!done) {
+    std::printf("%d of %d episodes so far (%d successes); resumes\n", stats.episodes, expected,
+                stats.successes);
+    return;
+  }
+  std::printf("%d/%d = %.1f%% (95%% CI %.1f-%.1f%%)\n", stats.successes, stats.episodes,
+              100 * stats.success_rate, 100 * stats.ci95_low, 100 * stats.ci95_high);
+}
+
+int PrintRecipeStatus(const fs::path& out) {
+  const PolicyRecipePaths paths = RecipePaths(out);
+  if (!fs::exists(paths.recipe)) {
+    throw InputError(out.string() + ": no recipe.json, not a gos recipe folder (gos recipe --out " +
+                     out.string() + " starts one)");
+  }
+  const PolicyRecipe recipe = ParsePolicyRecipe(ReadTextFile(paths.recipe), paths.recipe.string());
+  const ModelVariant variant = ParseModelVariant(recipe.model);
+  const ModelConfig config = LoadModelConfigFlag(recipe.config);
+  const bool has_anchor_stage = config.anchor_head > 0 && recipe.anchor_epochs > 0;
+  const PolicyRecipeState state = InspectRecipe(out, recipe, has_anchor_stage);
+  std::printf("gos recipe: %s: %s %s on %s, demos %s\n", out.string().c_str(), recipe.model.c_str(),
+              config.name.c_str(), recipe.task.c_str(), recipe.demos.string().c_str());
+  if (!state.problem.empty()) std::printf("  to be made again: %s\n", state.problem.c_str());
+  PrintTrainingStatus("2/5 network", paths.network, paths.network_runs, state.network_epochs,
+                      recipe.epochs, variant);
+  if (has_anchor_stage) {
+    PrintTrainingStatus("3/5 anchor head", paths.anchor, paths.anchor_runs,
+                        state.anchor_stale ? 0 : state.anchor_epochs, recipe.anchor_epochs,
+                        variant);
+  } else {
+    std::printf("  3/5 anchor head: none in this recipe\n");
+  }
+  std::printf("  4/5 export: %s\n",
+              state.exported ? (paths.policy.string() + " current").c_str() : "not yet");
+  if (recipe.evaluate) {
+    const int tasks = static_cast<int>(TaskNamesOf(recipe.task).size());
+    PrintEvalStatus(paths.canonical, "canonical", state.canonical_done,
+                    tasks * recipe.canonical_episodes);
+    PrintEvalStatus(paths.challenging, "challenging", state.challenging_done,
+                    tasks * recipe.challenging_episodes);
+  } else {
+    std::printf("  5/5 eval: not in this recipe (--no-eval)\n");
+  }
+  std::printf("  %s\n",
+              state.finished(recipe) ? "finished" : "not finished: run the recipe again to go on");
+  return 0;
+}
+
 int RunRecipe(const RecipeArgs& args) {
+  if (args.status) return PrintRecipeStatus(args.out);
   const PolicyRecipe recipe = MakeRecipe(args);
   const ModelVariant variant = ParseModelVariant(recipe.model);
   const ModelConfig config = LoadModelConfigFlag(recipe.config);
@@ -249,6 +374,9 @@ VerbRunner AddRecipeFlags(CLI::App* command) {
   command->add_option("--seed", recipe.seed, "training seed (the anchor stage uses seed + 1)")
       ->capture_default_str();
   command->add_flag("--no-eval", args->no_eval, "stop after the export");
+  command->add_flag("--status", args->status,
+                    "print where OUT stands (epochs, training time, time left, results) from its "
+                    "files and exit; runs nothing, reads the recipe from OUT/recipe.json");
   command->add_option("--eval-episodes", recipe.canonical_episodes, "canonical episodes per task")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

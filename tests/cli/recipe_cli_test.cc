@@ -1,7 +1,8 @@
 // `gos recipe` run as a user would (issue 12): open_oven only, the demo sets scaled to 1-2
 // episodes at 64 px, a tiny network with an anchor head, one epoch per training stage, one
 // evaluation episode per variant. Every stage's file lands, a second run skips them all, a
-// network trained again makes the later stages again, another recipe is refused.
+// network trained again makes the later stages again, another recipe is refused; --status reads
+// where a folder stands.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "base/duration_text.h"
 #include "policy/checkpoint.h"
 #include "policy/evaluation.h"
 #include "policy/training.h"
@@ -90,6 +92,18 @@ TEST(RecipeCliTest, EveryStageLandsASecondRunSkipsThemAndANewerNetworkRedoesTheR
   EXPECT_NE(first.stdout_text.find("gos recipe: finished"), std::string::npos) << first.stdout_text;
   EXPECT_NE(first.stdout_text.find("gos recipe: canonical: "), std::string::npos);
 
+  // --status reads the folder's files and runs nothing.
+  const std::string status_args = "recipe --out " + out.string() + " --status";
+  const RunResult status = RunGos(status_args);
+  ASSERT_EQ(status.exit_code, 0) << status.stderr_text;
+  for (const char* line : {"2/5 network: 1/1 epochs (loss ", "3/5 anchor head: 1/1 epochs (loss ",
+                           " in 1 process; done", "4/5 export: ", "5/5 eval canonical: ",
+                           "5/5 eval challenging: ", "\n  finished\n"}) {
+    EXPECT_NE(status.stdout_text.find(line), std::string::npos) << line << "\n"
+                                                                << status.stdout_text;
+  }
+  EXPECT_TRUE(status.stderr_text.empty()) << status.stderr_text;
+
   // Everything is done: nothing is run again.
   const auto exported_at = fs::last_write_time(out / "policy.ckpt");
   const RunResult second = RunGos(RecipeArgs(dir, 1));
@@ -118,6 +132,31 @@ TEST(RecipeCliTest, EveryStageLandsASecondRunSkipsThemAndANewerNetworkRedoesTheR
 
   // Another recipe in the same folder is refused in one line.
   ExpectOneLineError(RunGos(RecipeArgs(dir, 2)), "holds another recipe: --epochs 1, not 2");
+
+  // A folder part-way: its recipe asks for 3 epochs, its one epoch's training took 10 minutes
+  // (the time left is the last epoch's speed: samples / samples_per_s); a sweep is missing.
+  nlohmann::json stored = nlohmann::json::parse(std::ifstream(out / "recipe.json"));
+  stored["epochs"] = 3;
+  std::ofstream(out / "recipe.json") << stored.dump();
+  std::ofstream(out / "network_runs.json")
+      << R"([{"from_epoch": 0, "to_epoch": 1, "seconds": 600}])";
+  fs::remove(out / "eval_challenging.json");
+  const RunResult partway = RunGos(status_args);
+  ASSERT_EQ(partway.exit_code, 0) << partway.stderr_text;
+  for (const char* line :
+       {"2/5 network: 1/3 epochs (loss ", " samples/s), trained 10:00 in 1 process; about ",
+        " left at that speed\n", "5/5 eval challenging: not yet\n",
+        "not finished: run the recipe again"}) {
+    EXPECT_NE(partway.stdout_text.find(line), std::string::npos) << line << "\n"
+                                                                 << partway.stdout_text;
+  }
+  const nlohmann::json training =
+      nlohmann::json::parse(LoadCheckpoint(out / "network.ckpt").meta.training_json);
+  const double left_s =
+      2 * training["samples"].get<double>() / training["samples_per_s"].get<double>();
+  EXPECT_NE(partway.stdout_text.find("about " + FormatDuration(left_s) + " left"),
+            std::string::npos)
+      << partway.stdout_text;
 }
 
 TEST(RecipeCliTest, BadInputIsOneLine) {
@@ -130,6 +169,8 @@ TEST(RecipeCliTest, BadInputIsOneLine) {
                      "demos' seeds 1000-1099; choose held-out seeds");
   ExpectOneLineError(RunGos("recipe" + out + " --demo-scale 0"), "--demo-scale");
   EXPECT_FALSE(fs::exists(dir.path() / "r" / "recipe.json"));
+  ExpectOneLineError(RunGos("recipe" + out + " --status"),
+                     "no recipe.json, not a gos recipe folder");
 }
 
 }  // namespace
