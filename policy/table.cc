@@ -237,9 +237,17 @@ std::vector<TrainRun> ReadTrainRuns(const fs::path& path) {
   if (!fs::exists(path)) return runs;
   const Json json = Json::parse(ReadTextFile(path), nullptr, false);
   if (!json.is_array()) return runs;  // rewritten by the next run
+  // An entry of another shape (a hand edit) is skipped like a file that does not parse; the
+  // next run rewrites the file.
+  const auto integer = [](const Json& entry, const char* key) {
+    return entry.contains(key) && entry[key].is_number_integer();
+  };
   for (const Json& entry : json) {
-    if (!entry.is_object() || !entry.value("seconds", Json()).is_number()) continue;
-    runs.push_back({entry.value("from_epoch", 0), entry.value("to_epoch", 0),
+    if (!entry.is_object() || !entry.value("seconds", Json()).is_number() ||
+        !integer(entry, "from_epoch") || !integer(entry, "to_epoch")) {
+      continue;
+    }
+    runs.push_back({entry.at("from_epoch").get<int>(), entry.at("to_epoch").get<int>(),
                     entry.at("seconds").get<double>()});
   }
   return runs;
