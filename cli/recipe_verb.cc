@@ -141,23 +141,17 @@ void PrintTrainingStatus(const char* stage, const fs::path& checkpoint, const fs
   std::printf("%s\n", line.c_str());
 }
 
-// "5/5 eval canonical: 33/150 = 22.0% (95% CI 16.1-29.3%)", or how far an unfinished sweep got.
-void PrintEvalStatus(const fs::path& path, const char* variant, bool done, int expected) {
+// "5/5 eval canonical: 33/150 = 22.0% (95% CI 16.1-29.3%)", or how far an interrupted sweep got
+// (`held` episodes of `expected`), or "not yet" (a stale file is named on the line above).
+void PrintEvalStatus(const fs::path& path, const char* variant, bool done, int held, int expected) {
   std::printf("  5/5 eval %s: ", variant);
-  if (!fs::exists(path)) {
+  if (!done && held == 0) {
     std::printf("not yet\n");
     return;
   }
-  EvalResults results;
-  try {
-    results = ReadEvalResults(path);
-  } catch (const InputError& error) {
-    std::printf("not readable, made again (%s)\n", error.what());
-    return;
-  }
-  const SuccessStats stats = Aggregate(results.episodes);
+  const SuccessStats stats = Aggregate(ReadEvalResults(path).episodes);
   if (!done) {
-    std::printf("%d of %d episodes so far (%d successes); resumes\n", stats.episodes, expected,
+    std::printf("%d of %d episodes so far (%d successes); resumes\n", held, expected,
                 stats.successes);
     return;
   }
@@ -192,10 +186,10 @@ int PrintRecipeStatus(const fs::path& out) {
               state.exported ? (paths.policy.string() + " current").c_str() : "not yet");
   if (recipe.evaluate) {
     const int tasks = static_cast<int>(TaskNamesOf(recipe.task).size());
-    PrintEvalStatus(paths.canonical, "canonical", state.canonical_done,
+    PrintEvalStatus(paths.canonical, "canonical", state.canonical_done, state.canonical_held,
                     tasks * recipe.canonical_episodes);
     PrintEvalStatus(paths.challenging, "challenging", state.challenging_done,
-                    tasks * recipe.challenging_episodes);
+                    state.challenging_held, tasks * recipe.challenging_episodes);
   } else {
     std::printf("  5/5 eval: not in this recipe (--no-eval)\n");
   }

@@ -154,7 +154,8 @@ int TrainedEpochs(const fs::path& checkpoint, const std::string& model) {
   return ParseTrainingState(loaded.meta.training_json, checkpoint.string(), &stored).epoch;
 }
 
-// "" when `path` holds the recipe's sweep of `variant` for the exported policy, else why not.
+// "" when `path` holds the recipe's sweep of `variant` for the exported policy, else why not:
+// "missing", "interrupted" (a part of the sweep, which gos eval resumes) or what is wrong.
 std::string ResultsProblem(const fs::path& path, const PolicyRecipePaths& paths,
                            const PolicyRecipe& recipe, Variant variant) {
   if (!fs::exists(path)) return "missing";
@@ -176,10 +177,23 @@ std::string ResultsProblem(const fs::path& path, const PolicyRecipePaths& paths,
   }
   const int episodes =
       variant == Variant::kCanonical ? recipe.canonical_episodes : recipe.challenging_episodes;
-  if (!HoldsThePlan(results, PlanEvalEpisodes(tasks, variant, episodes, recipe.eval_seed))) {
+  if (OlderThan(path, paths.policy)) return "older than policy.ckpt";
+  const std::vector<EvalEpisodeSpec> plan =
+      PlanEvalEpisodes(tasks, variant, episodes, recipe.eval_seed);
+  if (!HoldsThePlan(results, plan)) {
+    // gos eval resumes a sweep it was interrupted in: a part of the plan is work left, not a
+    // file to make again.
+    bool part_of_plan = results.episodes.size() < plan.size();
+    for (const EvalEpisodeResult& episode : results.episodes) {
+      part_of_plan =
+          part_of_plan && std::any_of(plan.begin(), plan.end(), [&](const EvalEpisodeSpec& spec) {
+            return spec.task == episode.task && spec.variant == episode.variant &&
+                   spec.seed == episode.seed;
+          });
+    }
+    if (part_of_plan) return "interrupted";
     return "not the recipe's episodes";
   }
-  if (OlderThan(path, paths.policy)) return "older than policy.ckpt";
   return "";
 }
 
@@ -214,13 +228,18 @@ PolicyRecipeState InspectRecipe(const fs::path& out, const PolicyRecipe& recipe,
     }
   }
   if (state.exported && recipe.evaluate) {
-    const auto done = [&](const fs::path& path, Variant variant) {
+    const auto done = [&](const fs::path& path, Variant variant, int* held) {
       const std::string problem = ResultsProblem(path, paths, recipe, variant);
-      if (!problem.empty() && problem != "missing") note(path, problem);
+      if (problem == "interrupted") {
+        *held = static_cast<int>(ReadEvalResults(path).episodes.size());
+      } else if (!problem.empty() && problem != "missing") {
+        note(path, problem);
+      }
       return problem.empty();
     };
-    state.canonical_done = done(paths.canonical, Variant::kCanonical);
-    state.challenging_done = done(paths.challenging, Variant::kChallenging);
+    state.canonical_done = done(paths.canonical, Variant::kCanonical, &state.canonical_held);
+    state.challenging_done =
+        done(paths.challenging, Variant::kChallenging, &state.challenging_held);
   }
   return state;
 }

@@ -107,6 +107,9 @@ struct PolicyRecipeState {
   bool exported = false;
   bool canonical_done = false;
   bool challenging_done = false;
+  // Episodes a sweep interrupted part-way holds (gos eval resumes it); 0 otherwise.
+  int canonical_held = 0;
+  int challenging_held = 0;
   std::string problem;
   bool finished(const PolicyRecipe& recipe) const {
     return network_done && anchor_done && exported &&

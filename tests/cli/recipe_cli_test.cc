@@ -133,9 +133,23 @@ TEST(RecipeCliTest, EveryStageLandsASecondRunSkipsThemAndANewerNetworkRedoesTheR
   // Another recipe in the same folder is refused in one line.
   ExpectOneLineError(RunGos(RecipeArgs(dir, 2)), "holds another recipe: --epochs 1, not 2");
 
+  // A sweep interrupted part-way (the recipe asks for 2 canonical episodes, the file holds 1):
+  // work left that gos eval resumes, not a file to make again.
+  nlohmann::json stored = nlohmann::json::parse(std::ifstream(out / "recipe.json"));
+  stored["canonical_episodes"] = 2;
+  std::ofstream(out / "recipe.json") << stored.dump();
+  const RunResult interrupted = RunGos(status_args);
+  ASSERT_EQ(interrupted.exit_code, 0) << interrupted.stderr_text;
+  EXPECT_NE(interrupted.stdout_text.find("5/5 eval canonical: 1 of 2 episodes so far ("),
+            std::string::npos)
+      << interrupted.stdout_text;
+  EXPECT_NE(interrupted.stdout_text.find("successes); resumes\n"), std::string::npos);
+  EXPECT_EQ(interrupted.stdout_text.find("to be made again"), std::string::npos)
+      << interrupted.stdout_text;
+  EXPECT_NE(interrupted.stdout_text.find("not finished"), std::string::npos);
+
   // A folder part-way: its recipe asks for 3 epochs, its one epoch's training took 10 minutes
   // (the time left is the last epoch's speed: samples / samples_per_s); a sweep is missing.
-  nlohmann::json stored = nlohmann::json::parse(std::ifstream(out / "recipe.json"));
   stored["epochs"] = 3;
   std::ofstream(out / "recipe.json") << stored.dump();
   std::ofstream(out / "network_runs.json")
