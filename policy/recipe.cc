@@ -155,9 +155,10 @@ int TrainedEpochs(const fs::path& checkpoint, const std::string& model) {
 }
 
 // "" when `path` holds the recipe's sweep of `variant` for the exported policy, else why not:
-// "missing", "interrupted" (a part of the sweep, which gos eval resumes) or what is wrong.
+// "missing", "interrupted" (a file gos eval left unfinished and resumes; *held its episodes) or
+// what is wrong.
 std::string ResultsProblem(const fs::path& path, const PolicyRecipePaths& paths,
-                           const PolicyRecipe& recipe, Variant variant) {
+                           const PolicyRecipe& recipe, Variant variant, int* held) {
   if (!fs::exists(path)) return "missing";
   EvalResults results;
   try {
@@ -178,20 +179,13 @@ std::string ResultsProblem(const fs::path& path, const PolicyRecipePaths& paths,
   const int episodes =
       variant == Variant::kCanonical ? recipe.canonical_episodes : recipe.challenging_episodes;
   if (OlderThan(path, paths.policy)) return "older than policy.ckpt";
-  const std::vector<EvalEpisodeSpec> plan =
-      PlanEvalEpisodes(tasks, variant, episodes, recipe.eval_seed);
-  if (!HoldsThePlan(results, plan)) {
-    // gos eval resumes a sweep it was interrupted in: a part of the plan is work left, not a
-    // file to make again.
-    bool part_of_plan = results.episodes.size() < plan.size();
-    for (const EvalEpisodeResult& episode : results.episodes) {
-      part_of_plan =
-          part_of_plan && std::any_of(plan.begin(), plan.end(), [&](const EvalEpisodeSpec& spec) {
-            return spec.task == episode.task && spec.variant == episode.variant &&
-                   spec.seed == episode.seed;
-          });
-    }
-    if (part_of_plan) return "interrupted";
+  // gos eval marks the file complete at its end and resumes one that is not: work left, not a
+  // file to make again.
+  if (!results.complete) {
+    *held = static_cast<int>(results.episodes.size());
+    return "interrupted";
+  }
+  if (!HoldsThePlan(results, PlanEvalEpisodes(tasks, variant, episodes, recipe.eval_seed))) {
     return "not the recipe's episodes";
   }
   return "";
@@ -229,10 +223,8 @@ PolicyRecipeState InspectRecipe(const fs::path& out, const PolicyRecipe& recipe,
   }
   if (state.exported && recipe.evaluate) {
     const auto done = [&](const fs::path& path, Variant variant, int* held) {
-      const std::string problem = ResultsProblem(path, paths, recipe, variant);
-      if (problem == "interrupted") {
-        *held = static_cast<int>(ReadEvalResults(path).episodes.size());
-      } else if (!problem.empty() && problem != "missing") {
+      const std::string problem = ResultsProblem(path, paths, recipe, variant, held);
+      if (!problem.empty() && problem != "missing" && problem != "interrupted") {
         note(path, problem);
       }
       return problem.empty();

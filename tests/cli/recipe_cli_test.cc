@@ -133,11 +133,16 @@ TEST(RecipeCliTest, EveryStageLandsASecondRunSkipsThemAndANewerNetworkRedoesTheR
   // Another recipe in the same folder is refused in one line.
   ExpectOneLineError(RunGos(RecipeArgs(dir, 2)), "holds another recipe: --epochs 1, not 2");
 
-  // A sweep interrupted part-way (the recipe asks for 2 canonical episodes, the file holds 1):
-  // work left that gos eval resumes, not a file to make again.
+  // A sweep interrupted part-way (the recipe asks for 2 canonical episodes, the file holds 1 and
+  // is marked unfinished, as gos eval leaves it): work left that gos eval resumes, not a file to
+  // make again.
   nlohmann::json stored = nlohmann::json::parse(std::ifstream(out / "recipe.json"));
   stored["canonical_episodes"] = 2;
   std::ofstream(out / "recipe.json") << stored.dump();
+  nlohmann::json sweep = nlohmann::json::parse(std::ifstream(out / "eval_canonical.json"));
+  ASSERT_TRUE(sweep.contains("complete")) << sweep.dump();
+  sweep["complete"] = false;
+  std::ofstream(out / "eval_canonical.json") << sweep.dump();
   const RunResult interrupted = RunGos(status_args);
   ASSERT_EQ(interrupted.exit_code, 0) << interrupted.stderr_text;
   EXPECT_NE(interrupted.stdout_text.find("5/5 eval canonical: 1 of 2 episodes so far ("),
