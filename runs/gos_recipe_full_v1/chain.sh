@@ -14,12 +14,36 @@ RUN=runs/gos_recipe_full_v1
 GOS=${GOS:-$DATA/bin/gos}  # a copy of build/gos, so that builds do not swap the binary under the run
 mkdir -p "$DATA/recipe_full" "$DATA/bin"
 [ -x "$GOS" ] || cp build/gos "$GOS"
-if [ ! -f "$DATA/recipe_full/network.ckpt" ] && [ -f "$RUN/resume/network.ckpt" ]; then
-  cp "$RUN/resume/network.ckpt" "$DATA/recipe_full/network.ckpt"
-  cp "$RUN/network_runs.json" "$DATA/recipe_full/network_runs.json"
-  echo "chain: seeded $DATA/recipe_full/network.ckpt from $RUN/resume/network.ckpt"
-fi
 export OPENBLAS_THREAD_TIMEOUT=4
+# The labels and segments of every episode, hashed: demos192 recorded again on a fresh machine
+# must be the data the committed checkpoint was trained on (the code that records it may have
+# changed since), or the resumed training would mix two datasets.
+demos_digest() {
+  (cd "$DATA/demos192" && find . -name meta.json -o -name segments.json | LC_ALL=C sort |
+    xargs -d '\n' sha256sum | sha256sum | cut -d' ' -f1)
+}
+record_demos() {  # the recipe's own stage 1 (recipe.log prints these four commands)
+  local d="--every 240 --size 192 --jobs 2 --out $DATA/demos192"
+  nice -n 10 "$GOS" demos --task all --variant canonical --episodes 100 --seed 1000 $d
+  nice -n 10 "$GOS" demos --task all --variant challenging_train --episodes 30 --seed 2000 $d
+  nice -n 10 "$GOS" demos --task all --variant canonical --episodes 60 --seed 3000 $d --perturb 0.3
+  nice -n 10 "$GOS" demos --task all --variant canonical --episodes 200 --seed 4000 $d
+}
+if [ ! -f "$DATA/recipe_full/network.ckpt" ] && [ -f "$RUN/resume/network.ckpt" ]; then
+  record_demos > "$DATA/demos_again.log" 2>&1
+  digest=$(demos_digest)
+  if [ "$digest" != "$(cat "$RUN/demos192.sha256")" ]; then
+    echo "chain: $DATA/demos192 recorded again differs from the data of $RUN/resume/network.ckpt" \
+      "(digest $digest, $RUN/demos192.sha256 has $(cat "$RUN/demos192.sha256")); not resuming" >&2
+    exit 1
+  fi
+  cp "$RUN/resume/network.ckpt" "$DATA/recipe_full/network.ckpt"
+  [ ! -f "$RUN/network_runs.json" ] || cp "$RUN/network_runs.json" "$DATA/recipe_full/network_runs.json"
+  echo "chain: seeded $DATA/recipe_full/network.ckpt from $RUN/resume/network.ckpt (demos192 digest matches)"
+fi
+if [ ! -f "$RUN/demos192.sha256" ] && [ -f "$DATA/recipe_full/network.ckpt" ]; then
+  demos_digest > "$RUN/demos192.sha256"  # the first machine: its demos are the run's data
+fi
 nice -n 10 "$GOS" recipe --out "$DATA/recipe_full" --demos "$DATA/demos192" >> "$DATA/recipe_full/recipe.log" 2>&1
 policy="$DATA/recipe_full/policy.ckpt"
 tune="$DATA/recipe_full/tune"

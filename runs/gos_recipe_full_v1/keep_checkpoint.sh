@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Keeps the recipe's resumable checkpoint in the repository, so that a fresh machine resumes the
 # training where it stopped (chain.sh seeds it back): after each epoch it copies
-# $DATA/recipe_full/network.ckpt to resume/network.ckpt, and commits it every EVERY epochs
-# (9.7 MB each: AdamW's state is kept, so the resumed run is the same run).
+# $DATA/recipe_full/network.ckpt to resume/network.ckpt (and network_runs.json beside it), and
+# commits them every EVERY epochs (9.7 MB each: AdamW's state is kept, so the resumed run is the
+# same run).
 #   nohup runs/gos_recipe_full_v1/keep_checkpoint.sh > "$DATA/keep.log" 2>&1 &
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -15,12 +16,13 @@ while true; do
   epoch=$(grep -ao "wrote $DATA/recipe_full/network.ckpt (epoch [0-9]*" "$log" 2>/dev/null | tail -1 | grep -o "[0-9]*$")
   if [ -n "$epoch" ] && [ "$epoch" -gt "$copied" ]; then
     cp "$DATA/recipe_full/network.ckpt" "$RUN/resume/network.ckpt.tmp" && mv "$RUN/resume/network.ckpt.tmp" "$RUN/resume/network.ckpt"
+    [ ! -f "$DATA/recipe_full/network_runs.json" ] || cp "$DATA/recipe_full/network_runs.json" "$RUN/network_runs.json"
     copied=$epoch
     echo "$(date -u +%H:%M) keep: epoch $epoch copied"
     if [ $((epoch % EVERY)) -eq 0 ]; then
       for try in 1 2 3 4 5 6; do
-        git add "$RUN/resume/network.ckpt" 2>/dev/null &&
-          git commit -q --only "$RUN/resume/network.ckpt" -m "runs/gos_recipe_full_v1: resumable checkpoint after epoch $epoch" && break
+        git add "$RUN/resume/network.ckpt" "$RUN/network_runs.json" 2>/dev/null &&
+          git commit -q --only "$RUN/resume/network.ckpt" "$RUN/network_runs.json" -m "runs/gos_recipe_full_v1: resumable checkpoint after epoch $epoch" && break
         sleep 10
       done
       echo "$(date -u +%H:%M) keep: epoch $epoch committed"
