@@ -4,7 +4,7 @@
 # 1. the recipe (it records demos192 when missing, resumes its training from network.ckpt),
 #    seeded on a fresh machine from the committed resume/network.ckpt;
 # 2. the tuning evaluations of RULE.txt (canonical 500-519 and 520-549, challenging 500-509),
-#    each resumed by gos eval when interrupted.
+#    each resumed by gos eval when interrupted, and RULE.txt's decision (decide.py).
 # DATA (default /work/data) holds demos192 and recipe_full; the recipe.json there names
 # /work/data/demos192, so another DATA needs a symlink at that path.
 set -euo pipefail
@@ -51,4 +51,5 @@ mkdir -p "$tune"
 nice -n 10 "$GOS" eval --checkpoint "$policy" --task all --variant canonical --episodes 20 --seed 500 --out "$tune/canonical_500.json"
 nice -n 10 "$GOS" eval --checkpoint "$policy" --task all --variant challenging --episodes 10 --seed 500 --out "$tune/challenging_500.json"
 nice -n 10 "$GOS" eval --checkpoint "$policy" --task all --variant canonical --episodes 30 --seed 520 --out "$tune/canonical_520.json"
+runs/gos_recipe_full_v1/decide.py "$tune"
 echo CHAIN_DONE
