@@ -3,7 +3,7 @@
 # training where it stopped (chain.sh seeds it back): after each epoch it copies
 # $DATA/recipe_full/network.ckpt to resume/network.ckpt (and network_runs.json beside it), and
 # commits them every EVERY epochs (9.7 MB each: AdamW's state is kept, so the resumed run is the
-# same run).
+# same run); each epoch's offline fit (fit_curve.sh) goes to fit/epoch_NN.txt.
 #   nohup runs/gos_recipe_full_v1/keep_checkpoint.sh > "$DATA/keep.log" 2>&1 &
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -19,10 +19,12 @@ while true; do
     [ ! -f "$DATA/recipe_full/network_runs.json" ] || cp "$DATA/recipe_full/network_runs.json" "$RUN/network_runs.json"
     copied=$epoch
     echo "$(date -u +%H:%M) keep: epoch $epoch copied"
+    runs/gos_recipe_full_v1/fit_curve.sh "$RUN/resume/network.ckpt" "epoch_$(printf %02d "$epoch")" > /dev/null ||
+      echo "$(date -u +%H:%M) keep: fit_curve.sh failed on epoch $epoch"
     if [ $((epoch % EVERY)) -eq 0 ]; then
       for try in 1 2 3 4 5 6; do
-        git add "$RUN/resume/network.ckpt" "$RUN/network_runs.json" 2>/dev/null &&
-          git commit -q --only "$RUN/resume/network.ckpt" "$RUN/network_runs.json" -m "runs/gos_recipe_full_v1: resumable checkpoint after epoch $epoch" && break
+        git add "$RUN/resume/network.ckpt" "$RUN/network_runs.json" "$RUN/fit" 2>/dev/null &&
+          git commit -q --only "$RUN/resume/network.ckpt" "$RUN/network_runs.json" "$RUN/fit" -m "runs/gos_recipe_full_v1: resumable checkpoint after epoch $epoch" && break
         sleep 10
       done
       echo "$(date -u +%H:%M) keep: epoch $epoch committed"
