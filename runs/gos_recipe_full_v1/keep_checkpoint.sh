@@ -22,12 +22,17 @@ while true; do
     runs/gos_recipe_full_v1/fit_curve.sh "$RUN/resume/network.ckpt" "epoch_$(printf %02d "$epoch")" > /dev/null ||
       echo "$(date -u +%H:%M) keep: fit_curve.sh failed on epoch $epoch"
     if [ $((epoch % EVERY)) -eq 0 ]; then
-      for try in 1 2 3 4 5 6; do
-        git add "$RUN/resume/network.ckpt" "$RUN/network_runs.json" "$RUN/fit" 2>/dev/null &&
-          git commit -q --only "$RUN/resume/network.ckpt" "$RUN/network_runs.json" "$RUN/fit" -m "runs/gos_recipe_full_v1: resumable checkpoint after epoch $epoch" && break
-        sleep 10
-      done
-      echo "$(date -u +%H:%M) keep: epoch $epoch committed"
+      paths=("$RUN/resume/network.ckpt" "$RUN/network_runs.json" "$RUN/fit")
+      if [ -z "$(git status --porcelain -- "${paths[@]}")" ]; then
+        echo "$(date -u +%H:%M) keep: epoch $epoch already committed"
+      else
+        for try in 1 2 3 4 5 6; do  # another git command may hold the index for a moment
+          git add -- "${paths[@]}" && git commit -q --only -m \
+            "runs/gos_recipe_full_v1: resumable checkpoint after epoch $epoch" -- "${paths[@]}" &&
+            { echo "$(date -u +%H:%M) keep: epoch $epoch committed"; break; }
+          sleep 10
+        done
+      fi
     fi
   fi
   [ -f "$DATA/recipe_full/policy.ckpt" ] && [ "${epoch:-0}" -ge 24 ] && exit 0
