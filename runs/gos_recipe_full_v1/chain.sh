@@ -2,7 +2,8 @@
 # The rest of this run as one resumable command, from the repository root:
 #   nohup runs/gos_recipe_full_v1/chain.sh > "${DATA:-/work/data}/full_chain.log" 2>&1 &
 # 1. the recipe (it records demos192 when missing, resumes its training from network.ckpt),
-#    seeded on a fresh machine from the committed resume/network.ckpt;
+#    seeded on a fresh machine from what keep_checkpoint.sh committed (resume/, the export, the
+#    evaluations so far), once demos192 recorded again is shown to be the same data;
 # 2. the tuning evaluations of RULE.txt (canonical 500-519 and 520-549, challenging 500-509),
 #    each resumed by gos eval when interrupted, and RULE.txt's decision (decide.py).
 # DATA (default /work/data) holds demos192 and recipe_full; the recipe.json there names
@@ -37,9 +38,25 @@ if [ ! -f "$DATA/recipe_full/network.ckpt" ] && [ -f "$RUN/resume/network.ckpt" 
       "(digest $digest, $RUN/demos192.sha256 has $(cat "$RUN/demos192.sha256")); not resuming" >&2
     exit 1
   fi
-  cp "$RUN/resume/network.ckpt" "$DATA/recipe_full/network.ckpt"
-  [ ! -f "$RUN/network_runs.json" ] || cp "$RUN/network_runs.json" "$DATA/recipe_full/network_runs.json"
-  echo "chain: seeded $DATA/recipe_full/network.ckpt from $RUN/resume/network.ckpt (demos192 digest matches)"
+  # What keep_checkpoint.sh kept, in the order the recipe made it: a later stage's file must not
+  # be older than the one it came from (gos recipe redoes it), so the copies are touched in turn.
+  stamp=$(date +%s)
+  seed() {  # $1 kept file, $2 recipe file
+    [ -f "$1" ] || return 0
+    mkdir -p "$(dirname "$2")"
+    cp "$1" "$2"
+    touch -d "@$stamp" "$2"
+    stamp=$((stamp + 1))
+    echo "chain: seeded $2 from $1"
+  }
+  seed "$RUN/network_runs.json" "$DATA/recipe_full/network_runs.json"
+  seed "$RUN/resume/network.ckpt" "$DATA/recipe_full/network.ckpt"
+  seed "$RUN/anchor_runs.json" "$DATA/recipe_full/anchor_runs.json"
+  seed "$RUN/resume/anchor.ckpt" "$DATA/recipe_full/anchor.ckpt"
+  seed "$RUN/policy.ckpt" "$DATA/recipe_full/policy.ckpt"
+  for f in eval_canonical.json eval_challenging.json; do seed "$RUN/$f" "$DATA/recipe_full/$f"; done
+  for f in "$RUN"/tune/*.json; do [ ! -f "$f" ] || seed "$f" "$DATA/recipe_full/tune/$(basename "$f")"; done
+  echo "chain: demos192's digest matches $RUN/demos192.sha256"
 fi
 if [ ! -f "$RUN/demos192.sha256" ] && [ -f "$DATA/recipe_full/network.ckpt" ]; then
   demos_digest > "$RUN/demos192.sha256"  # the first machine: its demos are the run's data
