@@ -23,15 +23,21 @@ out=runs/gos_recipe_full_v1/fit/$label.txt
 summarise() {  # per task: median translation (mm) and rotation (deg) error, gripper agreement
   python3 -c '
 import re, statistics, sys
-rows = {}
+rows, first = {}, {}
 for line in sys.stdin:
-    m = re.match(r"(\w+) seed \d+ obs \d+ keyframe \d+: ([\d.]+) mm, ([\d.]+) deg, gripper (\w+)", line)
+    m = re.match(r"(\w+) seed \d+ obs (\d+) keyframe \d+: ([\d.]+) mm, ([\d.]+) deg, gripper (\w+)", line)
     if m:
-        rows.setdefault(m[1], []).append((float(m[2]), float(m[3]), m[4] == "agrees"))
+        sample = (float(m[3]), float(m[4]), m[5] == "agrees")
+        rows.setdefault(m[1], []).append(sample)
+        if m[2] == "0":
+            first.setdefault(m[1], []).append(sample)
 for task, r in sorted(rows.items()):
+    f = first.get(task, [(float("nan"), float("nan"), False)])
     print(f"{task}: {len(r)} samples, translation {statistics.median(x[0] for x in r):.1f} mm, "
           f"rotation {statistics.median(x[1] for x in r):.1f} deg, "
-          f"gripper agrees {100 * sum(x[2] for x in r) / len(r):.0f}%")
+          f"gripper agrees {100 * sum(x[2] for x in r) / len(r):.0f}%; "
+          f"first observations {statistics.median(x[0] for x in f):.1f} mm, "
+          f"{statistics.median(x[1] for x in f):.1f} deg")
 '
 }
 {
