@@ -9,10 +9,19 @@
 // CKPT only fixes how samples are built (segment source, image size), as training builds them.
 // On-path samples only (an observation paired with the next scripted keyframe). gos train's
 // part assignment (policy/anchor_parts.h) picks each keyframe's first-ranked part.
+// --frame part-pair (this tool only, not a gos train option): the offset from part A's centroid
+// in the horizontal frame of the direction from A's centroid to B's, B another part of A's
+// object (the grill's handle to one of its legs), which turns with the object however small or
+// round either part is.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "base/error.h"
 #include "policy/anchor_parts.h"
@@ -20,8 +29,66 @@
 #include "policy/training_data.h"
 #include "scenes/dataset.h"
 
+namespace {
+
+// Parts' centroids nearer than this horizontally give no direction.
+constexpr double kMinPairSpreadM = 0.01;
+
+// (task, keyframe) -> (view, "A->B") -> demonstration -> offset label - A in the pair's frame.
+using PairOffsets =
+    std::map<std::pair<std::string, int>,
+             std::map<std::pair<std::string, std::string>, std::map<uint64_t, Eigen::Vector3d>>>;
+
+void AddPairOffsets(const std::string& task, uint64_t demo, int keyframe,
+                    const Eigen::Vector3d& label_W, const std::vector<gos::PolicyView>& views,
+                    int translation_views, PairOffsets* offsets) {
+  for (int v = 0; v < translation_views && v < static_cast<int>(views.size()); ++v) {
+    for (const gos::Segment& a : views[v].segments) {
+      const size_t slash = a.name.find('/');
+      if (slash == std::string::npos || !a.centroid_W.allFinite()) continue;
+      for (const gos::Segment& b : views[v].segments) {
+        if (b.name == a.name || b.name.compare(0, slash + 1, a.name, 0, slash + 1) != 0) continue;
+        Eigen::Vector3d u_W = b.centroid_W - a.centroid_W;
+        u_W.z() = 0;
+        if (!u_W.allFinite() || u_W.norm() < kMinPairSpreadM) continue;
+        u_W.normalize();
+        Eigen::Matrix3d R_WP;  // columns u, n, z
+        R_WP.col(0) = u_W;
+        R_WP.col(2) = Eigen::Vector3d::UnitZ();
+        R_WP.col(1) = R_WP.col(2).cross(u_W);
+        (*offsets)[{task, keyframe}][{views[v].camera.name, a.name + "->" + b.name}][demo] =
+            R_WP.transpose() * (label_W - a.centroid_W);
+      }
+    }
+  }
+}
+
+void PrintPairOffsets(const PairOffsets& offsets) {
+  for (const auto& [key, candidates] : offsets) {
+    size_t demos = 0;
+    for (const auto& [name, by_demo] : candidates) demos = std::max(demos, by_demo.size());
+    std::vector<std::pair<double, std::string>> ranked;
+    for (const auto& [name, by_demo] : candidates) {
+      if (by_demo.size() < 0.8 * demos) continue;
+      const double miss = gos::LeaveOneOutMm(by_demo);
+      if (std::isfinite(miss))
+        ranked.push_back(
+            {miss, name.first + " " + name.second + " (" + std::to_string(by_demo.size()) + ")"});
+    }
+    std::sort(ranked.begin(), ranked.end());
+    std::printf("%s keyframe %d (%zu demos), part-pair frames", key.first.c_str(), key.second,
+                demos);
+    for (size_t i = 0; i < ranked.size() && i < 3; ++i)
+      std::printf("; %s %.1f mm", ranked[i].second.c_str(), ranked[i].first);
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   gos::AnchorOffsetFrame frame = gos::AnchorOffsetFrame::kWorld;
+  bool part_pair = false;
   int first = 1;
   if (argc > 1 && std::strcmp(argv[1], "--frame") == 0) {
     const std::string name = argc > 2 ? argv[2] : "";
@@ -31,9 +98,12 @@ int main(int argc, char** argv) {
       frame = gos::AnchorOffsetFrame::kYawCameraSign;
     } else if (name == "fixed-yaw") {
       frame = gos::AnchorOffsetFrame::kYawFixedSign;
+    } else if (name == "part-pair") {
+      part_pair = true;
     } else {
       std::fprintf(stderr,
-                   "anchor_oracle: --frame must be world, camera-yaw or fixed-yaw, not '%s'\n",
+                   "anchor_oracle: --frame must be world, camera-yaw, fixed-yaw or part-pair, not "
+                   "'%s'\n",
                    name.c_str());
       return 2;
     }
@@ -41,7 +111,8 @@ int main(int argc, char** argv) {
   }
   if (argc < first + 2) {
     std::fprintf(stderr,
-                 "usage: anchor_oracle [--frame world|camera-yaw|fixed-yaw] CKPT EPISODE_DIR...\n");
+                 "usage: anchor_oracle [--frame world|camera-yaw|fixed-yaw|part-pair] CKPT "
+                 "EPISODE_DIR...\n");
     return 2;
   }
   try {
@@ -49,15 +120,26 @@ int main(int argc, char** argv) {
     const gos::SampleOptions options =
         gos::SampleOptionsFor(loaded.policy.variant(), loaded.policy.config());
     gos::AnchorPartChooser chooser(frame);
+    PairOffsets pair_offsets;
     for (int a = first + 1; a < argc; ++a) {
       const gos::DemoEpisode episode = gos::DatasetReader::LoadEpisode(argv[a]);
       for (const gos::ObservationPair& pair : gos::PairObservationsWithKeyframes(episode)) {
         if (pair.labelled) continue;
         const gos::TrainingSample sample = gos::MakeTrainingSample(
             episode, gos::DatasetReader::LoadObservation(episode, pair.observation), pair, options);
-        chooser.Add(episode.task, static_cast<uint64_t>(a), pair.keyframe, sample.target.target_W,
-                    sample.input.views, loaded.policy.config().translation_views);
+        const int views = loaded.policy.config().translation_views;
+        if (part_pair) {
+          AddPairOffsets(episode.task, static_cast<uint64_t>(a), pair.keyframe,
+                         sample.target.target_W, sample.input.views, views, &pair_offsets);
+        } else {
+          chooser.Add(episode.task, static_cast<uint64_t>(a), pair.keyframe, sample.target.target_W,
+                      sample.input.views, views);
+        }
       }
+    }
+    if (part_pair) {
+      PrintPairOffsets(pair_offsets);
+      return 0;
     }
     for (const gos::AnchorPartChooser::KeyframeReport& report : chooser.Report()) {
       std::printf("%s keyframe %d (%zu demos): constant label %.1f mm, nearest centroid %.1f mm",

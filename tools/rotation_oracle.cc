@@ -5,6 +5,8 @@
 // demonstrations' medoid, leave-one-out, the gripper's half turn folded) misses it. If a part's
 // frame makes the fridge's grasp orientation constant where the world's is not, a rotation head
 // predicting in that frame could turn the hand with the cup; if not, the frame is no help.
+// Also in the frame of two parts of one object ("cup/body->cup/handle": yaw the horizontal
+// direction between their centroids), per view and in the first view that shows both.
 //   rotation_oracle CKPT EPISODE_DIR...
 // CKPT only fixes how samples are built, as training builds them. On-path samples only.
 #include <cmath>
@@ -53,6 +55,19 @@ double LeaveOneOutDeg(const std::map<uint64_t, Eigen::Quaterniond>& by_episode) 
   return gos::Median(errors);
 }
 
+// Parts' centroids nearer than this horizontally give no direction.
+constexpr double kMinPairSpreadM = 0.01;
+
+// "cup/body->cup/handle" for two distinct named parts of one object (the text before '/'),
+// "" otherwise.
+std::string PartPairName(const gos::Segment& from, const gos::Segment& to) {
+  const size_t slash = from.name.find('/');
+  if (from.name.empty() || to.name.empty() || from.name == to.name || slash == std::string::npos ||
+      to.name.compare(0, slash + 1, from.name, 0, slash + 1) != 0)
+    return "";
+  return from.name + "->" + to.name;
+}
+
 struct Keyframe {
   std::map<uint64_t, Eigen::Quaterniond> world;
   std::map<std::pair<std::string, std::string>, std::map<uint64_t, Eigen::Quaterniond>> relative;
@@ -91,6 +106,24 @@ int main(int argc, char** argv) {
             const double yaw = std::atan2((*frame_W)(1, 0), (*frame_W)(0, 0));
             entry.relative[{view.camera.name, segment.name}][a] =
                 Eigen::Quaterniond(Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ())) * rotation_W;
+          }
+          // Two parts of one object: the horizontal direction from one's centroid to the other's
+          // (the cup's body to its handle) turns with the object without needing either part to
+          // be long enough for a principal axis.
+          for (const gos::Segment& from : view.segments) {
+            for (const gos::Segment& to : view.segments) {
+              const std::string pair = PartPairName(from, to);
+              if (pair.empty()) continue;
+              const Eigen::Vector3d d_W = to.centroid_W - from.centroid_W;
+              if (!d_W.allFinite() || d_W.head<2>().norm() < kMinPairSpreadM) continue;
+              const Eigen::Quaterniond relative_W =
+                  Eigen::Quaterniond(
+                      Eigen::AngleAxisd(-std::atan2(d_W.y(), d_W.x()), Eigen::Vector3d::UnitZ())) *
+                  rotation_W;
+              entry.relative[{view.camera.name, pair}][a] = relative_W;
+              // The first translation view that shows both, whichever it is.
+              entry.relative[{"any view", pair}].emplace(a, relative_W);
+            }
           }
         }
       }
