@@ -27,12 +27,13 @@ def epochs(log):
     return {e: (*v, seconds.get(e)) for e, v in out.items()}
 
 
-def fit(epoch):
-    """(training, held-out) mean over the tasks of the median translation error, mm."""
-    path = RUN / "fit" / f"epoch_{epoch:02d}.txt"
+def fit(name):
+    """From fit/NAME.txt, per part (training, held-out): the mean over the tasks of the median
+    translation error (mm) and the fridge's first observations' rotation error (deg)."""
+    path = RUN / "fit" / f"{name}.txt"
     if not path.exists():
         return None
-    part, sums = None, {"train": [], "held": []}
+    part, sums, fridge = None, {"train": [], "held": []}, {}
     for line in path.read_text().splitlines():
         if line.startswith("## training"):
             part = "train"
@@ -40,23 +41,36 @@ def fit(epoch):
             part = "held"
         elif part and (m := re.search(r"translation ([\d.]+) mm", line)):
             sums[part].append(float(m[1]))
+            if line.startswith("get_ice_from_fridge") and (
+                    f := re.search(r"first observations [\d.]+ mm, ([\d.]+) deg", line)):
+                fridge[part] = float(f[1])
     if not sums["train"] or not sums["held"]:
         return None
-    return statistics.mean(sums["train"]), statistics.mean(sums["held"])
+    return (statistics.mean(sums["train"]), statistics.mean(sums["held"]),
+            fridge.get("train"), fridge.get("held"))
+
+
+def fit_cells(name):
+    f = fit(name)
+    if not f:
+        return "- | -"
+    grasp = f"{f[2]:.0f} / {f[3]:.0f}" if f[2] is not None and f[3] is not None else "-"
+    return f"{f[0]:.1f} / {f[1]:.1f} | {grasp}"
 
 
 def main():
     log = Path(sys.argv[1] if len(sys.argv) > 1 else "/work/data/recipe_full/recipe.log")
     now, before = epochs(log), epochs(RUN / "attempt1_recipe.log")
     rows = ["| epoch | loss (heatmap, rotation, gripper, collision, anchor) | first attempt | "
-            "wall time | offline fit, training / held-out (mm) |", "|---|---|---|---|---|"]
+            "wall time | target error, training / held-out (mm) | fridge grasp rotation (deg) |",
+            "|---|---|---|---|---|---|",
+            f"| shipped policy | | | | {fit_cells('shipped')} |"]
     for e in sorted(now):
         loss, parts, speed, seconds = now[e]
         first = f"{before[e][0]:.2f}" if e in before else "-"
         took = f"{seconds:,.0f} s, {speed:.1f} samples/s" if seconds else f"{speed:.1f} samples/s"
-        f = fit(e)
-        fitted = f"{f[0]:.1f} / {f[1]:.1f}" if f else "-"
-        rows.append(f"| {e} | {loss:.2f} ({', '.join(f'{p:.2f}' for p in parts)}) | {first} | {took} | {fitted} |")
+        rows.append(f"| {e} | {loss:.2f} ({', '.join(f'{p:.2f}' for p in parts)}) | {first} | "
+                    f"{took} | {fit_cells(f'epoch_{e:02d}')} |")
     readme = RUN / "README.md"
     text = readme.read_text()
     begin, end = "<!-- epochs -->\n", "<!-- /epochs -->\n"
