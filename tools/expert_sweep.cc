@@ -1,7 +1,10 @@
 // Runs a task's scripted expert over many seeds without rendering and prints the success
 // rate, the keyframe actions per episode and the failure reasons:
-//   expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED] [--verbose]
+//   expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED] [--verbose] [--object-frame]
 // --verbose prints every action of a failed episode (target, gripper, what the executor did).
+// --object-frame prints every episode's action targets in the task object's root frame (m) as
+// it stood before the expert ran: a keyframe fixed to the object prints the same in every
+// episode, one the expert chooses among several (by reachability) prints a few clusters.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,14 +18,21 @@
 
 int main(int argc, char** argv) {
   bool verbose = false;
-  if (argc > 1 && std::string(argv[argc - 1]) == "--verbose") {
-    verbose = true;
-    --argc;
+  bool object_frame = false;
+  for (; argc > 1; --argc) {
+    const std::string last = argv[argc - 1];
+    if (last == "--verbose") {
+      verbose = true;
+    } else if (last == "--object-frame") {
+      object_frame = true;
+    } else {
+      break;
+    }
   }
   if (argc < 4) {
     std::fprintf(stderr,
                  "usage: expert_sweep TASK|all canonical|challenging SEEDS [FIRST_SEED] "
-                 "[--verbose]\n");
+                 "[--verbose] [--object-frame]\n");
     return 2;
   }
   try {
@@ -53,7 +63,16 @@ int main(int argc, char** argv) {
           any_blocking |= blocks;
         }
         with_blocking += any_blocking ? 1 : 0;
+        const Eigen::Isometry3d X_WorldObject =
+            scene.scene->world().GetRootPose(scene.episode.task_body);
         const gos::ExpertRun run = gos::RunExpert(scene);
+        for (size_t a = 0; object_frame && a < run.plan.size(); ++a) {
+          const Eigen::Vector3d p_O =
+              X_WorldObject.inverse() * run.plan[a].X_WorldTcp.translation();
+          std::printf("%s seed %llu action %zu: (%.3f, %.3f, %.3f) in the object's frame\n",
+                      task.c_str(), static_cast<unsigned long long>(first + i), a, p_O.x(), p_O.y(),
+                      p_O.z());
+        }
         const int actions = static_cast<int>(run.plan.size());
         min_actions = std::min(min_actions, actions);
         max_actions = std::max(max_actions, actions);
