@@ -28,11 +28,9 @@
 #include "policy/checkpoint.h"
 #include "policy/training_data.h"
 #include "scenes/dataset.h"
+#include "tools/part_pair_frame.h"
 
 namespace {
-
-// Parts' centroids nearer than this horizontally give no direction.
-constexpr double kMinPairSpreadM = 0.01;
 
 // (task, keyframe) -> (view, "A->B") -> demonstration -> offset label - A in the pair's frame.
 using PairOffsets =
@@ -44,20 +42,13 @@ void AddPairOffsets(const std::string& task, uint64_t demo, int keyframe,
                     int translation_views, PairOffsets* offsets) {
   for (int v = 0; v < translation_views && v < static_cast<int>(views.size()); ++v) {
     for (const gos::Segment& a : views[v].segments) {
-      const size_t slash = a.name.find('/');
-      if (slash == std::string::npos || !a.centroid_W.allFinite()) continue;
       for (const gos::Segment& b : views[v].segments) {
-        if (b.name == a.name || b.name.compare(0, slash + 1, a.name, 0, slash + 1) != 0) continue;
-        Eigen::Vector3d u_W = b.centroid_W - a.centroid_W;
-        u_W.z() = 0;
-        if (!u_W.allFinite() || u_W.norm() < kMinPairSpreadM) continue;
-        u_W.normalize();
-        Eigen::Matrix3d R_WP;  // columns u, n, z
-        R_WP.col(0) = u_W;
-        R_WP.col(2) = Eigen::Vector3d::UnitZ();
-        R_WP.col(1) = R_WP.col(2).cross(u_W);
-        (*offsets)[{task, keyframe}][{views[v].camera.name, a.name + "->" + b.name}][demo] =
-            R_WP.transpose() * (label_W - a.centroid_W);
+        const std::string pair = gos_tools::PartPairName(a, b);
+        if (pair.empty()) continue;
+        const auto R_WP = gos_tools::PartPairFrame(a, b);
+        if (!R_WP) continue;
+        (*offsets)[{task, keyframe}][{views[v].camera.name, pair}][demo] =
+            R_WP->transpose() * (label_W - a.centroid_W);
       }
     }
   }

@@ -26,6 +26,7 @@
 #include "policy/checkpoint.h"
 #include "policy/training_data.h"
 #include "scenes/dataset.h"
+#include "tools/part_pair_frame.h"
 
 namespace {
 
@@ -53,19 +54,6 @@ double LeaveOneOutDeg(const std::map<uint64_t, Eigen::Quaterniond>& by_episode) 
     errors.push_back(GripperAngleDeg(all[held], all[medoid]));
   }
   return gos::Median(errors);
-}
-
-// Parts' centroids nearer than this horizontally give no direction.
-constexpr double kMinPairSpreadM = 0.01;
-
-// "cup/body->cup/handle" for two distinct named parts of one object (the text before '/'),
-// "" otherwise.
-std::string PartPairName(const gos::Segment& from, const gos::Segment& to) {
-  const size_t slash = from.name.find('/');
-  if (from.name.empty() || to.name.empty() || from.name == to.name || slash == std::string::npos ||
-      to.name.compare(0, slash + 1, from.name, 0, slash + 1) != 0)
-    return "";
-  return from.name + "->" + to.name;
 }
 
 struct Keyframe {
@@ -112,13 +100,13 @@ int main(int argc, char** argv) {
           // be long enough for a principal axis.
           for (const gos::Segment& from : view.segments) {
             for (const gos::Segment& to : view.segments) {
-              const std::string pair = PartPairName(from, to);
+              const std::string pair = gos_tools::PartPairName(from, to);
               if (pair.empty()) continue;
-              const Eigen::Vector3d d_W = to.centroid_W - from.centroid_W;
-              if (!d_W.allFinite() || d_W.head<2>().norm() < kMinPairSpreadM) continue;
+              const auto R_WP = gos_tools::PartPairFrame(from, to);
+              if (!R_WP) continue;
+              const double yaw = std::atan2((*R_WP)(1, 0), (*R_WP)(0, 0));
               const Eigen::Quaterniond relative_W =
-                  Eigen::Quaterniond(
-                      Eigen::AngleAxisd(-std::atan2(d_W.y(), d_W.x()), Eigen::Vector3d::UnitZ())) *
+                  Eigen::Quaterniond(Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ())) *
                   rotation_W;
               entry.relative[{view.camera.name, pair}][a] = relative_W;
               // The first translation view that shows both, whichever it is.
