@@ -8,7 +8,9 @@
 #    each resumed by gos eval when interrupted, and RULE.txt's decision (decide.py).
 # DATA (default /work/data) holds demos192 and recipe_full; the recipe.json there names
 # /work/data/demos192, so another DATA needs a symlink at that path.
-set -euo pipefail
+set -Eeuo pipefail
+exec 3>&2  # the console, also inside a stage whose output goes to a log
+trap 'echo "chain: stopped: line $LINENO exited $? (the logs: $DATA/recipe_full/recipe.log, $DATA/demos_again.log)" >&3' ERR
 cd "$(dirname "$0")/../.."
 DATA=${DATA:-/work/data}
 RUN=runs/gos_recipe_full_v1
