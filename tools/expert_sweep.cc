@@ -4,8 +4,10 @@
 // --verbose prints every action of a failed episode (target, gripper, what the executor did).
 // --object-frame prints every episode's action targets in the task object's root frame (m) as
 // it stood before the expert ran: a keyframe fixed to the object prints the same in every
-// episode, one the expert chooses among several (by reachability) prints a few clusters.
+// episode, one the expert chooses among several (by reachability) prints a few clusters; and
+// the object's pose (m, yaw) with the episode's outcome, to tell which poses fail.
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -66,6 +68,14 @@ int main(int argc, char** argv) {
         const Eigen::Isometry3d X_WorldObject =
             scene.scene->world().GetRootPose(scene.episode.task_body);
         const gos::ExpertRun run = gos::RunExpert(scene);
+        if (object_frame) {
+          const Eigen::Vector3d p_WO = X_WorldObject.translation();
+          const Eigen::Vector3d x_WO = X_WorldObject.linear().col(0);
+          std::printf("%s seed %llu: object at (%.3f, %.3f, %.3f) m, yaw %.1f deg, %s\n",
+                      task.c_str(), static_cast<unsigned long long>(first + i), p_WO.x(),
+                      p_WO.y(), p_WO.z(), std::atan2(x_WO.y(), x_WO.x()) * 180 / 3.14159265358979,
+                      run.check.success ? "success" : "failure");
+        }
         for (size_t a = 0; object_frame && a < run.plan.size(); ++a) {
           const Eigen::Vector3d p_O =
               X_WorldObject.inverse() * run.plan[a].X_WorldTcp.translation();

@@ -82,15 +82,19 @@ class CloseGrillTask : public TaskSpec {
     return {grill::kLidPart, grill::kHandlePart};
   }
 
+  // 2: two strokes with one grip each (was three choosing among nine grips).
+  int expert_revision() const override { return 2; }
+
  private:
   static grill::LidPlan Plan(const Scene& scene, const TaskEpisode& episode) {
-    // Strokes of ~0.33 rad: the grip turns up as the lid comes down, and at the raised handle
-    // the Panda reaches far only with the hand near level.
+    // Two strokes of 0.5 rad, each with one grip, tilted down 0.6 rad at its middle: one
+    // pre-grasp pose in the lid's frame per stroke for every grill (three strokes choosing
+    // among nine grips spread the first target 3.3 cm) in 7 keyframe actions instead of 10,
+    // and as reliable (expert_sweep, canonical and challenging seeds 1000-1099 and 7000-7099:
+    // 396/400 against 391/400).
     const double start = grill::LidAngle(scene.world(), episode.task_body);
-    return grill::PlanLidMotion(
-        scene, episode.task_body,
-        grill::EqualStrokes(start, start - kExpertLowerRad, 3,
-                            {0.3, 0.15, 0.45, 0.0, 0.6, 0.8, -0.15, 1.0, 1.2}));
+    return grill::PlanLidMotion(scene, episode.task_body,
+                                grill::EqualStrokes(start, start - kExpertLowerRad, 2, {0.6}));
   }
 };
 

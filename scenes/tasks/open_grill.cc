@@ -78,15 +78,21 @@ class OpenGrillTask : public TaskSpec {
     return {grill::kLidPart, grill::kHandlePart};
   }
 
+  // 2: two strokes with one grip each (was three choosing among nine grips).
+  int expert_revision() const override { return 2; }
+
  private:
   static grill::LidPlan Plan(const Scene& scene, const TaskEpisode& episode) {
-    // Strokes of ~0.4 rad: the grip turns with the lid, and one grip for the whole sweep
-    // would end pointing steeply down at the raised handle, out of the Panda's reach.
+    // Two strokes of 0.6 rad, each with one grip, tilted down 0.6 rad at its middle: every
+    // pre-grasp is then one pose in the lid's frame for every grill pose, where three strokes,
+    // each taking the first of nine grips the arm could track, put the first at 7 positions up
+    // to 8 cm apart (expert_sweep --object-frame), a label the network had to guess. As
+    // reliable (expert_sweep, canonical and challenging seeds 1000-1099 and 7000-7099: 392/400
+    // against 396/400) in 7 keyframe actions instead of 10. One stroke needs only 4 but fails
+    // more often (384/400: the arm loses the arc near the end).
     const double start = grill::LidAngle(scene.world(), episode.task_body);
-    return grill::PlanLidMotion(
-        scene, episode.task_body,
-        grill::EqualStrokes(start, kExpertTargetRad, 3,
-                            {0.3, 0.15, 0.45, 0.0, 0.6, 0.8, -0.15, 1.0, 1.2}));
+    return grill::PlanLidMotion(scene, episode.task_body,
+                                grill::EqualStrokes(start, kExpertTargetRad, 2, {0.6}));
   }
 };
 

@@ -1,6 +1,7 @@
 // The grill asset and the open_grill / close_grill tasks: parts, checks, experts.
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,39 @@ TEST_P(GrillExpertTest, Succeeds) {
   const ExpertRun run = RunExpert(task_scene);
   EXPECT_TRUE(run.check.success) << c.task << " seed " << c.seed << ": " << run.check.reason;
   EXPECT_FALSE(task_scene.scene->panda().grasped().has_value()) << "the expert lets go";
+}
+
+// Each stroke grips the handle one way, so a closed lid's plan is one set of poses in the
+// grill's frame whatever the grill's pose: a label the network can read off the grill, where
+// grips chosen by what the arm could track spread the first pre-grasp over 8 cm.
+TEST(GrillExpertPlanTest, OpenGrillPlanIsOneSetOfPosesInTheGrillFrame) {
+  std::vector<Eigen::Vector3d> first_seed_p_Grill;
+  for (uint64_t seed = 0; seed < 6; ++seed) {
+    const TaskScene task_scene = MakeTaskScene("open_grill", Variant::kCanonical, seed);
+    const Eigen::Isometry3d X_GrillWorld =
+        task_scene.scene->world().GetRootPose(task_scene.episode.task_body).inverse();
+    const std::vector<KeyframeAction> plan =
+        task_scene.task->PlanExpert(*task_scene.scene, task_scene.episode, {});
+    // Two strokes of pre-grasp, grasp and carry, then the retreat: RLBench-like, <= 8.
+    ASSERT_EQ(plan.size(), 7u) << "seed " << seed;
+    for (size_t k = 0; k < plan.size(); ++k) {
+      const Eigen::Vector3d p_Grill = X_GrillWorld * plan[k].X_WorldTcp.translation();
+      if (seed == 0) {
+        first_seed_p_Grill.push_back(p_Grill);
+      } else {
+        EXPECT_LT((p_Grill - first_seed_p_Grill[k]).norm(), 1e-3)
+            << "seed " << seed << " action " << k;
+      }
+    }
+  }
+}
+
+TEST(GrillExpertPlanTest, CloseGrillPlanHasSevenActions) {
+  for (uint64_t seed = 0; seed < 3; ++seed) {
+    const TaskScene task_scene = MakeTaskScene("close_grill", Variant::kCanonical, seed);
+    EXPECT_EQ(task_scene.task->PlanExpert(*task_scene.scene, task_scene.episode, {}).size(), 7u)
+        << "seed " << seed;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, GrillExpertTest,
