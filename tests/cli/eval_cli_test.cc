@@ -119,7 +119,7 @@ TEST_F(EvalCliTest, AnInterruptedRunResumesPerEpisode) {
 // successes and failures. Three shards merged give the one run's episodes and aggregates.
 TEST_F(EvalCliTest, ShardsMergeToTheSameAggregatesAsOneRun) {
   const std::string sweep =
-      "eval --expert --task all --episodes 1 --seed 3 --max-steps 6 --size 16";
+      "eval --expert --task all --episodes 1 --seed 3 --max-steps 5 --size 16";
   const fs::path whole = dir_.path() / "whole.json";
   ASSERT_EQ(RunGos(sweep + " --out " + whole.string()).exit_code, 0);
   std::string shards;
@@ -151,7 +151,7 @@ TEST_F(EvalCliTest, ShardsMergeToTheSameAggregatesAsOneRun) {
   }
   const int successes = a.at("overall").at("successes");
   EXPECT_GT(successes, 0);
-  EXPECT_LT(successes, 5);  // open_oven needs more than 6 steps
+  EXPECT_LT(successes, 5);  // the grills need 6 steps (two lid strokes)
 
   // The same shard twice is refused, naming the file.
   const fs::path shard_0 = dir_.path() / "shard_0.json";
