@@ -14,9 +14,9 @@ trap 'echo "chain: stopped: line $LINENO exited $? (the logs: $DATA/recipe_v2/re
 cd "$(dirname "$0")/../.."
 DATA=${DATA:-/work/data}
 RUN=runs/gos_recipe_v2
-GOS=${GOS:-$DATA/bin/gos}  # a copy of build/gos, so that builds do not swap the binary under the run
+GOS=${GOS:-$DATA/bin/gos_v2}  # a copy of build/gos, so that builds do not swap the binary under the run
 mkdir -p "$DATA/recipe_v2" "$DATA/bin"
-[ -x "$GOS" ] || cp build/gos "$GOS"
+[ -x "$GOS" ] || cp build/gos "$GOS"  # (gos_recipe_full_v1 ran $DATA/bin/gos, the revision-1 experts)
 export OPENBLAS_THREAD_TIMEOUT=4
 # The labels and segments of every episode, hashed: demos_v2 recorded again on a fresh machine
 # must be the data the committed checkpoint was trained on (the code that records it may have
@@ -56,13 +56,20 @@ if [ ! -f "$DATA/recipe_v2/network.ckpt" ] && [ -f "$RUN/resume/network.ckpt" ];
   seed "$RUN/anchor_runs.json" "$DATA/recipe_v2/anchor_runs.json"
   seed "$RUN/resume/anchor.ckpt" "$DATA/recipe_v2/anchor.ckpt"
   seed "$RUN/policy.ckpt" "$DATA/recipe_v2/policy.ckpt"
-  for f in eval_canonical.json eval_challenging.json; do seed "$RUN/$f" "$DATA/recipe_v2/$f"; done
+  for f in eval_canonical.json eval_challenging.json shipped_eval_challenging.json; do seed "$RUN/$f" "$DATA/recipe_v2/$f"; done
   for f in "$RUN"/tune/*.json; do [ ! -f "$f" ] || seed "$f" "$DATA/recipe_v2/tune/$(basename "$f")"; done
   echo "chain: demos_v2's digest matches $RUN/demos_v2.sha256"
 fi
 if [ ! -f "$RUN/demos_v2.sha256" ] && [ -f "$DATA/recipe_v2/network.ckpt" ]; then
   demos_digest > "$RUN/demos_v2.sha256"  # the first machine: its demos are the run's data
 fi
+# The shipped policy on the challenging scenes as revision 2 places them (constraint objects keep
+# off the expert's swept poses, so the grills' scenes moved): RULE.txt's challenging bar
+# (tuning 500-509) and the reporting comparison (0-19), measured before the candidate exists.
+mkdir -p "$DATA/recipe_v2/tune"
+shipped=assets/policy/gos_small.ckpt
+nice -n 10 "$GOS" eval --checkpoint "$shipped" --task all --variant challenging --episodes 10 --seed 500 --out "$DATA/recipe_v2/tune/shipped_challenging_500.json"
+nice -n 10 "$GOS" eval --checkpoint "$shipped" --task all --variant challenging --episodes 20 --seed 0 --out "$DATA/recipe_v2/shipped_eval_challenging.json"
 nice -n 10 "$GOS" recipe --out "$DATA/recipe_v2" --demos "$DATA/demos_v2" >> "$DATA/recipe_v2/recipe.log" 2>&1
 policy="$DATA/recipe_v2/policy.ckpt"
 tune="$DATA/recipe_v2/tune"

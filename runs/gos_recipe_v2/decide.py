@@ -10,7 +10,8 @@ from pathlib import Path
 
 TASKS = ["open_oven", "turn_oven_on", "open_grill", "close_grill", "get_ice_from_fridge"]
 # RULE.txt's bar, the shipped policy's tuning counts, written with RULE.txt before any
-# evaluation of this run: {"canonical": N of 250, "challenging": M of 50, "source": "..."}.
+# evaluation of this run: {"canonical": N of 250, "challenging": M of 50 or the file (in the
+# tune folder) of the shipped policy's sweep of challenging 500-509, "source": "..."}.
 BAR_FILE = Path(__file__).with_name("bar.json")
 FILES = {  # sweep: (file in the tune folder, variant, first seed, episodes per task)
     "canonical 500-519": ("canonical_500.json", "canonical", 500, 20),
@@ -40,9 +41,14 @@ def main():
     folder = Path(sys.argv[1])
     try:
         bar = json.loads(BAR_FILE.read_text())
-        shipped = {"canonical": int(bar["canonical"]), "challenging": int(bar["challenging"])}
+        shipped = {"canonical": int(bar["canonical"]), "challenging": bar["challenging"]}
     except (OSError, ValueError, KeyError, TypeError) as error:
         sys.exit(f"decide.py: {BAR_FILE}: {error!r} (RULE.txt's bar, written before any evaluation)")
+    if isinstance(shipped["challenging"], str):  # the shipped policy measured on these scenes
+        measured = counts(folder / shipped["challenging"], "challenging", 500, 10)
+        shipped["challenging"] = sum(measured.values())
+        print(f"shipped challenging 500-509: {shipped['challenging']}/50 "
+              f"[{' '.join(str(measured[t]) for t in TASKS)}]")
     total = {"canonical": 0, "challenging": 0}
     for name, (file, variant, first_seed, episodes) in FILES.items():
         per_task = counts(folder / file, variant, first_seed, episodes)

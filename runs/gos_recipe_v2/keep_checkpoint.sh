@@ -25,7 +25,8 @@ copy_if_changed() {  # $1 source, $2 destination; true when it copied
 
 commit() {  # $1 message; the paths are the kept ones
   local paths=("$RUN/resume" "$RUN/network_runs.json" "$RUN/anchor_runs.json" "$RUN/fit"
-               "$RUN/policy.ckpt" "$RUN/eval_canonical.json" "$RUN/eval_challenging.json" "$RUN/tune")
+               "$RUN/policy.ckpt" "$RUN/eval_canonical.json" "$RUN/eval_challenging.json"
+               "$RUN/shipped_eval_challenging.json" "$RUN/tune")
   local present=()
   for p in "${paths[@]}"; do [ ! -e "$p" ] || present+=("$p"); done
   if [ -z "$(git status --porcelain -- "${present[@]}")" ]; then
@@ -58,7 +59,7 @@ while true; do
     copy_if_changed "$recipe/anchor.ckpt" "$RUN/resume/anchor.ckpt" && changed=1
     copy_if_changed "$recipe/anchor_runs.json" "$RUN/anchor_runs.json" && changed=1
     copy_if_changed "$recipe/policy.ckpt" "$RUN/policy.ckpt" && changed=1
-    for f in eval_canonical.json eval_challenging.json; do
+    for f in eval_canonical.json eval_challenging.json shipped_eval_challenging.json; do
       copy_if_changed "$recipe/$f" "$RUN/$f" && changed=1
     done
     for f in "$recipe"/tune/*.json; do
