@@ -7,10 +7,11 @@
 // episode, one the expert chooses among several (by reachability) prints a few clusters; and
 // the object's pose (m, yaw) with the episode's outcome, to tell which poses fail.
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <string>
 
 #include "base/error.h"
@@ -72,8 +73,8 @@ int main(int argc, char** argv) {
           const Eigen::Vector3d p_WO = X_WorldObject.translation();
           const Eigen::Vector3d x_WO = X_WorldObject.linear().col(0);
           std::printf("%s seed %llu: object at (%.3f, %.3f, %.3f) m, yaw %.1f deg, %s\n",
-                      task.c_str(), static_cast<unsigned long long>(first + i), p_WO.x(),
-                      p_WO.y(), p_WO.z(), std::atan2(x_WO.y(), x_WO.x()) * 180 / 3.14159265358979,
+                      task.c_str(), static_cast<unsigned long long>(first + i), p_WO.x(), p_WO.y(),
+                      p_WO.z(), std::atan2(x_WO.y(), x_WO.x()) * 180 / std::numbers::pi,
                       run.check.success ? "success" : "failure");
         }
         for (size_t a = 0; object_frame && a < run.plan.size(); ++a) {

@@ -26,7 +26,7 @@ constexpr double kMaxYawOffsetRad = kPi / 2;
 // faces the robot up close out of reach for a fixed grip (expert_sweep, open_grill with two
 // fixed-grip strokes: 25 of 30 seeds); 0.05 m still clears the bar with the open fingers.
 constexpr double kPregraspBackoffM = 0.05;
-constexpr double kArcStepRad = 0.15;        // chord sag at the bar ~1 mm
+constexpr double kArcStepRad = 0.15;  // chord sag at the bar ~1 mm
 // Panda finger pads (shipped URDF): inner faces 0.041 m from the TCP when open, 0.02 thick,
 // tips 0.007 m beyond the TCP. Used to keep the pad on the lid side off the lid's face.
 constexpr double kPadInnerM = 0.041, kPadThicknessM = 0.02, kPadTipM = 0.007;
