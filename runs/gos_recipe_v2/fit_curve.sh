@@ -20,6 +20,7 @@ episodes() {  # $1 folder, $2 first seed
   done; done
 }
 out=runs/gos_recipe_v2/fit/$label.txt
+mkdir -p "$(dirname "$out")"
 summarise() {  # per task: median translation (mm) and rotation (deg) error, gripper agreement
   python3 -c '
 import re, statistics, sys
