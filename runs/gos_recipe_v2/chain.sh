@@ -66,18 +66,17 @@ fi
 # The shipped policy on the challenging scenes as revision 2 places them (constraint objects keep
 # off the expert's swept poses, so the grills' scenes moved): RULE.txt's challenging bar
 # (tuning 500-509) and the reporting comparison (0-19), measured before the candidate exists.
-mkdir -p "$DATA/recipe_v2/tune"
+tune="$DATA/recipe_v2/tune"
+mkdir -p "$tune"
 shipped=assets/policy/gos_small.ckpt
 shipped_eval() {  # $1 episodes per task, $2 first seed, $3 out; a complete file is kept as it is
   python3 -c 'import json, sys; sys.exit(0 if json.load(open(sys.argv[1])).get("complete") else 1)' "$3" 2>/dev/null ||
     nice -n 10 "$GOS" eval --checkpoint "$shipped" --task all --variant challenging --episodes "$1" --seed "$2" --out "$3"
 }
-shipped_eval 10 500 "$DATA/recipe_v2/tune/shipped_challenging_500.json"
+shipped_eval 10 500 "$tune/shipped_challenging_500.json"
 shipped_eval 20 0 "$DATA/recipe_v2/shipped_eval_challenging.json"
 nice -n 10 "$GOS" recipe --out "$DATA/recipe_v2" --demos "$DATA/demos_v2" >> "$DATA/recipe_v2/recipe.log" 2>&1
 policy="$DATA/recipe_v2/policy.ckpt"
-tune="$DATA/recipe_v2/tune"
-mkdir -p "$tune"
 nice -n 10 "$GOS" eval --checkpoint "$policy" --task all --variant canonical --episodes 20 --seed 500 --out "$tune/canonical_500.json"
 nice -n 10 "$GOS" eval --checkpoint "$policy" --task all --variant challenging --episodes 10 --seed 500 --out "$tune/challenging_500.json"
 nice -n 10 "$GOS" eval --checkpoint "$policy" --task all --variant canonical --episodes 30 --seed 520 --out "$tune/canonical_520.json"
